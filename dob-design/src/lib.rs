@@ -1,0 +1,5 @@
+//! dob-design: URDF → Robot → closed-form dynamics → bounds → gains → Design.
+//!
+//! One module per pipeline step (see `shared/design/architecture.md`).
+
+pub mod robot;

@@ -1,0 +1,3 @@
+//! `dob`: the command line (see `shared/design/architecture.md`, "Command-line contract").
+
+fn main() {}
