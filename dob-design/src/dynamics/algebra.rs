@@ -1,0 +1,309 @@
+//! Spatial algebra over the expression graph: 3-vectors, rotations, motion and force vectors,
+//! rigid-body inertias and Plücker transforms whose entries are graph nodes.
+//!
+//! Everything is kept in 3-vector form (angular and linear parts apart, inertias as mass,
+//! first moment and rotational inertia about the frame origin) so that the constructors of
+//! [`Graph`] see the zeros and ones of sparse joint transforms and fold them away.
+
+use crate::expr::{Graph, Id};
+
+/// A 3-vector of expressions.
+pub type Vec3 = [Id; 3];
+/// A 3×3 matrix of expressions, row-major.
+pub type Mat3 = [[Id; 3]; 3];
+
+pub fn zero3(g: &Graph) -> Vec3 {
+    [g.zero(); 3]
+}
+
+pub fn add3(g: &mut Graph, a: &Vec3, b: &Vec3) -> Vec3 {
+    [g.add(a[0], b[0]), g.add(a[1], b[1]), g.add(a[2], b[2])]
+}
+
+pub fn sub3(g: &mut Graph, a: &Vec3, b: &Vec3) -> Vec3 {
+    [g.sub(a[0], b[0]), g.sub(a[1], b[1]), g.sub(a[2], b[2])]
+}
+
+pub fn scale3(g: &mut Graph, s: Id, a: &Vec3) -> Vec3 {
+    [g.mul(s, a[0]), g.mul(s, a[1]), g.mul(s, a[2])]
+}
+
+pub fn dot3(g: &mut Graph, a: &Vec3, b: &Vec3) -> Id {
+    g.dot(a, b)
+}
+
+pub fn cross(g: &mut Graph, a: &Vec3, b: &Vec3) -> Vec3 {
+    let component = |g: &mut Graph, i: usize, j: usize| {
+        let x = g.mul(a[i], b[j]);
+        let y = g.mul(a[j], b[i]);
+        g.sub(x, y)
+    };
+    [component(g, 1, 2), component(g, 2, 0), component(g, 0, 1)]
+}
+
+pub fn mat_vec(g: &mut Graph, m: &Mat3, v: &Vec3) -> Vec3 {
+    [g.dot(&m[0], v), g.dot(&m[1], v), g.dot(&m[2], v)]
+}
+
+/// `mᵀ v`.
+pub fn mat_t_vec(g: &mut Graph, m: &Mat3, v: &Vec3) -> Vec3 {
+    let column = |g: &mut Graph, j: usize| {
+        let col = [m[0][j], m[1][j], m[2][j]];
+        g.dot(&col, v)
+    };
+    [column(g, 0), column(g, 1), column(g, 2)]
+}
+
+pub fn mat_mul(g: &mut Graph, a: &Mat3, b: &Mat3) -> Mat3 {
+    let mut out = [[g.zero(); 3]; 3];
+    for (i, row) in out.iter_mut().enumerate() {
+        for (j, entry) in row.iter_mut().enumerate() {
+            let col = [b[0][j], b[1][j], b[2][j]];
+            *entry = g.dot(&a[i], &col);
+        }
+    }
+    out
+}
+
+/// A spatial motion vector (angular velocity, linear velocity of the frame origin).
+#[derive(Clone, Copy)]
+pub struct Motion {
+    pub ang: Vec3,
+    pub lin: Vec3,
+}
+
+/// A spatial force (moment about the frame origin, force).
+#[derive(Clone, Copy)]
+pub struct Force {
+    pub ang: Vec3,
+    pub lin: Vec3,
+}
+
+impl Motion {
+    pub fn zero(g: &Graph) -> Motion {
+        Motion {
+            ang: zero3(g),
+            lin: zero3(g),
+        }
+    }
+
+    pub fn add(&self, g: &mut Graph, other: &Motion) -> Motion {
+        Motion {
+            ang: add3(g, &self.ang, &other.ang),
+            lin: add3(g, &self.lin, &other.lin),
+        }
+    }
+
+    pub fn scale(&self, g: &mut Graph, s: Id) -> Motion {
+        Motion {
+            ang: scale3(g, s, &self.ang),
+            lin: scale3(g, s, &self.lin),
+        }
+    }
+
+    /// The motion cross product `self × m` (Featherstone's crm).
+    pub fn cross_motion(&self, g: &mut Graph, m: &Motion) -> Motion {
+        let ang = cross(g, &self.ang, &m.ang);
+        let a = cross(g, &self.ang, &m.lin);
+        let b = cross(g, &self.lin, &m.ang);
+        Motion {
+            ang,
+            lin: add3(g, &a, &b),
+        }
+    }
+
+    /// The power `selfᵀ f`.
+    pub fn dot_force(&self, g: &mut Graph, f: &Force) -> Id {
+        let a = dot3(g, &self.ang, &f.ang);
+        let b = dot3(g, &self.lin, &f.lin);
+        g.add(a, b)
+    }
+}
+
+impl Force {
+    pub fn zero(g: &Graph) -> Force {
+        Force {
+            ang: zero3(g),
+            lin: zero3(g),
+        }
+    }
+
+    pub fn add(&self, g: &mut Graph, other: &Force) -> Force {
+        Force {
+            ang: add3(g, &self.ang, &other.ang),
+            lin: add3(g, &self.lin, &other.lin),
+        }
+    }
+}
+
+/// A symmetric 3×3 matrix stored by its six distinct entries (xx, yy, zz, xy, xz, yz).
+#[derive(Clone, Copy)]
+pub struct Sym3 {
+    pub xx: Id,
+    pub yy: Id,
+    pub zz: Id,
+    pub xy: Id,
+    pub xz: Id,
+    pub yz: Id,
+}
+
+impl Sym3 {
+    pub fn full(&self) -> Mat3 {
+        [
+            [self.xx, self.xy, self.xz],
+            [self.xy, self.yy, self.yz],
+            [self.xz, self.yz, self.zz],
+        ]
+    }
+
+    pub fn from_full(m: &Mat3) -> Sym3 {
+        Sym3 {
+            xx: m[0][0],
+            yy: m[1][1],
+            zz: m[2][2],
+            xy: m[0][1],
+            xz: m[0][2],
+            yz: m[1][2],
+        }
+    }
+
+    pub fn mul_vec(&self, g: &mut Graph, v: &Vec3) -> Vec3 {
+        mat_vec(g, &self.full(), v)
+    }
+
+    pub fn add(&self, g: &mut Graph, o: &Sym3) -> Sym3 {
+        Sym3 {
+            xx: g.add(self.xx, o.xx),
+            yy: g.add(self.yy, o.yy),
+            zz: g.add(self.zz, o.zz),
+            xy: g.add(self.xy, o.xy),
+            xz: g.add(self.xz, o.xz),
+            yz: g.add(self.yz, o.yz),
+        }
+    }
+}
+
+/// A rigid-body inertia by its ten parameters, about the frame origin: mass m, first moment
+/// h = m·c and rotational inertia Ī about the origin. Linear in the parameters, so numeric
+/// zeros of a URDF fold away.
+#[derive(Clone, Copy)]
+pub struct RigidInertia {
+    pub mass: Id,
+    pub moment: Vec3,
+    pub rot: Sym3,
+}
+
+impl RigidInertia {
+    /// `I v` = (Ī ω + h × u, m u − h × ω).
+    pub fn apply(&self, g: &mut Graph, v: &Motion) -> Force {
+        let iw = self.rot.mul_vec(g, &v.ang);
+        let hu = cross(g, &self.moment, &v.lin);
+        let mu = scale3(g, self.mass, &v.lin);
+        let hw = cross(g, &self.moment, &v.ang);
+        Force {
+            ang: add3(g, &iw, &hu),
+            lin: sub3(g, &mu, &hw),
+        }
+    }
+
+    pub fn add(&self, g: &mut Graph, o: &RigidInertia) -> RigidInertia {
+        RigidInertia {
+            mass: g.add(self.mass, o.mass),
+            moment: add3(g, &self.moment, &o.moment),
+            rot: self.rot.add(g, &o.rot),
+        }
+    }
+}
+
+/// A frame change from a parent frame λ to a child frame i: `x_λ = Eᵀ x_i + r`
+/// (E rotates parent coordinates into child coordinates; r is the child origin in λ).
+#[derive(Clone, Copy)]
+pub struct Transform {
+    pub e: Mat3,
+    pub r: Vec3,
+}
+
+impl Transform {
+    /// Motion vector from parent to child coordinates: (E ω, E (u − r × ω)).
+    pub fn apply_motion(&self, g: &mut Graph, m: &Motion) -> Motion {
+        let rw = cross(g, &self.r, &m.ang);
+        let u = sub3(g, &m.lin, &rw);
+        Motion {
+            ang: mat_vec(g, &self.e, &m.ang),
+            lin: mat_vec(g, &self.e, &u),
+        }
+    }
+
+    /// Force from child to parent coordinates: (Eᵀ n + r × Eᵀ f, Eᵀ f).
+    pub fn apply_force_back(&self, g: &mut Graph, f: &Force) -> Force {
+        let lin = mat_t_vec(g, &self.e, &f.lin);
+        let n = mat_t_vec(g, &self.e, &f.ang);
+        let rf = cross(g, &self.r, &lin);
+        Force {
+            ang: add3(g, &n, &rf),
+            lin,
+        }
+    }
+
+    /// A child-frame inertia in parent coordinates: with R = Eᵀ and y = R h,
+    /// h_λ = y + m r and Ī_λ = R Ī Rᵀ − ([y]×[r]× + [r]×[y]× + m [r]×²).
+    pub fn inertia_back(&self, g: &mut Graph, inertia: &RigidInertia) -> RigidInertia {
+        let y = mat_t_vec(g, &self.e, &inertia.moment);
+        let mr = scale3(g, inertia.mass, &self.r);
+        let moment = add3(g, &y, &mr);
+        let rot_full = inertia.rot.full();
+        // R Ī Rᵀ = Eᵀ Ī E
+        let ie = mat_mul(g, &rot_full, &self.e);
+        let e_t = transpose(&self.e);
+        let rotated = mat_mul(g, &e_t, &ie);
+        let shift = parallel_axis_shift(g, &y, &self.r, inertia.mass);
+        let mut out = [[g.zero(); 3]; 3];
+        for i in 0..3 {
+            for j in i..3 {
+                out[i][j] = g.sub(rotated[i][j], shift[i][j]);
+                out[j][i] = out[i][j];
+            }
+        }
+        RigidInertia {
+            mass: inertia.mass,
+            moment,
+            rot: Sym3::from_full(&out),
+        }
+    }
+}
+
+pub fn transpose(m: &Mat3) -> Mat3 {
+    [
+        [m[0][0], m[1][0], m[2][0]],
+        [m[0][1], m[1][1], m[2][1]],
+        [m[0][2], m[1][2], m[2][2]],
+    ]
+}
+
+/// `[y]×[r]× + [r]×[y]× + m [r]×²` (upper triangle filled), using
+/// `[a]×[b]× = b aᵀ − (a·b) I`.
+fn parallel_axis_shift(g: &mut Graph, y: &Vec3, r: &Vec3, m: Id) -> Mat3 {
+    let yr = dot3(g, y, r);
+    let rr = dot3(g, r, r);
+    let mut out = [[g.zero(); 3]; 3];
+    for i in 0..3 {
+        for j in i..3 {
+            // (r yᵀ + y rᵀ − 2 (y·r) I) + m (r rᵀ − (r·r) I)
+            let a = g.mul(r[i], y[j]);
+            let b = g.mul(y[i], r[j]);
+            let rirj = g.mul(r[i], r[j]);
+            let mut entry = g.add(a, b);
+            let m_rr = g.mul(m, rirj);
+            entry = g.add(entry, m_rr);
+            if i == j {
+                let two = g.constant(2.0);
+                let two_yr = g.mul(two, yr);
+                let m_r2 = g.mul(m, rr);
+                let diag = g.add(two_yr, m_r2);
+                entry = g.sub(entry, diag);
+            }
+            out[i][j] = entry;
+        }
+    }
+    out
+}

@@ -1,0 +1,193 @@
+//! Closed-form dynamics (issue 3): M(q), C(q, q̇), G(q), the reference torque
+//! τ_ref = M q̈r + C q̇r + G (controller.md §3) and the model acceleration â of eq. (3), derived
+//! by tracing the recursive algorithms through the expression graph rather than expanding a
+//! Lagrangian, so that expression size stays linear in the tree.
+//!
+//! Inputs are [`Var`]s: q, q̇ (`Qd`), q̇r (`Qdr`), q̈r (`Qddr`), the applied torque τ (`Tau`) and
+//! the disturbance estimate τ̂d (`TauHat`); gravity is a constant of the derivation.
+
+mod accel;
+mod algebra;
+mod constants;
+mod crba;
+mod kinematics;
+mod rnea;
+
+pub use constants::{INERTIA_SNAP, LENGTH_SNAP, UNIT_SNAP};
+
+use crate::expr::{Graph, Id, Tape, Var};
+use crate::robot::Robot;
+use kinematics::{constant_vec, TreeModel};
+use nalgebra::Vector3;
+use rnea::{reference_torques, PassInputs};
+
+/// One of the derived quantities.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Quantity {
+    /// M(q), symmetric: only the lower triangle is an output.
+    Mass,
+    /// C(q, q̇), Christoffel-consistent (controller.md §1).
+    Coriolis,
+    /// G(q).
+    Gravity,
+    /// τ_ref = M(q) q̈r + C(q, q̇) q̇r + G(q).
+    TauRef,
+    /// â = M⁻¹ (τ − C q̇ − G − τ̂d), eq. (3).
+    Accel,
+}
+
+impl Quantity {
+    pub const ALL: [Quantity; 5] = [
+        Quantity::Mass,
+        Quantity::Coriolis,
+        Quantity::Gravity,
+        Quantity::TauRef,
+        Quantity::Accel,
+    ];
+
+    /// The name used in reports (`--stats`).
+    pub fn key(self) -> &'static str {
+        match self {
+            Quantity::Mass => "M",
+            Quantity::Coriolis => "C",
+            Quantity::Gravity => "G",
+            Quantity::TauRef => "tau_ref",
+            Quantity::Accel => "accel",
+        }
+    }
+}
+
+/// The closed forms of one robot, sharing one graph.
+pub struct ClosedForm {
+    pub graph: Graph,
+    pub dof: usize,
+    /// M (both triangles, the same nodes).
+    pub mass: Vec<Vec<Id>>,
+    pub coriolis: Vec<Vec<Id>>,
+    pub gravity: Vec<Id>,
+    pub tau_ref: Vec<Id>,
+    pub accel: Vec<Id>,
+}
+
+impl ClosedForm {
+    /// Derives every quantity for `robot` under the gravitational acceleration `gravity`
+    /// (base frame).
+    pub fn derive(robot: &Robot, gravity: &Vector3<f64>) -> ClosedForm {
+        let mut g = Graph::new();
+        let tree = TreeModel::new(&mut g, robot);
+        let n = robot.dof();
+        let vars = |g: &mut Graph, var: fn(usize) -> Var| -> Vec<Id> {
+            (0..n).map(|i| g.var(var(i))).collect()
+        };
+        let qd = vars(&mut g, Var::Qd);
+        let qdr = vars(&mut g, Var::Qdr);
+        let qddr = vars(&mut g, Var::Qddr);
+        let tau = vars(&mut g, Var::Tau);
+        let tau_hat = vars(&mut g, Var::TauHat);
+        let zeros = vec![g.zero(); n];
+        let gravity = constant_vec(&mut g, gravity);
+        let no_gravity = [g.zero(); 3];
+
+        let mass = crba::mass_matrix(&mut g, &tree);
+        let tau_ref = reference_torques(
+            &mut g,
+            &tree,
+            &PassInputs {
+                qd: &qd,
+                qdr: &qdr,
+                qddr: &qddr,
+                gravity,
+            },
+        );
+        let gravity_torques = reference_torques(
+            &mut g,
+            &tree,
+            &PassInputs {
+                qd: &zeros,
+                qdr: &zeros,
+                qddr: &zeros,
+                gravity,
+            },
+        );
+        let columns: Vec<Vec<Id>> = (0..n)
+            .map(|j| {
+                let mut unit = zeros.clone();
+                unit[j] = g.one();
+                reference_torques(
+                    &mut g,
+                    &tree,
+                    &PassInputs {
+                        qd: &qd,
+                        qdr: &unit,
+                        qddr: &zeros,
+                        gravity: no_gravity,
+                    },
+                )
+            })
+            .collect();
+        let coriolis = (0..n)
+            .map(|i| (0..n).map(|j| columns[j][i]).collect())
+            .collect();
+        let bias = reference_torques(
+            &mut g,
+            &tree,
+            &PassInputs {
+                qd: &qd,
+                qdr: &qd,
+                qddr: &zeros,
+                gravity,
+            },
+        );
+        let rhs: Vec<Id> = (0..n)
+            .map(|i| {
+                let t = g.sub(tau[i], bias[i]);
+                g.sub(t, tau_hat[i])
+            })
+            .collect();
+        let accel = accel::solve(&mut g, &mass, &rhs);
+        ClosedForm {
+            graph: g,
+            dof: n,
+            mass,
+            coriolis,
+            gravity: gravity_torques,
+            tau_ref,
+            accel,
+        }
+    }
+
+    /// The named outputs of a quantity (1-based names: `M[1][1]`, `C[1][2]`, `G[1]`, …).
+    pub fn outputs(&self, quantity: Quantity) -> Vec<(String, Id)> {
+        let key = quantity.key();
+        let vector = |v: &[Id]| -> Vec<(String, Id)> {
+            v.iter()
+                .enumerate()
+                .map(|(i, &id)| (format!("{key}[{}]", i + 1), id))
+                .collect()
+        };
+        match quantity {
+            Quantity::Mass => (0..self.dof)
+                .flat_map(|i| (0..=i).map(move |j| (i, j)))
+                .map(|(i, j)| (format!("M[{}][{}]", i + 1, j + 1), self.mass[i][j]))
+                .collect(),
+            Quantity::Coriolis => (0..self.dof)
+                .flat_map(|i| (0..self.dof).map(move |j| (i, j)))
+                .map(|(i, j)| (format!("C[{}][{}]", i + 1, j + 1), self.coriolis[i][j]))
+                .collect(),
+            Quantity::Gravity => vector(&self.gravity),
+            Quantity::TauRef => vector(&self.tau_ref),
+            Quantity::Accel => vector(&self.accel),
+        }
+    }
+
+    /// The lowered form of one quantity (only the nodes it needs).
+    pub fn tape(&self, quantity: Quantity) -> Tape {
+        Tape::new(&self.graph, &self.outputs(quantity))
+    }
+
+    /// One tape for several quantities, sharing their common subexpressions.
+    pub fn combined_tape(&self, quantities: &[Quantity]) -> Tape {
+        let outputs: Vec<(String, Id)> = quantities.iter().flat_map(|&q| self.outputs(q)).collect();
+        Tape::new(&self.graph, &outputs)
+    }
+}

@@ -1,0 +1,353 @@
+//! `dob model`: load a robot and show it, evaluate its dynamics, or print its closed forms.
+
+use crate::args::{DynamicsPath, Format, ModelArgs, SelectionArgs};
+use crate::error::CliError;
+use crate::output::emit;
+use crate::states::{read_states, EvalOutput, EvaluatedState, State};
+use dob_design::dynamics::{ClosedForm, Quantity};
+use dob_design::expr::Var;
+use dob_design::rbd;
+use dob_design::robot::{self, Coord, JointKind, Robot, Selection};
+use nalgebra::{DMatrix, DVector, Vector3};
+use std::fmt::Write;
+use std::time::Instant;
+
+pub fn run(args: &ModelArgs) -> Result<(), CliError> {
+    let gravity = parse_gravity(&args.gravity)?;
+    let selection = parse_selection(&args.selection)?;
+    let robot = robot::load_file(&args.urdf, &selection)?;
+    for warning in &robot.warnings {
+        eprintln!("warning: {warning}");
+    }
+    let text = if let Some(states_path) = &args.eval {
+        let states = read_states(states_path, robot.dof())?;
+        evaluate(&robot, &gravity, &states, args.path)?
+    } else if args.stats {
+        stats(&robot, &gravity, args.format == Some(Format::Json))?
+    } else {
+        match args.format {
+            None => summary_text(&robot),
+            Some(Format::Json) => summary_json(&robot),
+            Some(Format::Text) => closed_forms(&robot, &gravity, false),
+            Some(Format::Latex) => closed_forms(&robot, &gravity, true),
+        }
+    };
+    emit(args.output.as_deref(), &text)
+}
+
+/// `--gravity X,Y,Z`.
+fn parse_gravity(text: &str) -> Result<Vector3<f64>, CliError> {
+    let bad = || CliError::new(format!("--gravity '{text}': expected three finite numbers X,Y,Z"));
+    let parts: Vec<f64> = text
+        .split(',')
+        .map(|p| p.trim().parse::<f64>().map_err(|_| bad()))
+        .collect::<Result<_, _>>()?;
+    match parts[..] {
+        [x, y, z] if parts.iter().all(|v| v.is_finite()) => Ok(Vector3::new(x, y, z)),
+        _ => Err(bad()),
+    }
+}
+
+/// `--base`, `--tip` and every `--lock JOINT=VALUE`.
+fn parse_selection(args: &SelectionArgs) -> Result<Selection, CliError> {
+    let locks = args
+        .locks
+        .iter()
+        .map(|lock| {
+            let bad = || {
+                CliError::new(format!(
+                    "--lock '{lock}': expected JOINT=VALUE with a finite VALUE in rad or m"
+                ))
+            };
+            let (joint, value) = lock.split_once('=').ok_or_else(bad)?;
+            let value: f64 = value.trim().parse().map_err(|_| bad())?;
+            if joint.is_empty() || !value.is_finite() {
+                return Err(bad());
+            }
+            Ok((joint.to_string(), value))
+        })
+        .collect::<Result<_, _>>()?;
+    Ok(Selection {
+        base: args.base.clone(),
+        tip: args.tip.clone(),
+        locks,
+    })
+}
+
+fn evaluate(
+    robot: &Robot,
+    gravity: &Vector3<f64>,
+    states: &[State],
+    path: DynamicsPath,
+) -> Result<String, CliError> {
+    let evaluated = match path {
+        DynamicsPath::Numeric => states
+            .iter()
+            .map(|state| {
+                let m = rbd::mass_matrix(robot, &state.q);
+                let c = rbd::coriolis_matrix(robot, &state.q, &state.qd);
+                let g = rbd::gravity_torques(robot, &state.q, gravity);
+                let tau = state
+                    .qdd
+                    .as_ref()
+                    .map(|qdd| rbd::inverse_dynamics(robot, &state.q, &state.qd, qdd, gravity));
+                evaluated_state(state, &m, &c, &g, tau.as_ref())
+            })
+            .collect(),
+        DynamicsPath::Symbolic => {
+            let closed = ClosedForm::derive(robot, gravity);
+            let quantities = [Quantity::Mass, Quantity::Coriolis, Quantity::Gravity, Quantity::TauRef];
+            let tape = closed.combined_tape(&quantities);
+            let n = robot.dof();
+            states
+                .iter()
+                .map(|state| {
+                    // τ = τ_ref(q, q̇, q̇r = q̇, q̈r = q̈) = M q̈ + C q̇ + G.
+                    let values = tape.eval(&|var| match var {
+                        Var::Q(i) => state.q[i],
+                        Var::Qd(i) | Var::Qdr(i) => state.qd[i],
+                        Var::Qddr(i) => state.qdd.as_ref().map_or(0.0, |qdd| qdd[i]),
+                        Var::Tau(_) | Var::TauHat(_) => 0.0,
+                    });
+                    let (lower, rest) = values.split_at(n * (n + 1) / 2);
+                    let (c, rest) = rest.split_at(n * n);
+                    let (g, tau) = rest.split_at(n);
+                    let m = DMatrix::from_fn(n, n, |i, j| {
+                        let (a, b) = if j <= i { (i, j) } else { (j, i) };
+                        lower[a * (a + 1) / 2 + b]
+                    });
+                    let c = DMatrix::from_row_slice(n, n, c);
+                    let g = DVector::from_column_slice(g);
+                    let tau = state.qdd.as_ref().map(|_| DVector::from_column_slice(tau));
+                    evaluated_state(state, &m, &c, &g, tau.as_ref())
+                })
+                .collect()
+        }
+    };
+    let output = EvalOutput {
+        joints: robot.joints.iter().map(|j| j.name.clone()).collect(),
+        gravity: [gravity.x, gravity.y, gravity.z],
+        states: evaluated,
+    };
+    let mut text = serde_json::to_string(&output)
+        .map_err(|e| CliError::new(format!("cannot encode the results as JSON ({e})")))?;
+    text.push('\n');
+    Ok(text)
+}
+
+fn evaluated_state(
+    state: &State,
+    m: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    g: &DVector<f64>,
+    tau: Option<&DVector<f64>>,
+) -> EvaluatedState {
+    let rows = |a: &DMatrix<f64>| -> Vec<Vec<f64>> {
+        a.row_iter().map(|r| r.iter().copied().collect()).collect()
+    };
+    EvaluatedState {
+        q: state.q.clone(),
+        qd: state.qd.clone(),
+        qdd: state.qdd.clone(),
+        M: rows(m),
+        C: rows(c),
+        G: g.iter().copied().collect(),
+        tau: tau.map(|t| t.iter().copied().collect()),
+    }
+}
+
+fn kind_name(kind: JointKind) -> &'static str {
+    match kind {
+        JointKind::Revolute { continuous: false } => "revolute",
+        JointKind::Revolute { continuous: true } => "continuous",
+        JointKind::Prismatic => "prismatic",
+    }
+}
+
+fn optional(value: Option<f64>) -> String {
+    value.map_or_else(|| "-".to_string(), |v| format!("{v}"))
+}
+
+/// The human summary: joints in order with type, axis and limits; total mass; mimic joints.
+fn summary_text(robot: &Robot) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "robot '{}': {} joints, base link '{}', moving mass {:.6} kg",
+        robot.name,
+        robot.dof(),
+        robot.base,
+        robot.moving_mass()
+    );
+    let _ = writeln!(
+        out,
+        "{:>3}  {:<24} {:<10} {:<26} {:>12} {:>12} {:>10} {:>10}",
+        "#", "joint", "type", "axis (joint frame)", "lower", "upper", "velocity", "effort"
+    );
+    for (i, joint) in robot.joints.iter().enumerate() {
+        let axis = robot.bodies[joint.body].axis;
+        let (lower, upper) = match joint.limits.position {
+            Some((lo, hi)) => (format!("{lo}"), format!("{hi}")),
+            None => ("-".to_string(), "-".to_string()),
+        };
+        let _ = writeln!(
+            out,
+            "{:>3}  {:<24} {:<10} {:<26} {:>12} {:>12} {:>10} {:>10}",
+            i + 1,
+            joint.name,
+            kind_name(joint.kind),
+            format!("({:.4}, {:.4}, {:.4})", axis.x, axis.y, axis.z),
+            lower,
+            upper,
+            optional(joint.limits.velocity),
+            optional(joint.limits.effort),
+        );
+    }
+    for body in &robot.bodies {
+        if let Coord::Mimic {
+            master,
+            multiplier,
+            offset,
+        } = body.coord
+        {
+            let _ = writeln!(
+                out,
+                "mimic: {} = {multiplier} * {} + {offset}",
+                body.joint, robot.joints[master].name
+            );
+        }
+    }
+    out
+}
+
+/// The summary as JSON, for scripts.
+fn summary_json(robot: &Robot) -> String {
+    let joints: Vec<serde_json::Value> = robot
+        .joints
+        .iter()
+        .map(|joint| {
+            let axis = robot.bodies[joint.body].axis;
+            serde_json::json!({
+                "name": joint.name,
+                "type": kind_name(joint.kind),
+                "axis": [axis.x, axis.y, axis.z],
+                "position": joint.limits.position.map(|(lo, hi)| [lo, hi]),
+                "velocity": joint.limits.velocity,
+                "effort": joint.limits.effort,
+            })
+        })
+        .collect();
+    let mimic: Vec<serde_json::Value> = robot
+        .bodies
+        .iter()
+        .filter_map(|body| match body.coord {
+            Coord::Mimic {
+                master,
+                multiplier,
+                offset,
+            } => Some(serde_json::json!({
+                "joint": body.joint,
+                "master": robot.joints[master].name,
+                "multiplier": multiplier,
+                "offset": offset,
+            })),
+            Coord::Independent(_) => None,
+        })
+        .collect();
+    let summary = serde_json::json!({
+        "name": robot.name,
+        "base": robot.base,
+        "moving_mass": robot.moving_mass(),
+        "joints": joints,
+        "mimic": mimic,
+        "warnings": robot.warnings,
+    });
+    format!("{summary:#}\n")
+}
+
+/// The quantities printed by `--format text|latex`.
+const PRINTED: [Quantity; 4] = [
+    Quantity::Mass,
+    Quantity::Coriolis,
+    Quantity::Gravity,
+    Quantity::TauRef,
+];
+
+/// M, C, G and τ_ref as one straight-line listing with named intermediates.
+fn closed_forms(robot: &Robot, gravity: &Vector3<f64>, latex: bool) -> String {
+    let closed = ClosedForm::derive(robot, gravity);
+    let tape = closed.combined_tape(&PRINTED);
+    let mut out = String::new();
+    let comment = if latex { "%" } else { "#" };
+    let _ = writeln!(
+        out,
+        "{comment} closed-form dynamics of '{}' ({} joints: {}), gravity ({}, {}, {}) m/s^2",
+        robot.name,
+        robot.dof(),
+        robot
+            .joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| format!("q{} = {}", i + 1, j.name))
+            .collect::<Vec<_>>()
+            .join(", "),
+        gravity.x,
+        gravity.y,
+        gravity.z
+    );
+    let _ = writeln!(
+        out,
+        "{comment} M is symmetric (lower triangle shown); tau_ref = M qdd_r + C qd_r + G"
+    );
+    out.push_str(&if latex { tape.to_latex() } else { tape.to_text() });
+    out
+}
+
+/// `--stats`: derivation time and operation counts of each quantity.
+fn stats(robot: &Robot, gravity: &Vector3<f64>, json: bool) -> Result<String, CliError> {
+    let start = Instant::now();
+    let closed = ClosedForm::derive(robot, gravity);
+    let counts: Vec<_> = Quantity::ALL
+        .iter()
+        .map(|&q| (q, closed.tape(q).op_count()))
+        .collect();
+    let seconds = start.elapsed().as_secs_f64();
+    if json {
+        let ops: serde_json::Map<String, serde_json::Value> = counts
+            .iter()
+            .map(|(q, count)| {
+                let value = serde_json::to_value(count)
+                    .map_err(|e| CliError::new(format!("cannot encode the counts ({e})")))?;
+                Ok((q.key().to_string(), value))
+            })
+            .collect::<Result<_, CliError>>()?;
+        let report = serde_json::json!({ "derive_seconds": seconds, "ops": ops });
+        return Ok(format!("{report}\n"));
+    }
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "robot '{}': {} joints, derived in {:.4} s",
+        robot.name,
+        robot.dof(),
+        seconds
+    );
+    let _ = writeln!(
+        out,
+        "{:<8} {:>8} {:>8} {:>8} {:>8} {:>8}",
+        "quantity", "add", "mul", "div", "trig", "total"
+    );
+    for (q, c) in &counts {
+        let _ = writeln!(
+            out,
+            "{:<8} {:>8} {:>8} {:>8} {:>8} {:>8}",
+            q.key(),
+            c.add,
+            c.mul,
+            c.div,
+            c.trig,
+            c.total
+        );
+    }
+    Ok(out)
+}
