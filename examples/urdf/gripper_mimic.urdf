@@ -114,7 +114,7 @@
     <origin xyz="0 0 0.03" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
     <limit lower="0" upper="0.2" velocity="1" effort="1"/>
-    <mimic joint="thumb_proximal_joint" multiplier="0.5" offset="-0.05"/>
+    <mimic joint="thumb_proximal_joint" multiplier="0.5" offset="-0.02"/>
   </joint>
   <link name="thumb_distal">
     <!-- aluminium rod 10 x 10 x 20 mm -->

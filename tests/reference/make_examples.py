@@ -306,7 +306,7 @@ def gripper_mimic():
             axis=(0, 1, 0), limit=(0.1, 0.4, 1.0, 2.0), mimic=("finger_left_joint", 10.0, 0.1))
     solid("thumb_proximal", (0.01, 0.01, 0.03), (0, 0, 0.015), u, "aluminium rod 10 x 10 x 30 mm")
     u.joint("thumb_distal_joint", "revolute", "thumb_proximal", "thumb_distal", xyz=(0, 0, 0.03),
-            axis=(0, 1, 0), limit=(0.0, 0.2, 1.0, 1.0), mimic=("thumb_proximal_joint", 0.5, -0.05))
+            axis=(0, 1, 0), limit=(0.0, 0.2, 1.0, 1.0), mimic=("thumb_proximal_joint", 0.5, -0.02))
     solid("thumb_distal", (0.01, 0.01, 0.02), (0, 0, 0.01), u, "aluminium rod 10 x 10 x 20 mm")
     u.write("gripper_mimic.urdf")
 
