@@ -85,7 +85,7 @@ def depth_first_movable(links, joints):
     roots = [l for l in links if l not in child_links]
     if len(roots) != 1:
         sys.exit(f"expected one root link, found {roots}")
-    order, stack = [], [roots[0]]
+    order = []
 
     def visit(link):
         for j in children.get(link, []):
@@ -123,14 +123,14 @@ class Reduced:
         by_name = {j.name: j for j in joints}
         order = depth_first_movable(links, joints)
         self.joints = [j for j in order if j.mimic is None]
-        self.pin_order = [n for n in self.model.names[1:]]
+        self.pin_order = list(self.model.names[1:])
         col = {j.name: k for k, j in enumerate(self.joints)}
         n, nv = len(self.joints), self.model.nv
         if sorted(self.pin_order) != sorted(j.name for j in order):
             sys.exit(f"pinocchio joints {self.pin_order} differ from the URDF's movable joints")
         self.S = np.zeros((nv, n))
         self.c = np.zeros(nv)
-        self.continuous = {}
+        self.q_index = {}  # idx_v -> (idx_q, stored as (cos, sin))
         for jid in range(1, self.model.njoints):
             name = self.model.names[jid]
             jm = self.model.joints[jid]
@@ -139,7 +139,7 @@ class Reduced:
             master, mult, off = resolve_mimic(by_name, name)
             self.S[jm.idx_v, col[master]] = mult
             self.c[jm.idx_v] = off
-            self.continuous[jm.idx_v] = (jm.idx_q, jm.nq == 2)
+            self.q_index[jm.idx_v] = (jm.idx_q, jm.nq == 2)
 
     def names(self):
         return [j.name for j in self.joints]
@@ -148,7 +148,7 @@ class Reduced:
         """Pinocchio configuration vector for reduced angles/positions q_r."""
         angles = self.S @ q_r + self.c
         q = np.zeros(self.model.nq)
-        for iv, (iq, is_cs) in self.continuous.items():
+        for iv, (iq, is_cs) in self.q_index.items():
             if is_cs:
                 q[iq], q[iq + 1] = math.cos(angles[iv]), math.sin(angles[iv])
             else:
@@ -206,7 +206,7 @@ class Reduced:
         return {"skew": skew, "christoffel": christoffel, "rnea": rnea}
 
 
-def draw_states(red, joints, count, seed):
+def draw_states(joints, count, seed):
     rng = np.random.default_rng(seed)
     states = []
     for _ in range(count):
@@ -241,7 +241,7 @@ def main():
     red = Reduced(args.urdf)
     worst = {"skew": 0.0, "christoffel": 0.0, "rnea": 0.0}
     lines = []
-    for q, qd, qdd in draw_states(red, red.joints, args.states, args.seed):
+    for q, qd, qdd in draw_states(red.joints, args.states, args.seed):
         out, checks = red.evaluate(q, qd, qdd)
         for k in worst:
             worst[k] = max(worst[k], checks[k])
