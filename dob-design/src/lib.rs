@@ -2,4 +2,5 @@
 //!
 //! One module per pipeline step (see `shared/design/architecture.md`).
 
+pub mod expr;
 pub mod robot;

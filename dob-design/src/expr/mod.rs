@@ -1,0 +1,7 @@
+//! The expression graph of dob's closed-form dynamics (issue 3 §1): a hash-consed DAG with
+//! local simplification at construction, symbolic differentiation, and one lowered form
+//! (the [`Tape`]) consumed by every backend.
+
+mod graph;
+
+pub use graph::{Graph, Id, Node, Var};
