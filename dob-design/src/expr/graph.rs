@@ -38,6 +38,11 @@ impl Id {
     pub fn index(self) -> usize {
         self.0 as usize
     }
+
+    /// The id at position `i` of the node vector.
+    pub(crate) fn from_index(i: usize) -> Id {
+        Id(u32::try_from(i).expect("expression graph exceeds 2^32 nodes"))
+    }
 }
 
 /// Inputs of a closed form (indices are 0-based joint indices).
@@ -119,7 +124,7 @@ impl Graph {
         if let Some(&id) = self.index.get(&node) {
             return id;
         }
-        let id = Id(u32::try_from(self.nodes.len()).expect("expression graph exceeds 2^32 nodes"));
+        let id = Id::from_index(self.nodes.len());
         self.nodes.push(node);
         self.index.insert(node, id);
         id
@@ -158,6 +163,16 @@ impl Graph {
     /// The node behind `id`.
     pub fn node(&self, id: Id) -> &Node {
         &self.nodes[id.index()]
+    }
+
+    /// The operands of `id` (none for constants and inputs).
+    pub fn children(&self, id: Id) -> impl Iterator<Item = Id> {
+        let (a, b) = match *self.node(id) {
+            Node::Const(_) | Node::Var(_) => (None, None),
+            Node::Sin(a) | Node::Cos(a) | Node::Neg(a) | Node::Sqrt(a) => (Some(a), None),
+            Node::Add(a, b) | Node::Mul(a, b) | Node::Div(a, b) => (Some(a), Some(b)),
+        };
+        a.into_iter().chain(b)
     }
 
     /// The value of `id` if it is a constant.
@@ -391,23 +406,9 @@ impl Graph {
 }
 
 #[cfg(test)]
-pub(crate) mod tests {
+mod tests {
+    use super::super::testing::eval_node;
     use super::*;
-
-    /// Direct recursive evaluation of a node, independent of the tape.
-    pub(crate) fn eval_node(g: &Graph, id: Id, input: &dyn Fn(Var) -> f64) -> f64 {
-        match *g.node(id) {
-            Node::Const(bits) => f64::from_bits(bits),
-            Node::Var(v) => input(v),
-            Node::Sin(x) => eval_node(g, x, input).sin(),
-            Node::Cos(x) => eval_node(g, x, input).cos(),
-            Node::Add(a, b) => eval_node(g, a, input) + eval_node(g, b, input),
-            Node::Mul(a, b) => eval_node(g, a, input) * eval_node(g, b, input),
-            Node::Neg(a) => -eval_node(g, a, input),
-            Node::Div(a, b) => eval_node(g, a, input) / eval_node(g, b, input),
-            Node::Sqrt(a) => eval_node(g, a, input).sqrt(),
-        }
-    }
 
     fn xyz(g: &mut Graph) -> (Id, Id, Id) {
         (g.var(Var::Q(0)), g.var(Var::Q(1)), g.var(Var::Qd(0)))

@@ -2,6 +2,9 @@
 //! local simplification at construction, symbolic differentiation, and one lowered form
 //! (the [`Tape`]) consumed by every backend.
 
+mod diff;
 mod graph;
+#[cfg(test)]
+mod testing;
 
 pub use graph::{Graph, Id, Node, Var};
