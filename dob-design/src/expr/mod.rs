@@ -4,7 +4,9 @@
 
 mod diff;
 mod graph;
+mod interval;
 #[cfg(test)]
 mod testing;
 
 pub use graph::{Graph, Id, Node, Var};
+pub use interval::{Interval, LIBM_ULPS};
