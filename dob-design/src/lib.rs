@@ -2,5 +2,6 @@
 //!
 //! One module per pipeline step (see `shared/design/architecture.md`).
 
+pub mod dynamics;
 pub mod expr;
 pub mod robot;

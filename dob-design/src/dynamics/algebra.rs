@@ -121,13 +121,6 @@ impl Motion {
 }
 
 impl Force {
-    pub fn zero(g: &Graph) -> Force {
-        Force {
-            ang: zero3(g),
-            lin: zero3(g),
-        }
-    }
-
     pub fn add(&self, g: &mut Graph, other: &Force) -> Force {
         Force {
             ang: add3(g, &self.ang, &other.ang),
