@@ -2,4 +2,6 @@
 //!
 //! One module per pipeline step (see `shared/design/architecture.md`).
 
+pub mod rbd;
 pub mod robot;
+pub mod spatial;
