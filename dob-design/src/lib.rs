@@ -4,4 +4,6 @@
 
 pub mod dynamics;
 pub mod expr;
+pub mod rbd;
 pub mod robot;
+pub mod spatial;
