@@ -7,8 +7,8 @@
 //! B(v) vr = ½[v ×* I vr + vr ×* I v − I (v × vr)] (Echeandia & Wensing 2021), symmetric in
 //! v and vr. In the body frame with ω, u the angular and linear velocity, m, h, Ī the mass,
 //! first moment and rotational inertia about the origin, this reduces to
-//! B(v) vr = (½[ω × Ī ωr + ωr × Ī ω − Ī (ω × ωr)], ωr × (m u − h × ω)):
-//! the first-moment terms cancel by the Jacobi identity.
+//! B(v) vr = (½[ω × Ī ωr + ωr × Ī ω − Ī (ω × ωr)] + h × (ωr × u), ωr × (m u − h × ω))
+//! after the Jacobi identity collects the first-moment terms.
 //!
 //! The same pass gives every other quantity by choosing its inputs: G with q̇ = q̇r = q̈r = 0;
 //! column j of C with q̇r = e_j, q̈r = 0 and no gravity; C q̇ + G with q̇r = q̇, q̈r = 0.
@@ -93,7 +93,10 @@ fn christoffel_product(g: &mut Graph, tree: &TreeModel, i: usize, v: &Motion, vr
     let sum = add3(g, &a, &b);
     let diff = sub3(g, &sum, &i_w_wr);
     let half = g.constant(0.5);
-    let ang = scale3(g, half, &diff);
+    let rotational = scale3(g, half, &diff);
+    let wr_u = cross(g, &vr.ang, &v.lin);
+    let h_wr_u = cross(g, &inertia.moment, &wr_u);
+    let ang = add3(g, &rotational, &h_wr_u);
     let mu = scale3(g, inertia.mass, &v.lin);
     let hw = cross(g, &inertia.moment, &v.ang);
     let momentum = sub3(g, &mu, &hw);

@@ -1,0 +1,151 @@
+//! The closed forms (issue 3 §3) against the independent numeric reference: M, C, G, τ_ref
+//! and â to 1e-10 relative on random trees (revolute, continuous, prismatic, mimic) and on
+//! the example robots.
+
+mod common;
+
+use common::{proptest_config, random_state, robot_and_state, Rng, State};
+use dob_design::dynamics::{ClosedForm, Quantity};
+use dob_design::expr::Var;
+use dob_design::rbd;
+use dob_design::robot::{load_file, Robot, Selection};
+use nalgebra::{DMatrix, DVector, Vector3};
+use proptest::prelude::*;
+use std::path::PathBuf;
+
+const TOL: f64 = 1e-10;
+
+/// Worst relative difference entry by entry, each entry measured against itself, except that
+/// no entry is asked to be closer than [`ROUNDOFF`] times (1 + the largest reference entry):
+/// an entry that is zero in exact arithmetic comes out of either path as round-off of the
+/// larger terms it is summed from (a few ulps of them), and 1 covers matrices that are zero.
+fn relative(a: &[f64], b: &[f64]) -> f64 {
+    let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let floor = ROUNDOFF * (1.0 + scale) / TOL;
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs() / y.abs().max(floor))
+        .fold(0.0, f64::max)
+}
+
+/// About five ulps of a unit-sized sum.
+const ROUNDOFF: f64 = 1e-15;
+
+struct Evaluated {
+    m: DMatrix<f64>,
+    c: DMatrix<f64>,
+    g: DVector<f64>,
+    tau_ref: DVector<f64>,
+    accel: DVector<f64>,
+}
+
+/// Evaluates every closed form at one state, with q̇r, q̈r, τ, τ̂d drawn from `rng`.
+fn closed_form_at(closed: &ClosedForm, s: &State, extra: &Extra) -> Evaluated {
+    let n = closed.dof;
+    let input = |v: Var| match v {
+        Var::Q(i) => s.q[i],
+        Var::Qd(i) => s.qd[i],
+        Var::Qdr(i) => extra.qdr[i],
+        Var::Qddr(i) => extra.qddr[i],
+        Var::Tau(i) => extra.tau[i],
+        Var::TauHat(i) => extra.tau_hat[i],
+    };
+    let eval = |q: Quantity| closed.tape(q).eval(&input);
+    let lower = eval(Quantity::Mass);
+    Evaluated {
+        m: DMatrix::from_fn(n, n, |i, j| {
+            let (a, b) = if j <= i { (i, j) } else { (j, i) };
+            lower[a * (a + 1) / 2 + b]
+        }),
+        c: DMatrix::from_row_slice(n, n, &eval(Quantity::Coriolis)),
+        g: DVector::from_vec(eval(Quantity::Gravity)),
+        tau_ref: DVector::from_vec(eval(Quantity::TauRef)),
+        accel: DVector::from_vec(eval(Quantity::Accel)),
+    }
+}
+
+struct Extra {
+    qdr: Vec<f64>,
+    qddr: Vec<f64>,
+    tau: Vec<f64>,
+    tau_hat: Vec<f64>,
+}
+
+fn check_against_reference(robot: &Robot, s: &State, rng: &mut Rng) -> Result<(), String> {
+    let gravity = Vector3::new(0.3, -0.2, -9.81);
+    let closed = ClosedForm::derive(robot, &gravity);
+    let n = robot.dof();
+    let extra = Extra {
+        qdr: rng.values(n, 2.0),
+        qddr: rng.values(n, 5.0),
+        tau: rng.values(n, 20.0),
+        tau_hat: rng.values(n, 3.0),
+    };
+    let got = closed_form_at(&closed, s, &extra);
+    let m = rbd::mass_matrix(robot, &s.q);
+    let c = rbd::coriolis_matrix(robot, &s.q, &s.qd);
+    let g = rbd::gravity_torques(robot, &s.q, &gravity);
+    let qdr = DVector::from_column_slice(&extra.qdr);
+    let qddr = DVector::from_column_slice(&extra.qddr);
+    let tau_ref = &m * qddr + &c * qdr + &g;
+    let applied: Vec<f64> = extra
+        .tau
+        .iter()
+        .zip(&extra.tau_hat)
+        .map(|(t, d)| t - d)
+        .collect();
+    let accel = rbd::forward_dynamics(robot, &s.q, &s.qd, &applied, &gravity);
+    let checks = [
+        ("M", relative(got.m.as_slice(), m.as_slice())),
+        ("C", relative(got.c.as_slice(), c.as_slice())),
+        ("G", relative(got.g.as_slice(), g.as_slice())),
+        ("tau_ref", relative(got.tau_ref.as_slice(), tau_ref.as_slice())),
+        ("accel", relative(got.accel.as_slice(), accel.as_slice())),
+    ];
+    for (name, err) in checks {
+        if !(err <= TOL) {
+            return Err(format!("{}: {name} differs by {err:e} relative", robot.name));
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(proptest_config(64))]
+
+    #[test]
+    fn closed_forms_equal_the_numeric_reference_on_random_robots(
+        (robot, state) in robot_and_state(7, 2),
+        seed in any::<u64>(),
+    ) {
+        let mut rng = Rng::new(seed);
+        if let Err(e) = check_against_reference(&robot, &state, &mut rng) {
+            prop_assert!(false, "{}", e);
+        }
+    }
+}
+
+fn example(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../examples/urdf")
+        .join(format!("{name}.urdf"))
+}
+
+#[test]
+fn closed_forms_equal_the_numeric_reference_on_the_example_robots() {
+    let mut rng = Rng::new(7);
+    for name in [
+        "planar_2link",
+        "scara",
+        "industrial_6dof",
+        "arm_7dof",
+        "prismatic_chain",
+        "gripper_mimic",
+    ] {
+        let robot = load_file(&example(name), &Selection::default()).expect("example loads");
+        for _ in 0..5 {
+            let state = random_state(&mut rng, &robot);
+            check_against_reference(&robot, &state, &mut rng).unwrap();
+        }
+    }
+}
