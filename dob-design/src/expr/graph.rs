@@ -18,6 +18,7 @@
 //!   `c1·(c2·x) = (c1c2)·x`, `c·(−x) = (−c)·x`, `x·(c·y) = c·(x·y)`; signs are pulled out of
 //!   products and quotients, `(−x)·y = −(x·y)`, `(−x)/y = x/(−y) = −(x/y)`, and constant factors
 //!   out of numerators, `(c·x)/y = c·(x/y)`.
+//! * **Constant terms** of a sum merge: `c1 + (c2 + x) = (c1 + c2) + x`.
 //! * **Like terms** of a sum merge: with `x` written as `1·x` and `−x` as `(−1)·x`,
 //!   `(c·x) + (d·x) = (c + d)·x`; this covers `x + x = 2·x`, `x + (−x) = 0` and `x − x = 0`.
 //! * **Trigonometric symmetry**: `sin(−x) = −sin x`, `cos(−x) = cos x`; sin/cos of the same
@@ -259,6 +260,12 @@ impl Graph {
         if self.is_zero(b) {
             return a;
         }
+        let (a, b) = self.canonical(a, b);
+        if let (Some(c), Node::Add(d, y)) = (self.as_const(a), *self.node(b)) {
+            if let Some(k) = self.as_const(d).and_then(|d| self.folded(c + d)) {
+                return self.add(k, y);
+            }
+        }
         let (ca, xa) = self.split_coefficient(a);
         let (cb, xb) = self.split_coefficient(b);
         if xa == xb && self.as_const(xa).is_none() {
@@ -266,7 +273,6 @@ impl Graph {
                 return self.mul(c, xa);
             }
         }
-        let (a, b) = self.canonical(a, b);
         self.intern(Node::Add(a, b))
     }
 
@@ -571,6 +577,20 @@ mod tests {
         let nxy = g.neg(xy);
         assert_eq!(g.mul(x, ny), nxy, "x·(−y)");
         assert_eq!(g.mul(nx, ny), xy, "(−x)·(−y)");
+    }
+
+    #[test]
+    fn constant_terms_merge() {
+        let mut g = Graph::new();
+        let (x, _, _) = xyz(&mut g);
+        let two = g.constant(2.0);
+        let m5 = g.constant(-5.0);
+        let two_x = g.add(two, x);
+        let m3 = g.constant(-3.0);
+        let want = g.add(m3, x);
+        assert_eq!(g.add(m5, two_x), want);
+        assert_eq!(g.add(two_x, m5), want);
+        assert_eq!(*g.node(want), Node::Add(m3, x));
     }
 
     #[test]

@@ -6,6 +6,7 @@ mod count;
 mod diff;
 mod graph;
 mod interval;
+mod print;
 mod tape;
 #[cfg(test)]
 mod testing;
