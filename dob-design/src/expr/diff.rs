@@ -1,35 +1,47 @@
 //! Symbolic differentiation on the graph (issue 3 §1: ∂M/∂q for the Christoffel symbols, Ṁ,
 //! and the bounds).
 //!
-//! Forward mode: one pass over the nodes reachable from `f`, in id order (which is topological),
-//! assigning each node its tangent through the same simplifying constructors. The tangent of
-//! an input is given by a seed, so both the partial derivative ∂f/∂v (seed 1 on v) and the
-//! time derivative along q̇ (seed q̇_i on q_i) are one pass.
+//! Forward mode: one pass over the nodes reachable from the differentiated expressions, in id
+//! order (which is topological), assigning each node its tangent through the same simplifying
+//! constructors. The tangent of an input is given by a seed, so both the partial derivative
+//! ∂f/∂v (seed 1 on v) and the time derivative along q̇ (seed q̇_i on q_i) are one pass, and
+//! the tangents of shared subexpressions are shared by all expressions of one call.
 
 use super::graph::{Graph, Id, Node, Var};
 
 impl Graph {
     /// Symbolic ∂f/∂v, memoised per node within the call.
     pub fn derivative(&mut self, f: Id, v: Var) -> Id {
+        self.derivatives(&[f], v)[0]
+    }
+
+    /// Symbolic ∂f/∂v of each `f` in `fs` (e.g. every entry of M), memoised per node across
+    /// all of them: cheaper than one [`Graph::derivative`] call per entry.
+    pub fn derivatives(&mut self, fs: &[Id], v: Var) -> Vec<Id> {
         let one = self.one();
-        self.directional(f, &|w| (w == v).then_some(one))
+        self.directional(fs, &|w| (w == v).then_some(one))
     }
 
     /// d f/dt when only the first `n` joint positions depend on time:
     /// Σ_{i<n} ∂f/∂q_i · q̇_i (what Ṁ(q, q̇) needs).
     pub fn time_derivative(&mut self, f: Id, n: usize) -> Id {
-        let seeds: Vec<Option<Id>> = (0..n).map(|i| Some(self.var(Var::Qd(i)))).collect();
-        self.directional(f, &|w| match w {
-            Var::Q(i) => seeds.get(i).copied().flatten(),
+        self.time_derivatives(&[f], n)[0]
+    }
+
+    /// [`Graph::time_derivative`] of each `f` in `fs`, memoised per node across all of them.
+    pub fn time_derivatives(&mut self, fs: &[Id], n: usize) -> Vec<Id> {
+        let seeds: Vec<Id> = (0..n).map(|i| self.var(Var::Qd(i))).collect();
+        self.directional(fs, &|w| match w {
+            Var::Q(i) => seeds.get(i).copied(),
             _ => None,
         })
     }
 
-    /// Directional derivative of `f`: the tangent of input `w` is `seed(w)` (zero if `None`).
-    fn directional(&mut self, f: Id, seed: &dyn Fn(Var) -> Option<Id>) -> Id {
-        let reachable = self.reachable(f);
+    /// Directional derivatives of `fs`: the tangent of input `w` is `seed(w)` (zero if `None`).
+    fn directional(&mut self, fs: &[Id], seed: &dyn Fn(Var) -> Option<Id>) -> Vec<Id> {
+        let reachable = self.reachable(fs);
         let zero = self.zero();
-        let mut tangent = vec![zero; f.index() + 1];
+        let mut tangent = vec![zero; reachable.len()];
         for (i, _) in reachable.iter().enumerate().filter(|(_, &r)| r) {
             let id = Id::from_index(i);
             let d = |x: Id| tangent[x.index()];
@@ -68,13 +80,14 @@ impl Graph {
                 Node::Sqrt(_) => zero,
             };
         }
-        tangent[f.index()]
+        fs.iter().map(|f| tangent[f.index()]).collect()
     }
 
-    /// Which of the nodes `0..=f` are reachable from `f`.
-    pub(crate) fn reachable(&self, f: Id) -> Vec<bool> {
-        let mut seen = vec![false; f.index() + 1];
-        let mut stack = vec![f];
+    /// Which of the nodes up to the largest of `roots` are reachable from `roots`.
+    fn reachable(&self, roots: &[Id]) -> Vec<bool> {
+        let top = roots.iter().map(|r| r.index() + 1).max().unwrap_or(0);
+        let mut seen = vec![false; top];
+        let mut stack = roots.to_vec();
         while let Some(id) = stack.pop() {
             if std::mem::replace(&mut seen[id.index()], true) {
                 continue;
@@ -150,5 +163,24 @@ mod tests {
         let n_before = g.len();
         assert_eq!(g.derivative(p, Var::Q(0)), g.zero());
         assert_eq!(g.len(), n_before, "a constant derivative creates no nodes");
+    }
+
+    #[test]
+    fn batched_derivatives_equal_single_ones() {
+        let mut g = Graph::new();
+        let q = g.var(Var::Q(0));
+        let p = g.var(Var::Q(1));
+        let s = g.sin(q);
+        let f = g.mul(s, p);
+        let h = g.div(s, p);
+        let k = g.add(f, h);
+        let fs = [f, h, k, p];
+        let batch = g.derivatives(&fs, Var::Q(0));
+        let single: Vec<Id> = fs.iter().map(|&f| g.derivative(f, Var::Q(0))).collect();
+        assert_eq!(batch, single, "hash-consing makes the same nodes");
+        let batch = g.time_derivatives(&fs, 2);
+        let single: Vec<Id> = fs.iter().map(|&f| g.time_derivative(f, 2)).collect();
+        assert_eq!(batch, single);
+        assert!(g.derivatives(&[], Var::Q(0)).is_empty());
     }
 }
