@@ -38,11 +38,11 @@ const FD_STEP: f64 = 1e-5;
 const FD_TOL: f64 = 1e-8;
 
 proptest! {
-    #![proptest_config(proptest_config(96))]
+    #![proptest_config(proptest_config(256))]
 
     /// RNEA = M q̈ + C q̇ + G, to 1e-10 relative to the largest of the three terms.
     #[test]
-    fn rnea_is_m_qdd_plus_c_qd_plus_g((robot, s) in robot_and_state(8, 2)) {
+    fn rnea_is_m_qdd_plus_c_qd_plus_g((robot, s) in robot_and_state(10, 3)) {
         let g = gravity();
         let tau = rbd::inverse_dynamics(&robot, &s.q, &s.qd, &s.qdd, &g);
         let m_qdd = rbd::mass_matrix(&robot, &s.q) * vector(&s.qdd);
@@ -56,7 +56,7 @@ proptest! {
 
     /// C q̇ = RNEA(q, q̇, 0) − G: the Christoffel C reproduces RNEA's velocity terms.
     #[test]
-    fn c_qd_is_rnea_at_zero_acceleration_minus_g((robot, s) in robot_and_state(8, 2)) {
+    fn c_qd_is_rnea_at_zero_acceleration_minus_g((robot, s) in robot_and_state(10, 3)) {
         let g = gravity();
         let zero = vec![0.0; robot.dof()];
         let bias = rbd::inverse_dynamics(&robot, &s.q, &s.qd, &zero, &g);
@@ -72,7 +72,7 @@ proptest! {
     /// forward error of a few ε·κ(M) relative to q̈, so the bound is 1e-13·κ(M)·max|q̈|
     /// (≈ 500 ε·κ), and the torque residual must vanish to 1e-10 of max|τ|.
     #[test]
-    fn forward_dynamics_inverts_rnea((robot, s) in robot_and_state(8, 2)) {
+    fn forward_dynamics_inverts_rnea((robot, s) in robot_and_state(10, 3)) {
         let g = gravity();
         let tau = rbd::inverse_dynamics(&robot, &s.q, &s.qd, &s.qdd, &g);
         let qdd = rbd::forward_dynamics(&robot, &s.q, &s.qd, tau.as_slice(), &g);
@@ -86,7 +86,7 @@ proptest! {
 
     /// The analytic ∂M/∂q_k against central finite differences of CRBA.
     #[test]
-    fn mass_derivatives_match_finite_differences((robot, s) in robot_and_state(8, 2)) {
+    fn mass_derivatives_match_finite_differences((robot, s) in robot_and_state(10, 3)) {
         let dm = rbd::mass_matrix_derivatives(&robot, &s.q);
         let scale = max_abs(rbd::mass_matrix(&robot, &s.q).as_slice());
         prop_assert_eq!(dm.len(), robot.dof());
@@ -102,7 +102,7 @@ proptest! {
     /// Ṁ − 2C is skew-symmetric, with Ṁ = Σ_k ∂M/∂q_k q̇_k exactly (to rounding) and, as a
     /// cross-check of Ṁ itself, by central differences along q̇.
     #[test]
-    fn mdot_minus_two_c_is_skew((robot, s) in robot_and_state(8, 2)) {
+    fn mdot_minus_two_c_is_skew((robot, s) in robot_and_state(10, 3)) {
         let dm = rbd::mass_matrix_derivatives(&robot, &s.q);
         let mdot = dm.iter().zip(&s.qd).fold(DMatrix::zeros(robot.dof(), robot.dof()), |acc, (d, v)| acc + d * *v);
         let c = rbd::coriolis_matrix(&robot, &s.q, &s.qd);
@@ -119,7 +119,7 @@ proptest! {
 
     /// M is symmetric positive definite and q̇ᵀ M q̇ = 2T, T summed over the body velocities.
     #[test]
-    fn mass_matrix_is_spd_and_gives_kinetic_energy((robot, s) in robot_and_state(8, 2)) {
+    fn mass_matrix_is_spd_and_gives_kinetic_energy((robot, s) in robot_and_state(10, 3)) {
         let m = rbd::mass_matrix(&robot, &s.q);
         let scale = max_abs(m.as_slice());
         prop_assert!(max_diff(m.as_slice(), m.transpose().as_slice()) <= 1e-14 * scale);
@@ -134,7 +134,7 @@ proptest! {
     /// G = ∂V/∂q: gravity torques against central differences of the potential energy.
     /// Truncation and rounding (h = 1e-5) stay below 1e-9·m·|g|·(1 m); bound 1e-7·m·|g|.
     #[test]
-    fn gravity_torques_are_the_potential_gradient((robot, s) in robot_and_state(8, 2)) {
+    fn gravity_torques_are_the_potential_gradient((robot, s) in robot_and_state(10, 3)) {
         let g = gravity();
         let g_q = rbd::gravity_torques(&robot, &s.q, &g);
         for k in 0..robot.dof() {
