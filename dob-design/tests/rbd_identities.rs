@@ -31,14 +31,15 @@ fn mass_matrix_rate(robot: &Robot, q: &[f64], dir: &[f64], h: f64) -> DMatrix<f6
     (mass_matrix_at(robot, q, dir, h) - mass_matrix_at(robot, q, dir, -h)) / (2.0 * h)
 }
 
-/// Step of the central differences: truncation h²/6·|M'''| ≈ 2e-11·|M| and rounding
-/// ε·|M|/h ≈ 2e-11·|M| for |M'''| of the order of |M| (angles in rad, lengths below 1 m),
-/// so [`FD_TOL`]·|M| leaves a factor of ~1000 and still catches any O(|M|) error.
+/// Step of the central differences: truncation h²/6·|M'''| ≈ 2e-11·|M| for |M'''| of the order
+/// of |M| (angles in rad, lengths below 1 m), rounding ε·|M|/h ≈ 2e-11·|M| per evaluation,
+/// amplified by the recursions (5e-10·|M| is the worst seen over 2000 random robots).
+/// [`FD_TOL`]·|M| leaves a factor of 20 and still catches any O(|M|) error.
 const FD_STEP: f64 = 1e-5;
 const FD_TOL: f64 = 1e-8;
 
 proptest! {
-    #![proptest_config(proptest_config(256))]
+    #![proptest_config(proptest_config(512))]
 
     /// RNEA = M q̈ + C q̇ + G, to 1e-10 relative to the largest of the three terms.
     #[test]
@@ -68,18 +69,19 @@ proptest! {
             "C qd {c_qd} vs RNEA(q, qd, 0) - G {expected}");
     }
 
-    /// ABA (and the Cholesky path for mimic robots) inverts RNEA. A backward-stable solve has a
-    /// forward error of a few ε·κ(M) relative to q̈, so the bound is 1e-13·κ(M)·max|q̈|
-    /// (≈ 500 ε·κ), and the torque residual must vanish to 1e-10 of max|τ|.
+    /// ABA (and the Cholesky path for mimic robots) inverts RNEA. Rounding-sized torque errors
+    /// ε·(|τ| + λ_max(M)·|q̈|) move q̈ by up to that over λ_min(M); the bound is 1e-12 of this
+    /// (≈ 4500 ε, room for the roundings accumulated along the recursions). The torque
+    /// residual must vanish to 1e-10 of max|τ|.
     #[test]
     fn forward_dynamics_inverts_rnea((robot, s) in robot_and_state(10, 3)) {
         let g = gravity();
         let tau = rbd::inverse_dynamics(&robot, &s.q, &s.qd, &s.qdd, &g);
         let qdd = rbd::forward_dynamics(&robot, &s.q, &s.qd, tau.as_slice(), &g);
         let eig = rbd::mass_matrix(&robot, &s.q).symmetric_eigenvalues();
-        let kappa = eig.max() / eig.min();
-        prop_assert!(max_diff(qdd.as_slice(), &s.qdd) <= 1e-13 * kappa * max_abs(&s.qdd),
-            "ABA {qdd} vs qdd {:?} (kappa {kappa:.1e})", s.qdd);
+        let scale = (max_abs(tau.as_slice()) + eig.max() * max_abs(&s.qdd)) / eig.min();
+        prop_assert!(max_diff(qdd.as_slice(), &s.qdd) <= 1e-12 * scale,
+            "ABA {qdd} vs qdd {:?} (scale {scale:.1e})", s.qdd);
         let residual = rbd::inverse_dynamics(&robot, &s.q, &s.qd, qdd.as_slice(), &g);
         prop_assert!(max_diff(residual.as_slice(), tau.as_slice()) <= 1e-10 * max_abs(tau.as_slice()));
     }

@@ -119,8 +119,10 @@ fn mimic_robots_equal_the_projected_full_robot() {
             .lu()
             .solve(&(&tau - bias))
             .expect("projected M is regular");
+        // Rounding-sized torque errors over λ_min, as in `rbd_identities.rs`.
         let eig = m_proj.symmetric_eigenvalues();
-        let tol = 1e-13 * eig.max() / eig.min() * max_abs(expected.as_slice());
+        let tol = 1e-12 * (max_abs(tau.as_slice()) + eig.max() * max_abs(expected.as_slice()))
+            / eig.min();
         assert!(
             max_diff(qdd_fd.as_slice(), expected.as_slice()) <= tol,
             "seed {seed}: {qdd_fd} vs {expected}"

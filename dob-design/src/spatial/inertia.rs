@@ -28,7 +28,7 @@ impl SpatialInertia {
     }
 
     /// From mass, centre of mass and the rotational inertia about the centre of mass (axes
-    /// parallel to the frame): parallel-axis theorem Ī = I_c − m [c]×².
+    /// parallel to the frame): parallel-axis theorem `Ī = I_c − m [c]×²`.
     pub fn from_com(mass: f64, com: &Vector3<f64>, inertia_com: &Matrix3<f64>) -> Self {
         let c = skew(com);
         SpatialInertia {

@@ -75,7 +75,7 @@ impl Transform {
     }
 
     /// A spatial inertia given in b, expressed in a (X* I X⁻¹ in parameter form): the mass is
-    /// unchanged, h_a = R h + m p, Ī_a = R Ī Rᵀ − ([R h]×[p]× + [p]×[R h]×) − m [p]×².
+    /// unchanged, `h_a = R h + m p`, `Ī_a = R Ī Rᵀ − ([R h]×[p]× + [p]×[R h]×) − m [p]×²`.
     pub fn act_inertia(&self, inertia: &SpatialInertia) -> SpatialInertia {
         let rh = self.rotation * inertia.first_moment;
         let p = skew(&self.translation);
