@@ -31,18 +31,19 @@ fn mass_matrix_rate(robot: &Robot, q: &[f64], dir: &[f64], h: f64) -> DMatrix<f6
     (mass_matrix_at(robot, q, dir, h) - mass_matrix_at(robot, q, dir, -h)) / (2.0 * h)
 }
 
-/// Step of the central differences: truncation h²/6·|M'''| ≈ 2e-11·|M| and rounding
-/// ε·|M|/h ≈ 2e-11·|M| for |M'''| of the order of |M| (angles in rad, lengths below 1 m),
-/// so [`FD_TOL`]·|M| leaves a factor of ~1000 and still catches any O(|M|) error.
+/// Step of the central differences: truncation h²/6·|M'''| ≈ 2e-11·|M| for |M'''| of the order
+/// of |M| (angles in rad, lengths below 1 m), rounding ε·|M|/h ≈ 2e-11·|M| per evaluation,
+/// amplified by the recursions (5e-10·|M| is the worst seen over 2000 random robots).
+/// [`FD_TOL`]·|M| leaves a factor of 20 and still catches any O(|M|) error.
 const FD_STEP: f64 = 1e-5;
 const FD_TOL: f64 = 1e-8;
 
 proptest! {
-    #![proptest_config(proptest_config(96))]
+    #![proptest_config(proptest_config(512))]
 
     /// RNEA = M q̈ + C q̇ + G, to 1e-10 relative to the largest of the three terms.
     #[test]
-    fn rnea_is_m_qdd_plus_c_qd_plus_g((robot, s) in robot_and_state(8, 2)) {
+    fn rnea_is_m_qdd_plus_c_qd_plus_g((robot, s) in robot_and_state(10, 3)) {
         let g = gravity();
         let tau = rbd::inverse_dynamics(&robot, &s.q, &s.qd, &s.qdd, &g);
         let m_qdd = rbd::mass_matrix(&robot, &s.q) * vector(&s.qdd);
@@ -56,7 +57,7 @@ proptest! {
 
     /// C q̇ = RNEA(q, q̇, 0) − G: the Christoffel C reproduces RNEA's velocity terms.
     #[test]
-    fn c_qd_is_rnea_at_zero_acceleration_minus_g((robot, s) in robot_and_state(8, 2)) {
+    fn c_qd_is_rnea_at_zero_acceleration_minus_g((robot, s) in robot_and_state(10, 3)) {
         let g = gravity();
         let zero = vec![0.0; robot.dof()];
         let bias = rbd::inverse_dynamics(&robot, &s.q, &s.qd, &zero, &g);
@@ -68,25 +69,26 @@ proptest! {
             "C qd {c_qd} vs RNEA(q, qd, 0) - G {expected}");
     }
 
-    /// ABA (and the Cholesky path for mimic robots) inverts RNEA. A backward-stable solve has a
-    /// forward error of a few ε·κ(M) relative to q̈, so the bound is 1e-13·κ(M)·max|q̈|
-    /// (≈ 500 ε·κ), and the torque residual must vanish to 1e-10 of max|τ|.
+    /// ABA (and the Cholesky path for mimic robots) inverts RNEA. Rounding-sized torque errors
+    /// ε·(|τ| + λ_max(M)·|q̈|) move q̈ by up to that over λ_min(M); the bound is 1e-12 of this
+    /// (≈ 4500 ε, room for the roundings accumulated along the recursions). The torque
+    /// residual must vanish to 1e-10 of max|τ|.
     #[test]
-    fn forward_dynamics_inverts_rnea((robot, s) in robot_and_state(8, 2)) {
+    fn forward_dynamics_inverts_rnea((robot, s) in robot_and_state(10, 3)) {
         let g = gravity();
         let tau = rbd::inverse_dynamics(&robot, &s.q, &s.qd, &s.qdd, &g);
         let qdd = rbd::forward_dynamics(&robot, &s.q, &s.qd, tau.as_slice(), &g);
         let eig = rbd::mass_matrix(&robot, &s.q).symmetric_eigenvalues();
-        let kappa = eig.max() / eig.min();
-        prop_assert!(max_diff(qdd.as_slice(), &s.qdd) <= 1e-13 * kappa * max_abs(&s.qdd),
-            "ABA {qdd} vs qdd {:?} (kappa {kappa:.1e})", s.qdd);
+        let scale = (max_abs(tau.as_slice()) + eig.max() * max_abs(&s.qdd)) / eig.min();
+        prop_assert!(max_diff(qdd.as_slice(), &s.qdd) <= 1e-12 * scale,
+            "ABA {qdd} vs qdd {:?} (scale {scale:.1e})", s.qdd);
         let residual = rbd::inverse_dynamics(&robot, &s.q, &s.qd, qdd.as_slice(), &g);
         prop_assert!(max_diff(residual.as_slice(), tau.as_slice()) <= 1e-10 * max_abs(tau.as_slice()));
     }
 
     /// The analytic ∂M/∂q_k against central finite differences of CRBA.
     #[test]
-    fn mass_derivatives_match_finite_differences((robot, s) in robot_and_state(8, 2)) {
+    fn mass_derivatives_match_finite_differences((robot, s) in robot_and_state(10, 3)) {
         let dm = rbd::mass_matrix_derivatives(&robot, &s.q);
         let scale = max_abs(rbd::mass_matrix(&robot, &s.q).as_slice());
         prop_assert_eq!(dm.len(), robot.dof());
@@ -102,7 +104,7 @@ proptest! {
     /// Ṁ − 2C is skew-symmetric, with Ṁ = Σ_k ∂M/∂q_k q̇_k exactly (to rounding) and, as a
     /// cross-check of Ṁ itself, by central differences along q̇.
     #[test]
-    fn mdot_minus_two_c_is_skew((robot, s) in robot_and_state(8, 2)) {
+    fn mdot_minus_two_c_is_skew((robot, s) in robot_and_state(10, 3)) {
         let dm = rbd::mass_matrix_derivatives(&robot, &s.q);
         let mdot = dm.iter().zip(&s.qd).fold(DMatrix::zeros(robot.dof(), robot.dof()), |acc, (d, v)| acc + d * *v);
         let c = rbd::coriolis_matrix(&robot, &s.q, &s.qd);
@@ -119,7 +121,7 @@ proptest! {
 
     /// M is symmetric positive definite and q̇ᵀ M q̇ = 2T, T summed over the body velocities.
     #[test]
-    fn mass_matrix_is_spd_and_gives_kinetic_energy((robot, s) in robot_and_state(8, 2)) {
+    fn mass_matrix_is_spd_and_gives_kinetic_energy((robot, s) in robot_and_state(10, 3)) {
         let m = rbd::mass_matrix(&robot, &s.q);
         let scale = max_abs(m.as_slice());
         prop_assert!(max_diff(m.as_slice(), m.transpose().as_slice()) <= 1e-14 * scale);
@@ -134,7 +136,7 @@ proptest! {
     /// G = ∂V/∂q: gravity torques against central differences of the potential energy.
     /// Truncation and rounding (h = 1e-5) stay below 1e-9·m·|g|·(1 m); bound 1e-7·m·|g|.
     #[test]
-    fn gravity_torques_are_the_potential_gradient((robot, s) in robot_and_state(8, 2)) {
+    fn gravity_torques_are_the_potential_gradient((robot, s) in robot_and_state(10, 3)) {
         let g = gravity();
         let g_q = rbd::gravity_torques(&robot, &s.q, &g);
         for k in 0..robot.dof() {
