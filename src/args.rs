@@ -67,7 +67,12 @@ pub struct ModelArgs {
     #[arg(long, value_enum, default_value = "symbolic")]
     pub path: DynamicsPath,
     /// Gravitational acceleration in the base frame, m/s².
-    #[arg(long, value_name = "X,Y,Z", default_value = "0,0,-9.81", allow_hyphen_values = true)]
+    #[arg(
+        long,
+        value_name = "X,Y,Z",
+        default_value = "0,0,-9.81",
+        allow_hyphen_values = true
+    )]
     pub gravity: String,
     #[command(flatten)]
     pub selection: SelectionArgs,

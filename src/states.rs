@@ -29,7 +29,11 @@ pub fn read_states(path: &Path, dof: usize) -> Result<Vec<State>, CliError> {
     let parsed: StatesFile = serde_json::from_str(&text)
         .map_err(|e| CliError::new(format!("{file}: not a valid states file ({e})")))?;
     for (k, state) in parsed.states.iter().enumerate() {
-        let vectors = [("q", Some(&state.q)), ("qd", Some(&state.qd)), ("qdd", state.qdd.as_ref())];
+        let vectors = [
+            ("q", Some(&state.q)),
+            ("qd", Some(&state.qd)),
+            ("qdd", state.qdd.as_ref()),
+        ];
         for (name, values) in vectors {
             let Some(values) = values else { continue };
             if values.len() != dof {

@@ -99,12 +99,18 @@ fn check_against_reference(robot: &Robot, s: &State, rng: &mut Rng) -> Result<()
         ("M", relative(got.m.as_slice(), m.as_slice())),
         ("C", relative(got.c.as_slice(), c.as_slice())),
         ("G", relative(got.g.as_slice(), g.as_slice())),
-        ("tau_ref", relative(got.tau_ref.as_slice(), tau_ref.as_slice())),
+        (
+            "tau_ref",
+            relative(got.tau_ref.as_slice(), tau_ref.as_slice()),
+        ),
         ("accel", relative(got.accel.as_slice(), accel.as_slice())),
     ];
     for (name, err) in checks {
         if !(err <= TOL) {
-            return Err(format!("{}: {name} differs by {err:e} relative", robot.name));
+            return Err(format!(
+                "{}: {name} differs by {err:e} relative",
+                robot.name
+            ));
         }
     }
     Ok(())

@@ -37,7 +37,11 @@ pub fn run(args: &ModelArgs) -> Result<(), CliError> {
 
 /// `--gravity X,Y,Z`.
 fn parse_gravity(text: &str) -> Result<Vector3<f64>, CliError> {
-    let bad = || CliError::new(format!("--gravity '{text}': expected three finite numbers X,Y,Z"));
+    let bad = || {
+        CliError::new(format!(
+            "--gravity '{text}': expected three finite numbers X,Y,Z"
+        ))
+    };
     let parts: Vec<f64> = text
         .split(',')
         .map(|p| p.trim().parse::<f64>().map_err(|_| bad()))
@@ -96,7 +100,12 @@ fn evaluate(
             .collect(),
         DynamicsPath::Symbolic => {
             let closed = ClosedForm::derive(robot, gravity);
-            let quantities = [Quantity::Mass, Quantity::Coriolis, Quantity::Gravity, Quantity::TauRef];
+            let quantities = [
+                Quantity::Mass,
+                Quantity::Coriolis,
+                Quantity::Gravity,
+                Quantity::TauRef,
+            ];
             let tape = closed.combined_tape(&quantities);
             let n = robot.dof();
             states
@@ -299,7 +308,11 @@ fn closed_forms(robot: &Robot, gravity: &Vector3<f64>, latex: bool) -> String {
         out,
         "{comment} M is symmetric (lower triangle shown); tau_ref = M qdd_r + C qd_r + G"
     );
-    out.push_str(&if latex { tape.to_latex() } else { tape.to_text() });
+    out.push_str(&if latex {
+        tape.to_latex()
+    } else {
+        tape.to_text()
+    });
     out
 }
 

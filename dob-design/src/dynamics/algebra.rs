@@ -160,6 +160,13 @@ impl Sym3 {
         }
     }
 
+    /// ½ tr of the matrix (a constant for a body's own inertia).
+    pub fn half_trace(&self, g: &mut Graph) -> Id {
+        let t = g.sum(&[self.xx, self.yy, self.zz]);
+        let half = g.constant(0.5);
+        g.mul(half, t)
+    }
+
     pub fn mul_vec(&self, g: &mut Graph, v: &Vec3) -> Vec3 {
         mat_vec(g, &self.full(), v)
     }

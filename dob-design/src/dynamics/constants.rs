@@ -57,7 +57,13 @@ pub fn position(v: &Vector3<f64>) -> Vector3<f64> {
 pub fn inertia(m: &Matrix3<f64>) -> Matrix3<f64> {
     let scale = m.amax();
     let sym = (m + m.transpose()) * 0.5;
-    sym.map(|x| if x.abs() < INERTIA_SNAP * scale { 0.0 } else { x })
+    sym.map(|x| {
+        if x.abs() < INERTIA_SNAP * scale {
+            0.0
+        } else {
+            x
+        }
+    })
 }
 
 #[cfg(test)]

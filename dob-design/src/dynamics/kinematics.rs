@@ -216,8 +216,8 @@ fn axis_rotation(g: &mut Graph, a: &Vector3<f64>, q: Id) -> Mat3 {
 fn rigid_inertia(g: &mut Graph, inertia: &crate::robot::Inertia) -> RigidInertia {
     let com = constants::position(&inertia.com);
     let m = inertia.mass;
-    let about_origin =
-        inertia.inertia_com + (Matrix3::identity() * com.norm_squared() - com * com.transpose()) * m;
+    let about_origin = inertia.inertia_com
+        + (Matrix3::identity() * com.norm_squared() - com * com.transpose()) * m;
     let about_origin = constants::inertia(&about_origin);
     let full = constant_mat(g, &about_origin);
     RigidInertia {

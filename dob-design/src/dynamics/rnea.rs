@@ -4,16 +4,23 @@
 //!
 //! Per body, with v = J q̇, vr = J q̇r and ar = J q̈r + J̇ q̇r (gravity entering as a base
 //! acceleration −g), the body force is f = I ar + B(v) vr with the Christoffel-consistent
-//! B(v) vr = ½[v ×* I vr + vr ×* I v − I (v × vr)] (Echeandia & Wensing 2021), symmetric in
-//! v and vr. In the body frame with ω, u the angular and linear velocity, m, h, Ī the mass,
-//! first moment and rotational inertia about the origin, this reduces to
-//! B(v) vr = (½[ω × Ī ωr + ωr × Ī ω − Ī (ω × ωr)] + h × (ωr × u), ωr × (m u − h × ω))
-//! after the Jacobi identity collects the first-moment terms.
+//! B(v) vr = ½[v ×* I vr + vr ×* I v − I (v × vr)] (Echeandia & Wensing 2021). In the body
+//! frame, with ω, u the angular and linear velocity, m, h, Ī the mass, first moment and
+//! rotational inertia about the origin and w = ω × ωr, the Jacobi identity and the identity
+//! (Pa) × b + a × (Pb) = (tr P − P)(a × b) for symmetric P reduce f to
+//!
+//! ```text
+//! f_ang = Ī (ar_ang − w) + ½ tr(Ī) w + ωr × (Ī ω) + h × (ar_lin + ωr × u)
+//! f_lin = m ar_lin − h × ar_ang + ωr × (m u − h × ω)
+//! ```
+//!
+//! which is what [`body_force`] evaluates: one product with Ī fewer than the textbook form
+//! and no factor ½ on vectors.
 //!
 //! The same pass gives every other quantity by choosing its inputs: G with q̇ = q̇r = q̈r = 0;
 //! column j of C with q̇r = e_j, q̈r = 0 and no gravity; C q̇ + G with q̇r = q̇, q̈r = 0.
 
-use super::algebra::{add3, cross, scale3, sub3, Force, Motion, Vec3};
+use super::algebra::{add3, cross, scale3, sub3, Force, Motion, RigidInertia, Vec3};
 use super::kinematics::TreeModel;
 use crate::expr::{Graph, Id};
 
@@ -62,9 +69,7 @@ pub fn reference_torques(g: &mut Graph, tree: &TreeModel, inputs: &PassInputs) -
             .apply_motion(g, &par)
             .add(g, &s_qddr)
             .add(g, &coriolis_acc);
-        let inertial = body.inertia.apply(g, &ari);
-        let velocity_product = christoffel_product(g, tree, i, &vi, &vri);
-        f.push(inertial.add(g, &velocity_product));
+        f.push(body_force(g, &body.inertia, &vi, &vri, &ari));
         v.push(vi);
         vr.push(vri);
         ar.push(ari);
@@ -81,27 +86,45 @@ pub fn reference_torques(g: &mut Graph, tree: &TreeModel, inputs: &PassInputs) -
     tree.reduce(g, &tau_bodies)
 }
 
-/// B(v) vr of the Christoffel-consistent factorisation, in the reduced form of the module doc.
-fn christoffel_product(g: &mut Graph, tree: &TreeModel, i: usize, v: &Motion, vr: &Motion) -> Force {
-    let inertia = &tree.bodies[i].inertia;
-    let i_wr = inertia.rot.mul_vec(g, &vr.ang);
+/// The body force I ar + B(v) vr in the reduced form of the module documentation.
+fn body_force(
+    g: &mut Graph,
+    inertia: &RigidInertia,
+    v: &Motion,
+    vr: &Motion,
+    ar: &Motion,
+) -> Force {
+    let w = cross(g, &v.ang, &vr.ang);
+    let corrected = sub3(g, &ar.ang, &w);
+    let i_corrected = inertia.rot.mul_vec(g, &corrected);
+    let trace = inertia.rot.half_trace(g);
+    let trace_w = scale3(g, trace, &w);
     let i_w = inertia.rot.mul_vec(g, &v.ang);
-    let w_wr = cross(g, &v.ang, &vr.ang);
-    let i_w_wr = inertia.rot.mul_vec(g, &w_wr);
-    let a = cross(g, &v.ang, &i_wr);
-    let b = cross(g, &vr.ang, &i_w);
-    let sum = add3(g, &a, &b);
-    let diff = sub3(g, &sum, &i_w_wr);
-    let half = g.constant(0.5);
-    let rotational = scale3(g, half, &diff);
+    let gyroscopic = cross(g, &vr.ang, &i_w);
     let wr_u = cross(g, &vr.ang, &v.lin);
-    let h_wr_u = cross(g, &inertia.moment, &wr_u);
-    let ang = add3(g, &rotational, &h_wr_u);
+    let lin_acc = add3(g, &ar.lin, &wr_u);
+    let h_acc = cross(g, &inertia.moment, &lin_acc);
+    let ang = [
+        g.sum(&[i_corrected[0], trace_w[0], gyroscopic[0], h_acc[0]]),
+        g.sum(&[i_corrected[1], trace_w[1], gyroscopic[1], h_acc[1]]),
+        g.sum(&[i_corrected[2], trace_w[2], gyroscopic[2], h_acc[2]]),
+    ];
+    let m_acc = scale3(g, inertia.mass, &ar.lin);
+    let h_ang = cross(g, &inertia.moment, &ar.ang);
     let mu = scale3(g, inertia.mass, &v.lin);
     let hw = cross(g, &inertia.moment, &v.ang);
     let momentum = sub3(g, &mu, &hw);
-    Force {
-        ang,
-        lin: cross(g, &vr.ang, &momentum),
-    }
+    let transport = cross(g, &vr.ang, &momentum);
+    let lin = [
+        sum_diff(g, m_acc[0], transport[0], h_ang[0]),
+        sum_diff(g, m_acc[1], transport[1], h_ang[1]),
+        sum_diff(g, m_acc[2], transport[2], h_ang[2]),
+    ];
+    Force { ang, lin }
+}
+
+/// `a + b − c`.
+fn sum_diff(g: &mut Graph, a: Id, b: Id, c: Id) -> Id {
+    let ab = g.add(a, b);
+    g.sub(ab, c)
 }
