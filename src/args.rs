@@ -74,6 +74,11 @@ pub struct ModelArgs {
         allow_hyphen_values = true
     )]
     pub gravity: String,
+    /// Treat rotations and joint axes within this tolerance of right angles and coordinate
+    /// axes as exact in the closed forms (default: round-off only; e.g. 1e-7 for a URDF
+    /// written with π/2 ≈ 1.5707963, which then changes the robot by about that much).
+    #[arg(long, value_name = "TOL", default_value_t = dob_design::dynamics::ROUND_OFF_SNAP)]
+    pub snap: f64,
     #[command(flatten)]
     pub selection: SelectionArgs,
     /// Write the output to this file instead of standard output.

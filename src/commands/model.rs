@@ -15,21 +15,32 @@ use std::time::Instant;
 pub fn run(args: &ModelArgs) -> Result<(), CliError> {
     let gravity = parse_gravity(&args.gravity)?;
     let selection = parse_selection(&args.selection)?;
+    if !(args.snap.is_finite() && (0.0..0.5).contains(&args.snap)) {
+        return Err(CliError::new(format!(
+            "--snap {}: expected a tolerance in [0, 0.5)",
+            args.snap
+        )));
+    }
     let robot = robot::load_file(&args.urdf, &selection)?;
     for warning in &robot.warnings {
         eprintln!("warning: {warning}");
     }
     let text = if let Some(states_path) = &args.eval {
         let states = read_states(states_path, robot.dof())?;
-        evaluate(&robot, &gravity, &states, args.path)?
+        evaluate(&robot, &gravity, args.snap, &states, args.path)?
     } else if args.stats {
-        stats(&robot, &gravity, args.format == Some(Format::Json))?
+        stats(
+            &robot,
+            &gravity,
+            args.snap,
+            args.format == Some(Format::Json),
+        )?
     } else {
         match args.format {
             None => summary_text(&robot),
             Some(Format::Json) => summary_json(&robot),
-            Some(Format::Text) => closed_forms(&robot, &gravity, false),
-            Some(Format::Latex) => closed_forms(&robot, &gravity, true),
+            Some(Format::Text) => closed_forms(&robot, &gravity, args.snap, false),
+            Some(Format::Latex) => closed_forms(&robot, &gravity, args.snap, true),
         }
     };
     emit(args.output.as_deref(), &text)
@@ -81,6 +92,7 @@ fn parse_selection(args: &SelectionArgs) -> Result<Selection, CliError> {
 fn evaluate(
     robot: &Robot,
     gravity: &Vector3<f64>,
+    snap: f64,
     states: &[State],
     path: DynamicsPath,
 ) -> Result<String, CliError> {
@@ -99,7 +111,7 @@ fn evaluate(
             })
             .collect(),
         DynamicsPath::Symbolic => {
-            let closed = ClosedForm::derive(robot, gravity);
+            let closed = ClosedForm::derive_snapped(robot, gravity, snap);
             let quantities = [
                 Quantity::Mass,
                 Quantity::Coriolis,
@@ -283,8 +295,8 @@ const PRINTED: [Quantity; 4] = [
 ];
 
 /// M, C, G and τ_ref as one straight-line listing with named intermediates.
-fn closed_forms(robot: &Robot, gravity: &Vector3<f64>, latex: bool) -> String {
-    let closed = ClosedForm::derive(robot, gravity);
+fn closed_forms(robot: &Robot, gravity: &Vector3<f64>, snap: f64, latex: bool) -> String {
+    let closed = ClosedForm::derive_snapped(robot, gravity, snap);
     let tape = closed.combined_tape(&PRINTED);
     let mut out = String::new();
     let comment = if latex { "%" } else { "#" };
@@ -317,9 +329,9 @@ fn closed_forms(robot: &Robot, gravity: &Vector3<f64>, latex: bool) -> String {
 }
 
 /// `--stats`: derivation time and operation counts of each quantity.
-fn stats(robot: &Robot, gravity: &Vector3<f64>, json: bool) -> Result<String, CliError> {
+fn stats(robot: &Robot, gravity: &Vector3<f64>, snap: f64, json: bool) -> Result<String, CliError> {
     let start = Instant::now();
-    let closed = ClosedForm::derive(robot, gravity);
+    let closed = ClosedForm::derive_snapped(robot, gravity, snap);
     let counts: Vec<_> = Quantity::ALL
         .iter()
         .map(|&q| (q, closed.tape(q).op_count()))

@@ -27,20 +27,21 @@ pub struct TreeModel {
 }
 
 impl TreeModel {
-    pub fn new(g: &mut Graph, robot: &Robot) -> TreeModel {
+    pub fn new(g: &mut Graph, robot: &Robot, unit_snap: f64) -> TreeModel {
         let bodies = robot
             .bodies
             .iter()
             .map(|body| {
-                let axis = constants::unit_vector(&body.axis);
+                let axis = constants::axis(&body.axis, unit_snap);
                 let q = body_coordinate(g, body.coord, Var::Q);
                 let transform = joint_transform(
                     g,
-                    &constants::rotation(&body.origin.rotation),
-                    &constants::position(&body.origin.translation),
+                    &constants::rotation(&body.origin.rotation, unit_snap),
+                    &constants::position(&body.origin.translation, unit_snap),
                     body.kind,
                     &axis,
                     q,
+                    unit_snap,
                 );
                 BodyModel {
                     parent: body.parent,
@@ -48,7 +49,7 @@ impl TreeModel {
                     coord: body.coord,
                     axis,
                     transform,
-                    inertia: rigid_inertia(g, &body.inertia),
+                    inertia: rigid_inertia(g, &body.inertia, unit_snap),
                 }
             })
             .collect();
@@ -158,6 +159,7 @@ fn joint_transform(
     kind: JointKind,
     axis: &Vector3<f64>,
     q: Id,
+    unit_snap: f64,
 ) -> Transform {
     let r0t = constant_mat(g, &r0.transpose());
     match kind {
@@ -169,7 +171,7 @@ fn joint_transform(
             }
         }
         JointKind::Prismatic => {
-            let dir = constants::unit_vector(&(r0 * axis));
+            let dir = constants::axis(&(r0 * axis), unit_snap);
             let r = std::array::from_fn(|i| {
                 let d = g.constant(dir[i]);
                 let dq = g.mul(d, q);
@@ -191,14 +193,14 @@ fn axis_rotation(g: &mut Graph, a: &Vector3<f64>, q: Id) -> Mat3 {
     for (j, row) in out.iter_mut().enumerate() {
         for (k, entry) in row.iter_mut().enumerate() {
             *entry = if j == k {
-                let fixed = g.constant(constants::unit(a[j] * a[j]));
-                let kc = g.constant(constants::unit(1.0 - a[j] * a[j]));
+                let fixed = g.constant(a[j] * a[j]);
+                let kc = g.constant(1.0 - a[j] * a[j]);
                 let kc = g.mul(kc, c);
                 g.add(fixed, kc)
             } else {
                 let l = 3 - j - k;
                 let sign = if (k + 3 - j) % 3 == 1 { 1.0 } else { -1.0 };
-                let ajak = constants::unit(a[j] * a[k]);
+                let ajak = a[j] * a[k];
                 let fixed = g.constant(ajak);
                 let kc = g.constant(-ajak);
                 let kc = g.mul(kc, c);
@@ -213,12 +215,12 @@ fn axis_rotation(g: &mut Graph, a: &Vector3<f64>, q: Id) -> Mat3 {
 }
 
 /// The body's inertia about its frame origin: Ī = Ī_c + m([c]ᵀ[c]) = Ī_c + m(|c|² 1 − c cᵀ).
-fn rigid_inertia(g: &mut Graph, inertia: &crate::robot::Inertia) -> RigidInertia {
-    let com = constants::position(&inertia.com);
+fn rigid_inertia(g: &mut Graph, inertia: &crate::robot::Inertia, tol: f64) -> RigidInertia {
+    let com = constants::position(&inertia.com, tol);
     let m = inertia.mass;
     let about_origin = inertia.inertia_com
         + (Matrix3::identity() * com.norm_squared() - com * com.transpose()) * m;
-    let about_origin = constants::inertia(&about_origin);
+    let about_origin = constants::inertia(&about_origin, tol);
     let full = constant_mat(g, &about_origin);
     RigidInertia {
         mass: g.constant(m),

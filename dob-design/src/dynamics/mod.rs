@@ -13,7 +13,7 @@ mod crba;
 mod kinematics;
 mod rnea;
 
-pub use constants::{INERTIA_SNAP, LENGTH_SNAP, UNIT_SNAP};
+pub use constants::ROUND_OFF_SNAP;
 
 use crate::expr::{Graph, Id, Tape, Var};
 use crate::robot::Robot;
@@ -71,10 +71,16 @@ pub struct ClosedForm {
 
 impl ClosedForm {
     /// Derives every quantity for `robot` under the gravitational acceleration `gravity`
-    /// (base frame).
+    /// (base frame), snapping round-off only (see [`ROUND_OFF_SNAP`]).
     pub fn derive(robot: &Robot, gravity: &Vector3<f64>) -> ClosedForm {
+        ClosedForm::derive_snapped(robot, gravity, ROUND_OFF_SNAP)
+    }
+
+    /// As [`ClosedForm::derive`], treating rotations and axes within `unit_snap` of signed
+    /// permutations and coordinate axes as exactly those (module `constants`).
+    pub fn derive_snapped(robot: &Robot, gravity: &Vector3<f64>, unit_snap: f64) -> ClosedForm {
         let mut g = Graph::new();
-        let tree = TreeModel::new(&mut g, robot);
+        let tree = TreeModel::new(&mut g, robot, unit_snap);
         let n = robot.dof();
         let vars = |g: &mut Graph, var: fn(usize) -> Var| -> Vec<Id> {
             (0..n).map(|i| g.var(var(i))).collect()
