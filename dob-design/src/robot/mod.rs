@@ -1,5 +1,17 @@
 //! URDF loading and validation: a URDF file becomes a [`Robot`] (issue 2 §2–3).
 
+mod assemble;
+mod error;
+mod inertia;
+mod loader;
+mod mass_check;
+mod mimic;
 mod model;
+mod selection;
+mod tree;
+mod xml_check;
 
+pub use error::{LoadError, LoadErrorKind};
+pub use loader::{load_file, load_str};
 pub use model::{Body, Coord, Inertia, Joint, JointKind, Limits, Pose, Robot};
+pub use selection::Selection;
