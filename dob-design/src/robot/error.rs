@@ -73,35 +73,26 @@ pub enum LoadErrorKind {
     },
     #[error("joints {} form a cycle", quoted(.0))]
     Cycle(Vec<String>),
+    #[error("joint '{joint}' has link '{link}' as both parent and child")]
+    SelfLoop { joint: String, link: String },
     #[error(
         "several root links ({}): a fixed-base robot has exactly one link that is no joint's child",
         quoted(.0)
     )]
     SeveralRoots(Vec<String>),
-    #[error("joint '{joint}' <axis xyz=\"{xyz}\">: the axis is the zero vector")]
-    ZeroAxis { joint: String, xyz: String },
-    #[error("link '{link}' <inertial><mass value=\"{}\">: the mass is negative", Num(*.mass))]
-    NegativeMass { link: String, mass: f64 },
+    #[error("{element}: the axis is the zero vector")]
+    ZeroAxis { element: String },
+    #[error("{element}: the mass is negative")]
+    NegativeMass { element: String },
     #[error(
         "link '{link}': inertia matrix is not positive semidefinite (eigenvalue {})",
         Num(*.eigenvalue)
     )]
     NotPositiveSemidefinite { link: String, eigenvalue: f64 },
-    #[error(
-        "joint '{joint}' <limit lower=\"{}\" upper=\"{}\">: the lower limit is above the upper limit",
-        Num(*.lower), Num(*.upper)
-    )]
-    LowerAboveUpper {
-        joint: String,
-        lower: f64,
-        upper: f64,
-    },
-    #[error("joint '{joint}' <limit {attribute}=\"{}\">: the limit is negative", Num(*.value))]
-    NegativeLimit {
-        joint: String,
-        attribute: &'static str,
-        value: f64,
-    },
+    #[error("{element}: the lower limit is above the upper limit")]
+    LowerAboveUpper { element: String },
+    #[error("{element}: the limit is negative")]
+    NegativeLimit { element: String },
     #[error(
         "joint '{0}' moves no mass, so the mass matrix would be singular: freeze it with \
          --lock {0}=VALUE"

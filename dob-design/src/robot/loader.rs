@@ -81,12 +81,12 @@ fn load(text: &str, file_label: &str, selection: &Selection) -> Result<Robot, Lo
     for (j, joint) in urdf.joints.iter().enumerate() {
         let kind = joint_kind(joint)?;
         let states_position = checked.states_position.get(j).copied().unwrap_or(false);
-        limits.push(checked_limits(joint, kind, states_position)?);
+        limits.push(self::limits(joint, kind, states_position));
         geometry.push(JointGeometry {
             name: &joint.name,
             kind,
             origin: origin_pose(*joint.origin.xyz, *joint.origin.rpy),
-            axis: checked_axis(joint, kind)?,
+            axis: unit_axis(joint),
         });
         kinds.push(kind);
     }
@@ -165,61 +165,32 @@ fn joint_kind(joint: &urdf_rs::Joint) -> Result<Option<JointKind>, LoadErrorKind
     })
 }
 
-/// The unit axis; a movable joint needs a non-zero one (fixed joints ignore theirs).
-fn checked_axis(
-    joint: &urdf_rs::Joint,
-    kind: Option<JointKind>,
-) -> Result<Vector3<f64>, LoadErrorKind> {
+/// The unit axis (the pre-pass rejects a zero axis on a movable joint; a fixed joint's axis is
+/// never used).
+fn unit_axis(joint: &urdf_rs::Joint) -> Vector3<f64> {
     let axis = Vector3::from(*joint.axis.xyz);
     let norm = axis.norm();
-    if norm > 0.0 && norm.is_finite() {
-        Ok(axis / norm)
-    } else if kind.is_none() {
-        Ok(Vector3::x())
+    if norm > 0.0 {
+        axis / norm
     } else {
-        let [x, y, z] = *joint.axis.xyz;
-        Err(LoadErrorKind::ZeroAxis {
-            joint: joint.name.clone(),
-            xyz: format!("{} {} {}", Num(x), Num(y), Num(z)),
-        })
+        Vector3::x()
     }
 }
 
-/// Position limits when stated (never for continuous joints), speed and effort when positive.
-fn checked_limits(
-    joint: &urdf_rs::Joint,
-    kind: Option<JointKind>,
-    states_position: bool,
-) -> Result<Limits, LoadErrorKind> {
+/// Position limits when stated (never for continuous joints), speed and effort when positive
+/// (the pre-pass has checked signs and order).
+fn limits(joint: &urdf_rs::Joint, kind: Option<JointKind>, states_position: bool) -> Limits {
     let limit = &joint.limit;
-    for (attribute, value) in [("velocity", limit.velocity), ("effort", limit.effort)] {
-        if value < 0.0 {
-            return Err(LoadErrorKind::NegativeLimit {
-                joint: joint.name.clone(),
-                attribute,
-                value,
-            });
-        }
-    }
     let position = match kind {
         Some(JointKind::Revolute { continuous: true }) | None => None,
         Some(_) => states_position.then_some((limit.lower, limit.upper)),
     };
-    if let Some((lower, upper)) = position {
-        if lower > upper {
-            return Err(LoadErrorKind::LowerAboveUpper {
-                joint: joint.name.clone(),
-                lower,
-                upper,
-            });
-        }
-    }
     let positive = |v: f64| (v > 0.0).then_some(v);
-    Ok(Limits {
+    Limits {
         position,
         velocity: positive(limit.velocity),
         effort: positive(limit.effort),
-    })
+    }
 }
 
 /// The `<inertia>` tensor as written (zero without `<inertial>`).
@@ -237,13 +208,6 @@ fn checked_inertia(
     scale: f64,
 ) -> Result<Inertia, LoadErrorKind> {
     let inertial = &link.inertial;
-    let mass = inertial.mass.value;
-    if mass < 0.0 {
-        return Err(LoadErrorKind::NegativeMass {
-            link: link.name.clone(),
-            mass,
-        });
-    }
     if let Some(eigenvalue) = negative_moment(moments, scale) {
         return Err(LoadErrorKind::NotPositiveSemidefinite {
             link: link.name.clone(),
@@ -251,5 +215,5 @@ fn checked_inertia(
         });
     }
     let origin = origin_pose(*inertial.origin.xyz, *inertial.origin.rpy);
-    Ok(link_inertia(mass, tensor, &origin))
+    Ok(link_inertia(inertial.mass.value, tensor, &origin))
 }

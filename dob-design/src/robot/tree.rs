@@ -96,7 +96,18 @@ pub(super) fn build(links: &[&str], joints: &[Edge]) -> Result<Tree, LoadErrorKi
         }
     }
     match reached.iter().position(|r| !r) {
-        Some(start) => Err(LoadErrorKind::Cycle(tree.cycle_above(start, joints))),
+        Some(start) => {
+            let cycle = tree.cycle_above(start);
+            match cycle[..] {
+                [j] => Err(LoadErrorKind::SelfLoop {
+                    joint: joints[j].name.to_owned(),
+                    link: joints[j].child.to_owned(),
+                }),
+                _ => Err(LoadErrorKind::Cycle(
+                    cycle.iter().map(|&j| joints[j].name.to_owned()).collect(),
+                )),
+            }
+        }
         None => Ok(tree),
     }
 }
@@ -129,7 +140,7 @@ impl Tree {
 
     /// The joints of the cycle found by walking up the parent joints from `start` (which the
     /// root does not reach), in document order.
-    fn cycle_above(&self, start: usize, joints: &[Edge]) -> Vec<String> {
+    fn cycle_above(&self, start: usize) -> Vec<usize> {
         let mut seen = vec![false; self.parent_joint.len()];
         let mut l = start;
         while !seen[l] {
@@ -148,6 +159,6 @@ impl Tree {
             }
         }
         cycle.sort_unstable();
-        cycle.iter().map(|&j| joints[j].name.to_owned()).collect()
+        cycle
     }
 }

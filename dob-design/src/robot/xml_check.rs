@@ -81,7 +81,11 @@ fn check_link(link: Node, blank: &mut Vec<std::ops::Range<usize>>) -> Result<(),
             check_origin(origin, &owner)?;
         }
         let mass = required(child, "mass", &owner)?;
-        require_numbers(mass, &owner, "value", 1)?;
+        if require_numbers(mass, &owner, "value", 1)?[0] < 0.0 {
+            return Err(LoadErrorKind::NegativeMass {
+                element: described(mass, &owner, &["value"]),
+            });
+        }
         let inertia = required(child, "inertia", &owner)?;
         for attribute in ["ixx", "ixy", "ixz", "iyy", "iyz", "izz"] {
             require_numbers(inertia, &owner, attribute, 1)?;
@@ -128,28 +132,40 @@ fn check_joint(
     for role in ["parent", "child"] {
         let link = required(joint, role, &owner)?;
         if link.attribute("link").is_none() {
-            return Err(missing_attribute(
-                &within(&owner, &format!("<{role}>")),
-                "link",
-            ));
+            return Err(missing_attribute(&described(link, &owner, &[]), "link"));
         }
     }
     if let Some(axis) = single(joint, "axis", &owner)? {
-        require_numbers(axis, &owner, "xyz", 3)?;
+        let xyz = require_numbers(axis, &owner, "xyz", 3)?;
+        if kind != "fixed" && xyz.iter().all(|&x| x == 0.0) {
+            return Err(LoadErrorKind::ZeroAxis {
+                element: described(axis, &owner, &["xyz"]),
+            });
+        }
     }
     let mut states_position = false;
     if let Some(limit) = single(joint, "limit", &owner)? {
-        for attribute in ["lower", "upper", "effort", "velocity"] {
-            if matches!(attribute, "effort" | "velocity") {
-                require_numbers(limit, &owner, attribute, 1)?;
-            } else {
-                states_position |= numbers(limit, &owner, attribute, 1)?;
+        for attribute in ["effort", "velocity"] {
+            if require_numbers(limit, &owner, attribute, 1)?[0] < 0.0 {
+                return Err(LoadErrorKind::NegativeLimit {
+                    element: described(limit, &owner, &[attribute]),
+                });
             }
+        }
+        // URDF: an unstated bound is 0.
+        let lower = numbers(limit, &owner, "lower", 1)?;
+        let upper = numbers(limit, &owner, "upper", 1)?;
+        states_position = lower.is_some() || upper.is_some();
+        let bound = |b: Option<Vec<f64>>| b.map_or(0.0, |b| b[0]);
+        if kind != "continuous" && bound(lower) > bound(upper) {
+            return Err(LoadErrorKind::LowerAboveUpper {
+                element: described(limit, &owner, &["lower", "upper"]),
+            });
         }
     }
     if let Some(mimic) = single(joint, "mimic", &owner)? {
         if mimic.attribute("joint").is_none() {
-            return Err(missing_attribute(&within(&owner, "<mimic>"), "joint"));
+            return Err(missing_attribute(&described(mimic, &owner, &[]), "joint"));
         }
         numbers(mimic, &owner, "multiplier", 1)?;
         numbers(mimic, &owner, "offset", 1)?;
@@ -185,51 +201,61 @@ fn require_numbers(
     owner: &str,
     attribute: &str,
     count: usize,
-) -> Result<(), LoadErrorKind> {
-    if numbers(node, owner, attribute, count)? {
-        Ok(())
-    } else {
-        let element = within(owner, &format!("<{}>", node.tag_name().name()));
-        Err(missing_attribute(&element, attribute))
-    }
+) -> Result<Vec<f64>, LoadErrorKind> {
+    numbers(node, owner, attribute, count)?
+        .ok_or_else(|| missing_attribute(&described(node, owner, &[]), attribute))
 }
 
-/// Checks that attribute `attribute` of `node`, if present, holds `count` finite numbers;
-/// returns whether it is present.
-fn numbers(node: Node, owner: &str, attribute: &str, count: usize) -> Result<bool, LoadErrorKind> {
+/// The `count` finite numbers of attribute `attribute` of `node`, if present.
+fn numbers(
+    node: Node,
+    owner: &str,
+    attribute: &str,
+    count: usize,
+) -> Result<Option<Vec<f64>>, LoadErrorKind> {
     let Some(value) = node.attribute(attribute) else {
-        return Ok(false);
+        return Ok(None);
     };
-    let element = within(
-        owner,
-        &format!("<{} {attribute}=\"{value}\">", node.tag_name().name()),
-    );
+    let element = || described(node, owner, &[attribute]);
     let tokens: Vec<&str> = value.split_whitespace().collect();
+    let mut values = Vec::with_capacity(tokens.len());
     for token in &tokens {
         match token.parse::<f64>() {
             Err(_) => {
                 return Err(LoadErrorKind::NotANumber {
-                    element,
+                    element: element(),
                     token: (*token).to_owned(),
                 })
             }
             Ok(x) if !x.is_finite() => {
                 return Err(LoadErrorKind::NotFinite {
-                    element,
+                    element: element(),
                     token: (*token).to_owned(),
                 })
             }
-            Ok(_) => {}
+            Ok(x) => values.push(x),
         }
     }
     if tokens.len() != count {
         return Err(LoadErrorKind::WrongCount {
-            element,
+            element: element(),
             expected: count,
             found: tokens.len(),
         });
     }
-    Ok(true)
+    Ok(Some(values))
+}
+
+/// The element as written, with those of `attributes` it has: `joint 'elbow' <limit lower="1">`.
+fn described(node: Node, owner: &str, attributes: &[&str]) -> String {
+    let mut tag = format!("<{}", node.tag_name().name());
+    for attribute in attributes {
+        if let Some(value) = node.attribute(*attribute) {
+            tag.push_str(&format!(" {attribute}=\"{value}\""));
+        }
+    }
+    tag.push('>');
+    within(owner, &tag)
 }
 
 /// An element named inside its owner: `joint 'elbow' <axis>`, `link 'arm' <inertial><mass>`

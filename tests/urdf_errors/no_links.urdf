@@ -1,0 +1,3 @@
+<robot name="empty">
+  <material name="grey"/>
+</robot>
