@@ -3,10 +3,12 @@
 
 use std::fmt;
 
-/// A URDF file that cannot be loaded. `Display` is one sentence, `FILE: what is wrong`, e.g.
-/// `robot.urdf: link 'forearm': inertia matrix is not positive semidefinite (eigenvalue -0.2)`.
+/// A URDF file that cannot be loaded. `Display` is one sentence on one line, `FILE: what is
+/// wrong`, e.g.
+/// `robot.urdf: link 'forearm': inertia matrix is not positive semidefinite (eigenvalue -0.2)`
+/// (control characters quoted from the file are escaped).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{file}: {kind}")]
+#[error("{}: {}", one_line(.file), one_line(&.kind.to_string()))]
 pub struct LoadError {
     /// The file label given to the loader (the path as given for [`load_file`](super::load_file)).
     pub file: String,
@@ -164,6 +166,19 @@ impl fmt::Display for Num {
         let rounded: f64 = format!("{:.3e}", self.0).parse().unwrap_or(self.0);
         write!(f, "{rounded:?}")
     }
+}
+
+/// `text` with control characters (line breaks, NUL, …) escaped.
+fn one_line(text: &str) -> String {
+    text.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
 }
 
 /// `'a', 'b', 'c'`.
