@@ -41,9 +41,9 @@ pub(super) fn check(text: &str) -> Result<Checked, LoadErrorKind> {
     let mut blank = Vec::new();
     let mut states_position = Vec::new();
     for node in robot.children().filter(Node::is_element) {
-        match node.tag_name().name() {
-            "link" => check_link(node, &mut blank)?,
-            "joint" => states_position.push(check_joint(node, &mut blank)?),
+        match urdf_name(node) {
+            Some("link") => check_link(node, &mut blank)?,
+            Some("joint") => states_position.push(check_joint(node, &mut blank)?),
             _ => blank.push(node.range()),
         }
     }
@@ -68,7 +68,7 @@ fn check_link(link: Node, blank: &mut Vec<std::ops::Range<usize>>) -> Result<(),
     let owner = format!("link '{}'", name_of(link)?);
     let mut inertial_seen = false;
     for child in link.children().filter(Node::is_element) {
-        if child.tag_name().name() != "inertial" {
+        if urdf_name(child) != Some("inertial") {
             blank.push(child.range());
             continue;
         }
@@ -91,7 +91,7 @@ fn check_link(link: Node, blank: &mut Vec<std::ops::Range<usize>>) -> Result<(),
             require_numbers(inertia, &owner, attribute, 1)?;
         }
         for other in child.children().filter(Node::is_element) {
-            if !matches!(other.tag_name().name(), "origin" | "mass" | "inertia") {
+            if !matches!(urdf_name(other), Some("origin" | "mass" | "inertia")) {
                 blank.push(other.range());
             }
         }
@@ -122,7 +122,7 @@ fn check_joint(
         });
     }
     for child in joint.children().filter(Node::is_element) {
-        if !JOINT_CHILDREN.contains(&child.tag_name().name()) {
+        if !urdf_name(child).is_some_and(|n| JOINT_CHILDREN.contains(&n)) {
             blank.push(child.range());
         }
     }
@@ -171,6 +171,13 @@ fn check_joint(
         numbers(mimic, &owner, "offset", 1)?;
     }
     Ok(states_position)
+}
+
+/// The name of a URDF element: the local name of an element in the namespace of `<robot>`
+/// (none for e.g. `<xacro:macro>`, which is ignored like any unknown element).
+fn urdf_name<'a>(node: Node<'a, '_>) -> Option<&'a str> {
+    let robot = node.document().root_element();
+    (node.tag_name().namespace() == robot.tag_name().namespace()).then(|| node.tag_name().name())
 }
 
 /// `<origin xyz rpy [quat_xyzw]>`, each optional.
@@ -276,7 +283,7 @@ fn single<'a, 'i>(
 ) -> Result<Option<Node<'a, 'i>>, LoadErrorKind> {
     let mut found = node
         .children()
-        .filter(|c| c.is_element() && c.tag_name().name() == tag);
+        .filter(|c| c.is_element() && urdf_name(*c) == Some(tag));
     let first = found.next();
     if found.next().is_some() {
         return Err(repeated(owner, tag));
