@@ -326,3 +326,35 @@ const DRESSED: &str = r#"<?xml version="1.0"?>
 fn non_kinematic_elements_are_ignored() {
     assert_eq!(load(DRESSED), load(BARE));
 }
+
+#[test]
+fn impossible_principal_moments_give_a_warning_not_an_error() {
+    // 0.01 + 0.01 < 0.05 breaks the triangle inequality; 0.5 + 0.5 vs 1 + 1e-9 is rounding.
+    let text = format!(
+        r#"<robot name="w"><link name="base"/>{}{}{}{}</robot>"#,
+        link("A", 1.0, [0.0, 0.0, 0.1], [0.0; 3], [0.01, 0.01, 0.05]),
+        link("B", 1.0, [0.0, 0.0, 0.1], [0.0; 3], [0.5, 0.5, 1.0 + 1e-9]),
+        joint("j1", "revolute", "base", "A", "0 0 0", "0 0 0", "0 0 1"),
+        joint("j2", "revolute", "A", "B", "0 0 0.2", "0 0 0", "0 1 0"),
+    );
+    let robot = load(&text);
+    assert_eq!(
+        robot.warnings,
+        ["test.urdf: link 'A': principal moments of inertia 0.01, 0.01, 0.05 break the triangle \
+          inequality, which every rigid body satisfies"]
+    );
+}
+
+#[test]
+fn a_tensor_of_rounding_noise_is_accepted() {
+    // Exactly zero but for ixz = 1e-20 (eigenvalues ±1e-20), next to a link of moment 0.1.
+    let text = format!(
+        r#"<robot name="n"><link name="base"/>{}
+        <link name="B"><inertial><origin xyz="0.1 0 0"/><mass value="1"/>
+          <inertia ixx="0" ixy="0" ixz="1e-20" iyy="0" iyz="0" izz="0"/></inertial></link>{}{}</robot>"#,
+        link("A", 1.0, [0.1, 0.0, 0.0], [0.0; 3], [0.1, 0.1, 0.1]),
+        joint("j1", "revolute", "base", "A", "0 0 0", "0 0 0", "0 0 1"),
+        joint("j2", "revolute", "A", "B", "0.3 0 0", "0 0 0", "0 0 1"),
+    );
+    assert_eq!(load(&text).dof(), 2);
+}
