@@ -3,19 +3,12 @@
 
 use std::fmt;
 
-<<<<<<< HEAD
-/// A URDF file that cannot be loaded. `Display` is one sentence, `FILE: what is wrong`, e.g.
-/// `robot.urdf: link 'forearm': inertia matrix is not positive semidefinite (eigenvalue -0.2)`.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{file}: {kind}")]
-=======
 /// A URDF file that cannot be loaded. `Display` is one sentence on one line, `FILE: what is
 /// wrong`, e.g.
 /// `robot.urdf: link 'forearm': inertia matrix is not positive semidefinite (eigenvalue -0.2)`
 /// (control characters quoted from the file are escaped).
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("{}: {}", one_line(.file), one_line(&.kind.to_string()))]
->>>>>>> loader
 pub struct LoadError {
     /// The file label given to the loader (the path as given for [`load_file`](super::load_file)).
     pub file: String,
@@ -175,8 +168,6 @@ impl fmt::Display for Num {
     }
 }
 
-<<<<<<< HEAD
-=======
 /// `text` with control characters (line breaks, NUL, …) escaped.
 fn one_line(text: &str) -> String {
     text.chars()
@@ -190,7 +181,6 @@ fn one_line(text: &str) -> String {
         .collect()
 }
 
->>>>>>> loader
 /// `'a', 'b', 'c'`.
 fn quoted(names: &[String]) -> String {
     names

@@ -16,11 +16,7 @@ use super::inertia::{
 };
 use super::mass_check::first_massless_coordinate;
 use super::mimic::{self, MimicJoint, MimicSpec};
-<<<<<<< HEAD
-use super::model::{Inertia, Joint, JointKind, Limits, Robot};
-=======
 use super::model::{Coord, Inertia, Joint, JointKind, Limits, Robot};
->>>>>>> loader
 use super::selection::{self, SelectableJoint, Selection};
 use super::tree::{self, Edge};
 use super::xml_check;
@@ -57,31 +53,7 @@ fn load(text: &str, file_label: &str, selection: &Selection) -> Result<Robot, Lo
         .collect();
     let tree = tree::build(&link_names, &edges)?;
 
-<<<<<<< HEAD
-    let tensors: Vec<Matrix3<f64>> = urdf.links.iter().map(link_tensor).collect();
-    let moments: Vec<[f64; 3]> = tensors.iter().map(principal_moments).collect();
-    let scale = moments
-        .iter()
-        .map(|m| m[2].abs().max(m[0].abs()))
-        .fold(0.0, f64::max);
-    let mut warnings = Vec::new();
-    let mut link_inertias = Vec::with_capacity(urdf.links.len());
-    for ((link, tensor), moments) in urdf.links.iter().zip(&tensors).zip(&moments) {
-        link_inertias.push(checked_inertia(link, tensor, moments, scale)?);
-        if breaks_triangle(moments, scale) {
-            warnings.push(format!(
-                "{file_label}: link '{}': principal moments of inertia {}, {}, {} break the \
-                 triangle inequality, which every rigid body satisfies",
-                link.name,
-                Num(moments[0]),
-                Num(moments[1]),
-                Num(moments[2])
-            ));
-        }
-    }
-=======
     let (link_inertias, warnings) = link_inertias(&urdf.links, file_label)?;
->>>>>>> loader
 
     let mut kinds = Vec::with_capacity(urdf.joints.len());
     let mut geometry = Vec::with_capacity(urdf.joints.len());
@@ -131,11 +103,7 @@ fn load(text: &str, file_label: &str, selection: &Selection) -> Result<Robot, Lo
     let (bodies, independent) = assemble(&tree, base, &roles, &geometry, &link_inertias);
     let mut joints = Vec::with_capacity(independent.len());
     for (body, b) in bodies.iter().enumerate() {
-<<<<<<< HEAD
-        if let super::model::Coord::Independent(i) = b.coord {
-=======
         if let Coord::Independent(i) = b.coord {
->>>>>>> loader
             let j = independent[i];
             joints.push(Joint {
                 name: urdf.joints[j].name.clone(),
@@ -205,8 +173,6 @@ fn limits(joint: &urdf_rs::Joint, kind: Option<JointKind>, states_position: bool
     }
 }
 
-<<<<<<< HEAD
-=======
 /// Every link's checked mass properties in its own frame, and the triangle-inequality warnings.
 /// Both checks allow rounding relative to the robot's largest principal moment.
 fn link_inertias(
@@ -237,7 +203,6 @@ fn link_inertias(
     Ok((inertias, warnings))
 }
 
->>>>>>> loader
 /// The `<inertia>` tensor as written (zero without `<inertial>`).
 fn link_tensor(link: &urdf_rs::Link) -> Matrix3<f64> {
     let i = &link.inertial.inertia;

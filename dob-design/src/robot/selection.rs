@@ -17,13 +17,9 @@ pub struct Selection {
     pub base: Option<String>,
     /// The last link of the chain (default: keep the whole subtree below the base).
     pub tip: Option<String>,
-<<<<<<< HEAD
-    /// Joints frozen at a position, `(name, value)`.
-=======
     /// Joints frozen at a position, `(name, value)`: movable, not mimic-dependent (locking a
     /// master holds its dependents), within the position limits. A lock on a joint above the
     /// base is accepted and has no effect.
->>>>>>> loader
     pub locks: Vec<(String, f64)>,
 }
 

@@ -41,15 +41,9 @@ pub(super) fn check(text: &str) -> Result<Checked, LoadErrorKind> {
     let mut blank = Vec::new();
     let mut states_position = Vec::new();
     for node in robot.children().filter(Node::is_element) {
-<<<<<<< HEAD
-        match node.tag_name().name() {
-            "link" => check_link(node, &mut blank)?,
-            "joint" => states_position.push(check_joint(node, &mut blank)?),
-=======
         match urdf_name(node) {
             Some("link") => check_link(node, &mut blank)?,
             Some("joint") => states_position.push(check_joint(node, &mut blank)?),
->>>>>>> loader
             _ => blank.push(node.range()),
         }
     }
@@ -74,11 +68,7 @@ fn check_link(link: Node, blank: &mut Vec<std::ops::Range<usize>>) -> Result<(),
     let owner = format!("link '{}'", name_of(link)?);
     let mut inertial_seen = false;
     for child in link.children().filter(Node::is_element) {
-<<<<<<< HEAD
-        if child.tag_name().name() != "inertial" {
-=======
         if urdf_name(child) != Some("inertial") {
->>>>>>> loader
             blank.push(child.range());
             continue;
         }
@@ -101,11 +91,7 @@ fn check_link(link: Node, blank: &mut Vec<std::ops::Range<usize>>) -> Result<(),
             require_numbers(inertia, &owner, attribute, 1)?;
         }
         for other in child.children().filter(Node::is_element) {
-<<<<<<< HEAD
-            if !matches!(other.tag_name().name(), "origin" | "mass" | "inertia") {
-=======
             if !matches!(urdf_name(other), Some("origin" | "mass" | "inertia")) {
->>>>>>> loader
                 blank.push(other.range());
             }
         }
@@ -136,11 +122,7 @@ fn check_joint(
         });
     }
     for child in joint.children().filter(Node::is_element) {
-<<<<<<< HEAD
-        if !JOINT_CHILDREN.contains(&child.tag_name().name()) {
-=======
         if !urdf_name(child).is_some_and(|n| JOINT_CHILDREN.contains(&n)) {
->>>>>>> loader
             blank.push(child.range());
         }
     }
@@ -191,8 +173,6 @@ fn check_joint(
     Ok(states_position)
 }
 
-<<<<<<< HEAD
-=======
 /// The name of a URDF element: the local name of an element in the namespace of `<robot>`
 /// (none for e.g. `<xacro:macro>`, which is ignored like any unknown element).
 fn urdf_name<'a>(node: Node<'a, '_>) -> Option<&'a str> {
@@ -200,7 +180,6 @@ fn urdf_name<'a>(node: Node<'a, '_>) -> Option<&'a str> {
     (node.tag_name().namespace() == robot.tag_name().namespace()).then(|| node.tag_name().name())
 }
 
->>>>>>> loader
 /// `<origin xyz rpy [quat_xyzw]>`, each optional.
 fn check_origin(origin: Node, owner: &str) -> Result<(), LoadErrorKind> {
     numbers(origin, owner, "xyz", 3)?;
@@ -304,11 +283,7 @@ fn single<'a, 'i>(
 ) -> Result<Option<Node<'a, 'i>>, LoadErrorKind> {
     let mut found = node
         .children()
-<<<<<<< HEAD
-        .filter(|c| c.is_element() && c.tag_name().name() == tag);
-=======
         .filter(|c| c.is_element() && urdf_name(*c) == Some(tag));
->>>>>>> loader
     let first = found.next();
     if found.next().is_some() {
         return Err(repeated(owner, tag));
