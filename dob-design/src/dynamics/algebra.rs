@@ -257,13 +257,8 @@ impl Transform {
         let e_t = transpose(&self.e);
         let rotated = mat_mul(g, &e_t, &ie);
         let shift = parallel_axis_shift(g, &y, &self.r, inertia.mass);
-        let mut out = [[g.zero(); 3]; 3];
-        for i in 0..3 {
-            for j in i..3 {
-                out[i][j] = g.sub(rotated[i][j], shift[i][j]);
-                out[j][i] = out[i][j];
-            }
-        }
+        let out: Mat3 = std::array::from_fn(|i| std::array::from_fn(|j| (i, j)))
+            .map(|row| row.map(|(i, j)| g.sub(rotated[i][j], shift[i][j])));
         RigidInertia {
             mass: inertia.mass,
             moment,
@@ -280,29 +275,34 @@ pub fn transpose(m: &Mat3) -> Mat3 {
     ]
 }
 
-/// `[y]×[r]× + [r]×[y]× + m [r]×²` (upper triangle filled), using
-/// `[a]×[b]× = b aᵀ − (a·b) I`.
+/// `[y]×[r]× + [r]×[y]× + m [r]×²` (both triangles), using `[a]×[b]× = b aᵀ − (a·b) I`:
+/// off the diagonal r_i y_j + y_i r_j + m r_i r_j, on it −Σ_{k≠i} (2 y_k r_k + m r_k²).
+/// The diagonal leaves out the k = i terms, which cancel exactly: a prismatic joint's travel
+/// along an axis then never enters the inertia about that axis.
 fn parallel_axis_shift(g: &mut Graph, y: &Vec3, r: &Vec3, m: Id) -> Mat3 {
-    let yr = dot3(g, y, r);
-    let rr = dot3(g, r, r);
+    let two = g.constant(2.0);
+    let per_axis: Vec<Id> = (0..3)
+        .map(|k| {
+            let yr = g.mul(y[k], r[k]);
+            let two_yr = g.mul(two, yr);
+            let rr = g.mul(r[k], r[k]);
+            let m_rr = g.mul(m, rr);
+            g.add(two_yr, m_rr)
+        })
+        .collect();
     let mut out = [[g.zero(); 3]; 3];
     for i in 0..3 {
-        for j in i..3 {
-            // (r yᵀ + y rᵀ − 2 (y·r) I) + m (r rᵀ − (r·r) I)
+        let others: Vec<Id> = (0..3).filter(|&k| k != i).map(|k| per_axis[k]).collect();
+        let diag = g.sum(&others);
+        out[i][i] = g.neg(diag);
+        for j in i + 1..3 {
             let a = g.mul(r[i], y[j]);
             let b = g.mul(y[i], r[j]);
             let rirj = g.mul(r[i], r[j]);
-            let mut entry = g.add(a, b);
             let m_rr = g.mul(m, rirj);
-            entry = g.add(entry, m_rr);
-            if i == j {
-                let two = g.constant(2.0);
-                let two_yr = g.mul(two, yr);
-                let m_r2 = g.mul(m, rr);
-                let diag = g.add(two_yr, m_r2);
-                entry = g.sub(entry, diag);
-            }
-            out[i][j] = entry;
+            let ab = g.add(a, b);
+            out[i][j] = g.add(ab, m_rr);
+            out[j][i] = out[i][j];
         }
     }
     out
