@@ -61,7 +61,7 @@ pub struct ModelArgs {
     #[arg(long, value_enum)]
     pub format: Option<Format>,
     /// Print the derivation time and the operation counts of each closed form.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "eval")]
     pub stats: bool,
     /// Implementation used by --eval.
     #[arg(long, value_enum, default_value = "symbolic")]

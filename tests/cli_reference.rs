@@ -112,7 +112,7 @@ fn eval_agrees_with_pinocchio_on_every_fixture() {
             {
                 for quantity in ["M", "C", "G", "tau"] {
                     let err = worst_relative(&numbers(&a[quantity]), &numbers(&b[quantity]));
-                    if !(err <= TOL) {
+                    if err.is_nan() || err > TOL {
                         failures.push(format!(
                             "{} ({path}): {quantity} off by {err:e}",
                             fixture.display()

@@ -106,7 +106,7 @@ fn check_against_reference(robot: &Robot, s: &State, rng: &mut Rng) -> Result<()
         ("accel", relative(got.accel.as_slice(), accel.as_slice())),
     ];
     for (name, err) in checks {
-        if !(err <= TOL) {
+        if err.is_nan() || err > TOL {
             return Err(format!(
                 "{}: {name} differs by {err:e} relative",
                 robot.name

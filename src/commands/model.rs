@@ -26,6 +26,11 @@ pub fn run(args: &ModelArgs) -> Result<(), CliError> {
         eprintln!("warning: {warning}");
     }
     let text = if let Some(states_path) = &args.eval {
+        if matches!(args.format, Some(Format::Text | Format::Latex)) {
+            return Err(CliError::new(
+                "--eval writes JSON: leave out --format or use --format json",
+            ));
+        }
         let states = read_states(states_path, robot.dof())?;
         evaluate(&robot, &gravity, args.snap, &states, args.path)?
     } else if args.stats {

@@ -18,10 +18,11 @@ pub fn solve(g: &mut Graph, m: &[Vec<Id>], rhs: &[Id]) -> Vec<Id> {
         inv_d[k] = g.div(one, a[k][k]);
         // L_kj = a_kj / D_k for j < k; update the leading block a_ij -= L_ki a_kj.
         let l: Vec<Id> = (0..k).map(|j| g.mul(a[k][j], inv_d[k])).collect();
-        for i in 0..k {
-            for j in 0..=i {
-                let prod = g.mul(l[i], a[k][j]);
-                a[i][j] = g.sub(a[i][j], prod);
+        let pivot_row = a[k].clone();
+        for (row, &li) in a.iter_mut().zip(&l) {
+            for (entry, &akj) in row.iter_mut().zip(&pivot_row) {
+                let prod = g.mul(li, akj);
+                *entry = g.sub(*entry, prod);
             }
         }
         for (j, &lj) in l.iter().enumerate() {

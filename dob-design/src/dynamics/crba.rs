@@ -36,29 +36,31 @@ pub fn mass_matrix(g: &mut Graph, tree: &TreeModel) -> Vec<Vec<Id>> {
 
 /// `Sᵀ A S` for the constant mimic map S (the identity when the robot has no mimic joints).
 fn reduce_matrix(g: &mut Graph, tree: &TreeModel, body_m: &[Vec<Id>]) -> Vec<Vec<Id>> {
-    let n = tree.bodies.len();
     let dof = tree.dof;
-    let mut out = vec![vec![g.zero(); dof]; dof];
+    let mut lower: Vec<Vec<Id>> = Vec::with_capacity(dof);
     for a in 0..dof {
-        for b in 0..=a {
-            let mut terms = Vec::new();
-            for i in 0..n {
-                let sa = tree.coupling(i, a);
-                if sa == 0.0 {
-                    continue;
-                }
-                for (j, &entry) in body_m[i].iter().enumerate() {
-                    let sb = tree.coupling(j, b);
-                    if sb == 0.0 {
+        let row = (0..=a)
+            .map(|b| {
+                let mut terms = Vec::new();
+                for (i, body_row) in body_m.iter().enumerate() {
+                    let sa = tree.coupling(i, a);
+                    if sa == 0.0 {
                         continue;
                     }
-                    let k = g.constant(sa * sb);
-                    terms.push(g.mul(k, entry));
+                    for (j, &entry) in body_row.iter().enumerate() {
+                        let sb = tree.coupling(j, b);
+                        if sb != 0.0 {
+                            let k = g.constant(sa * sb);
+                            terms.push(g.mul(k, entry));
+                        }
+                    }
                 }
-            }
-            out[a][b] = g.sum(&terms);
-            out[b][a] = out[a][b];
-        }
+                g.sum(&terms)
+            })
+            .collect();
+        lower.push(row);
     }
-    out
+    (0..dof)
+        .map(|a| (0..dof).map(|b| lower[a.max(b)][a.min(b)]).collect())
+        .collect()
 }
