@@ -4,23 +4,15 @@
 
 mod common;
 
+use common::examples::{example, example_path, EXAMPLES};
 use common::{proptest_config, random_state, robot_and_state, Rng};
 use dob_design::dynamics::{ClosedForm, Quantity};
 use dob_design::expr::{Graph, Id, Tape, Var};
 use dob_design::rbd;
-use dob_design::robot::{load_file, load_str, Robot, Selection};
+use dob_design::robot::{load_str, Robot, Selection};
 use nalgebra::Vector3;
 use proptest::prelude::*;
 use std::f64::consts::FRAC_PI_2;
-use std::path::PathBuf;
-
-fn example_path(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../examples/urdf/{name}.urdf"))
-}
-
-fn example(name: &str) -> Robot {
-    load_file(&example_path(name), &Selection::default()).expect("example loads")
-}
 
 fn gravity() -> Vector3<f64> {
     Vector3::new(0.0, 0.0, -9.81)
@@ -139,14 +131,7 @@ fn check_skew(robot: &Robot, rng: &mut Rng) -> Result<usize, String> {
 #[test]
 fn mdot_minus_2c_is_skew_on_the_example_robots() {
     let mut rng = Rng::new(11);
-    for name in [
-        "planar_2link",
-        "scara",
-        "industrial_6dof",
-        "arm_7dof",
-        "prismatic_chain",
-        "gripper_mimic",
-    ] {
+    for name in EXAMPLES {
         let exact = check_skew(&example(name), &mut rng).unwrap();
         println!("{name}: {exact} entries of (Ṁ − 2C) + (Ṁ − 2C)ᵀ simplify to exactly zero");
     }

@@ -4,14 +4,14 @@
 
 mod common;
 
+use common::examples::{example, EXAMPLES};
 use common::{proptest_config, random_state, robot_and_state, Rng, State};
 use dob_design::dynamics::{ClosedForm, Quantity};
 use dob_design::expr::Var;
 use dob_design::rbd;
-use dob_design::robot::{load_file, Robot, Selection};
+use dob_design::robot::Robot;
 use nalgebra::{DMatrix, DVector, Vector3};
 use proptest::prelude::*;
-use std::path::PathBuf;
 
 const TOL: f64 = 1e-10;
 
@@ -131,24 +131,11 @@ proptest! {
     }
 }
 
-fn example(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../examples/urdf")
-        .join(format!("{name}.urdf"))
-}
-
 #[test]
 fn closed_forms_equal_the_numeric_reference_on_the_example_robots() {
     let mut rng = Rng::new(7);
-    for name in [
-        "planar_2link",
-        "scara",
-        "industrial_6dof",
-        "arm_7dof",
-        "prismatic_chain",
-        "gripper_mimic",
-    ] {
-        let robot = load_file(&example(name), &Selection::default()).expect("example loads");
+    for name in EXAMPLES {
+        let robot = example(name);
         for _ in 0..5 {
             let state = random_state(&mut rng, &robot);
             check_against_reference(&robot, &state, &mut rng).unwrap();
