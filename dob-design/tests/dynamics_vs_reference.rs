@@ -4,7 +4,7 @@
 
 mod common;
 
-use common::{proptest_config, random_state, robot_and_state, Rng, State};
+use common::{proptest_config, random_state, relative, robot_and_state, Rng, State, TOL};
 use dob_design::dynamics::{ClosedForm, Quantity};
 use dob_design::expr::Var;
 use dob_design::rbd;
@@ -12,24 +12,6 @@ use dob_design::robot::{load_file, Robot, Selection};
 use nalgebra::{DMatrix, DVector, Vector3};
 use proptest::prelude::*;
 use std::path::PathBuf;
-
-const TOL: f64 = 1e-10;
-
-/// Worst relative difference entry by entry, each entry measured against itself, except that
-/// no entry is asked to be closer than [`ROUNDOFF`] times (1 + the largest reference entry):
-/// an entry that is zero in exact arithmetic comes out of either path as round-off of the
-/// larger terms it is summed from (a few ulps of them), and 1 covers matrices that are zero.
-fn relative(a: &[f64], b: &[f64]) -> f64 {
-    let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let floor = ROUNDOFF * (1.0 + scale) / TOL;
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).abs() / y.abs().max(floor))
-        .fold(0.0, f64::max)
-}
-
-/// About five ulps of a unit-sized sum.
-const ROUNDOFF: f64 = 1e-15;
 
 struct Evaluated {
     m: DMatrix<f64>,

@@ -112,6 +112,16 @@ impl Motion {
         }
     }
 
+    /// The force cross product `self ×* f` (Featherstone's crf): (ω × n + u × f, ω × f).
+    pub fn cross_force(&self, g: &mut Graph, f: &Force) -> Force {
+        let wn = cross(g, &self.ang, &f.ang);
+        let uf = cross(g, &self.lin, &f.lin);
+        Force {
+            ang: add3(g, &wn, &uf),
+            lin: cross(g, &self.ang, &f.lin),
+        }
+    }
+
     /// The power `selfᵀ f`.
     pub fn dot_force(&self, g: &mut Graph, f: &Force) -> Id {
         let a = dot3(g, &self.ang, &f.ang);
@@ -125,6 +135,13 @@ impl Force {
         Force {
             ang: add3(g, &self.ang, &other.ang),
             lin: add3(g, &self.lin, &other.lin),
+        }
+    }
+
+    pub fn scale(&self, g: &mut Graph, s: Id) -> Force {
+        Force {
+            ang: scale3(g, s, &self.ang),
+            lin: scale3(g, s, &self.lin),
         }
     }
 }
@@ -215,6 +232,103 @@ impl RigidInertia {
     }
 }
 
+/// A general symmetric spatial inertia (an articulated-body inertia, Featherstone RBDA §7.2),
+/// about the frame origin, in the block form `[[A, B], [Bᵀ, C]]` acting on (ω, u): the
+/// symmetric angular block A, the general coupling block B and the symmetric linear block C.
+/// A rigid body is the special case A = Ī, B = [h]×, C = m 1.
+#[derive(Clone, Copy)]
+pub struct ArticulatedInertia {
+    pub ang: Sym3,
+    pub coupling: Mat3,
+    pub lin: Sym3,
+}
+
+impl ArticulatedInertia {
+    pub fn from_rigid(g: &mut Graph, inertia: &RigidInertia) -> ArticulatedInertia {
+        let zero = g.zero();
+        let [hx, hy, hz] = inertia.moment;
+        let (nx, ny, nz) = (g.neg(hx), g.neg(hy), g.neg(hz));
+        let m = inertia.mass;
+        ArticulatedInertia {
+            ang: inertia.rot,
+            coupling: [[zero, nz, hy], [hz, zero, nx], [ny, hx, zero]],
+            lin: Sym3 {
+                xx: m,
+                yy: m,
+                zz: m,
+                xy: zero,
+                xz: zero,
+                yz: zero,
+            },
+        }
+    }
+
+    /// `I v` = (A ω + B u, Bᵀ ω + C u).
+    pub fn apply(&self, g: &mut Graph, v: &Motion) -> Force {
+        let aw = self.ang.mul_vec(g, &v.ang);
+        let bu = mat_vec(g, &self.coupling, &v.lin);
+        let btw = mat_t_vec(g, &self.coupling, &v.ang);
+        let cu = self.lin.mul_vec(g, &v.lin);
+        Force {
+            ang: add3(g, &aw, &bu),
+            lin: add3(g, &btw, &cu),
+        }
+    }
+
+    pub fn add(&self, g: &mut Graph, o: &ArticulatedInertia) -> ArticulatedInertia {
+        let mut coupling = self.coupling;
+        for (row, other) in coupling.iter_mut().zip(&o.coupling) {
+            *row = add3(g, row, other);
+        }
+        ArticulatedInertia {
+            ang: self.ang.add(g, &o.ang),
+            coupling,
+            lin: self.lin.add(g, &o.lin),
+        }
+    }
+
+    /// `self − w uᵀ` for a force `w` that is a multiple of `u` (so the result is symmetric and
+    /// only the upper triangles of A and C are formed): the articulated-body update
+    /// I^A − U D⁻¹ Uᵀ with w = U D⁻¹.
+    pub fn sub_outer(&self, g: &mut Graph, w: &Force, u: &Force) -> ArticulatedInertia {
+        let sub = |g: &mut Graph, m: &Sym3, a: &Vec3, b: &Vec3| {
+            let mut full = m.full();
+            for i in 0..3 {
+                for j in i..3 {
+                    let p = g.mul(a[i], b[j]);
+                    full[i][j] = g.sub(full[i][j], p);
+                }
+            }
+            Sym3::from_full(&full)
+        };
+        let mut coupling = self.coupling;
+        for (i, row) in coupling.iter_mut().enumerate() {
+            let p = scale3(g, w.ang[i], &u.lin);
+            *row = sub3(g, row, &p);
+        }
+        ArticulatedInertia {
+            ang: sub(g, &self.ang, &w.ang, &u.ang),
+            coupling,
+            lin: sub(g, &self.lin, &w.lin, &u.lin),
+        }
+    }
+}
+
+/// `[r]× m`, column by column.
+fn cross_columns(g: &mut Graph, r: &Vec3, m: &Mat3) -> Mat3 {
+    let columns: [Vec3; 3] = std::array::from_fn(|j| {
+        let col = [m[0][j], m[1][j], m[2][j]];
+        cross(g, r, &col)
+    });
+    transpose(&columns)
+}
+
+/// `Eᵀ m E`.
+fn rotate_back(g: &mut Graph, e: &Mat3, m: &Mat3) -> Mat3 {
+    let me = mat_mul(g, m, e);
+    mat_mul(g, &transpose(e), &me)
+}
+
 /// A frame change from a parent frame λ to a child frame i: `x_λ = Eᵀ x_i + r`
 /// (E rotates parent coordinates into child coordinates; r is the child origin in λ).
 #[derive(Clone, Copy)]
@@ -268,6 +382,40 @@ impl Transform {
             mass: inertia.mass,
             moment,
             rot: Sym3::from_full(&out),
+        }
+    }
+
+    /// A child-frame articulated inertia in parent coordinates, Xᵀ I X with X the motion
+    /// transform: with A', B', C' the blocks rotated by Eᵀ (·) E, T = [r]× C' and
+    /// P = [r]× B'ᵀ, the blocks become A' + P + Pᵀ − T [r]×, B' + T and C'.
+    pub fn articulated_back(
+        &self,
+        g: &mut Graph,
+        inertia: &ArticulatedInertia,
+    ) -> ArticulatedInertia {
+        let a = rotate_back(g, &self.e, &inertia.ang.full());
+        let b = rotate_back(g, &self.e, &inertia.coupling);
+        let c = rotate_back(g, &self.e, &inertia.lin.full());
+        let t = cross_columns(g, &self.r, &c);
+        let p = cross_columns(g, &self.r, &transpose(&b));
+        // Row i of T [r]× is (row i of T) × r.
+        let t_r: [Vec3; 3] = std::array::from_fn(|i| cross(g, &t[i], &self.r));
+        let mut ang = a;
+        for i in 0..3 {
+            for j in i..3 {
+                let pp = g.add(p[i][j], p[j][i]);
+                let shift = g.sub(pp, t_r[i][j]);
+                ang[i][j] = g.add(a[i][j], shift);
+            }
+        }
+        let mut coupling = b;
+        for (row, t_row) in coupling.iter_mut().zip(&t) {
+            *row = add3(g, row, t_row);
+        }
+        ArticulatedInertia {
+            ang: Sym3::from_full(&ang),
+            coupling,
+            lin: Sym3::from_full(&c),
         }
     }
 }

@@ -6,6 +6,7 @@
 //! Inputs are [`Var`]s: q, q̇ (`Qd`), q̇r (`Qdr`), q̈r (`Qddr`), the applied torque τ (`Tau`) and
 //! the disturbance estimate τ̂d (`TauHat`); gravity is a constant of the derivation.
 
+mod aba;
 mod accel;
 mod algebra;
 mod constants;
@@ -57,6 +58,20 @@ impl Quantity {
     }
 }
 
+/// How the closed form of â (eq. (3)) is derived (issue 3 §2). [`ClosedForm::derive_snapped`]
+/// builds every method that applies to the robot in the same graph and keeps the one with the
+/// smaller operation count ([`crate::expr::OpCount::total`] of the â outputs alone, shared
+/// subexpressions counted once); see [`ClosedForm::accel_method`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AccelMethod {
+    /// M⁻¹ (τ − τ̂d − (C q̇ + G)) by a symbolic LᵀDL factorisation of the closed-form M
+    /// (module `accel`). Applies to every robot.
+    Ltdl,
+    /// The articulated-body algorithm traced through the graph with applied forces τ − τ̂d
+    /// (module `aba`). Not for robots with mimic bodies, whose constraint ABA cannot express.
+    ArticulatedBody,
+}
+
 /// The closed forms of one robot, sharing one graph.
 pub struct ClosedForm {
     pub graph: Graph,
@@ -66,7 +81,15 @@ pub struct ClosedForm {
     pub coriolis: Vec<Vec<Id>>,
     pub gravity: Vec<Id>,
     pub tau_ref: Vec<Id>,
+    /// â by [`ClosedForm::accel_method`].
     pub accel: Vec<Id>,
+    /// The cheaper method of â for this robot (ties go to [`AccelMethod::Ltdl`]); robots with
+    /// mimic bodies always get `Ltdl`.
+    pub accel_method: AccelMethod,
+    /// â by LᵀDL.
+    accel_ltdl: Vec<Id>,
+    /// â by ABA, unless the robot has mimic bodies.
+    accel_aba: Option<Vec<Id>>,
 }
 
 impl ClosedForm {
@@ -144,13 +167,19 @@ impl ClosedForm {
                 gravity,
             },
         );
-        let rhs: Vec<Id> = (0..n)
-            .map(|i| {
-                let t = g.sub(tau[i], bias[i]);
-                g.sub(t, tau_hat[i])
-            })
-            .collect();
-        let accel = accel::solve(&mut g, &mass, &rhs);
+        let applied: Vec<Id> = (0..n).map(|i| g.sub(tau[i], tau_hat[i])).collect();
+        let rhs: Vec<Id> = (0..n).map(|i| g.sub(applied[i], bias[i])).collect();
+        let accel_ltdl = accel::solve(&mut g, &mass, &rhs);
+        let accel_aba = aba::accelerations(&mut g, &tree, &qd, &applied, &gravity);
+        let cost = |x: &[Id]| {
+            Tape::new(&g, &numbered(Quantity::Accel.key(), x))
+                .op_count()
+                .total
+        };
+        let (accel_method, accel) = match &accel_aba {
+            Some(x) if cost(x) < cost(&accel_ltdl) => (AccelMethod::ArticulatedBody, x.clone()),
+            _ => (AccelMethod::Ltdl, accel_ltdl.clone()),
+        };
         ClosedForm {
             graph: g,
             dof: n,
@@ -159,18 +188,25 @@ impl ClosedForm {
             gravity: gravity_torques,
             tau_ref,
             accel,
+            accel_method,
+            accel_ltdl,
+            accel_aba,
+        }
+    }
+
+    /// â by `method`, or `None` when the method does not apply to the robot
+    /// ([`AccelMethod::ArticulatedBody`] with mimic bodies). Both forms live in
+    /// [`ClosedForm::graph`], so they can be lowered and compared side by side.
+    pub fn accel_by(&self, method: AccelMethod) -> Option<&[Id]> {
+        match method {
+            AccelMethod::Ltdl => Some(&self.accel_ltdl),
+            AccelMethod::ArticulatedBody => self.accel_aba.as_deref(),
         }
     }
 
     /// The named outputs of a quantity (1-based names: `M[1][1]`, `C[1][2]`, `G[1]`, …).
     pub fn outputs(&self, quantity: Quantity) -> Vec<(String, Id)> {
-        let key = quantity.key();
-        let vector = |v: &[Id]| -> Vec<(String, Id)> {
-            v.iter()
-                .enumerate()
-                .map(|(i, &id)| (format!("{key}[{}]", i + 1), id))
-                .collect()
-        };
+        let vector = |v: &[Id]| numbered(quantity.key(), v);
         match quantity {
             Quantity::Mass => (0..self.dof)
                 .flat_map(|i| (0..=i).map(move |j| (i, j)))
@@ -196,4 +232,12 @@ impl ClosedForm {
         let outputs: Vec<(String, Id)> = quantities.iter().flat_map(|&q| self.outputs(q)).collect();
         Tape::new(&self.graph, &outputs)
     }
+}
+
+/// `key[1]`, `key[2]`, … for the entries of a vector quantity.
+fn numbered(key: &str, v: &[Id]) -> Vec<(String, Id)> {
+    v.iter()
+        .enumerate()
+        .map(|(i, &id)| (format!("{key}[{}]", i + 1), id))
+        .collect()
 }

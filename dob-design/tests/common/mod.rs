@@ -277,6 +277,26 @@ pub fn max_diff(a: &[f64], b: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// The agreement asked of a closed form with the numeric reference (issue 3 §3), in the
+/// measure of [`relative`].
+pub const TOL: f64 = 1e-10;
+
+/// About five ulps of a unit-sized sum.
+pub const ROUNDOFF: f64 = 1e-15;
+
+/// Worst relative difference entry by entry, each entry measured against itself, except that
+/// no entry is asked to be closer than [`ROUNDOFF`] times (1 + the largest reference entry):
+/// an entry that is zero in exact arithmetic comes out of either path as round-off of the
+/// larger terms it is summed from (a few ulps of them), and 1 covers matrices that are zero.
+pub fn relative(a: &[f64], b: &[f64]) -> f64 {
+    let scale = b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let floor = ROUNDOFF * (1.0 + scale) / TOL;
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs() / y.abs().max(floor))
+        .fold(0.0, f64::max)
+}
+
 /// Largest absolute entry.
 pub fn max_abs(a: &[f64]) -> f64 {
     a.iter().map(|x| x.abs()).fold(0.0, f64::max)

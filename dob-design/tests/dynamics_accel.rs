@@ -1,0 +1,155 @@
+//! Both closed forms of â = M⁻¹ (τ − C q̇ − G − τ̂d) (controller.md eq. (3), issue 3 §2) — the
+//! LᵀDL solve and the articulated-body pass — against the numeric reference
+//! `rbd::forward_dynamics` to 1e-10 relative, on random trees and on the example robots; the
+//! choice between them (the cheaper by operation count; LᵀDL for mimic robots).
+
+mod common;
+
+use common::{
+    proptest_config, random_robot, random_state, relative, robot_and_state, Rng, RobotOptions,
+    State, TOL,
+};
+use dob_design::dynamics::{AccelMethod, ClosedForm};
+use dob_design::expr::{Id, Tape, Var};
+use dob_design::rbd;
+use dob_design::robot::{load_file, Robot, Selection};
+use nalgebra::Vector3;
+use proptest::prelude::*;
+use std::path::PathBuf;
+
+const METHODS: [AccelMethod; 2] = [AccelMethod::Ltdl, AccelMethod::ArticulatedBody];
+
+fn gravity() -> Vector3<f64> {
+    Vector3::new(0.3, -0.2, -9.81)
+}
+
+fn tape(closed: &ClosedForm, accel: &[Id]) -> Tape {
+    let named: Vec<(String, Id)> = accel
+        .iter()
+        .enumerate()
+        .map(|(i, &id)| (format!("accel[{}]", i + 1), id))
+        .collect();
+    Tape::new(&closed.graph, &named)
+}
+
+/// â by `method` against `rbd::forward_dynamics` at `s` with random τ and τ̂d.
+fn check_method(
+    robot: &Robot,
+    closed: &ClosedForm,
+    method: AccelMethod,
+    s: &State,
+    rng: &mut Rng,
+) -> Result<(), String> {
+    let accel = closed
+        .accel_by(method)
+        .ok_or_else(|| format!("{}: no {method:?} form", robot.name))?;
+    let n = robot.dof();
+    let tau = rng.values(n, 20.0);
+    let tau_hat = rng.values(n, 3.0);
+    let got = tape(closed, accel).eval(&|v| match v {
+        Var::Q(i) => s.q[i],
+        Var::Qd(i) => s.qd[i],
+        Var::Tau(i) => tau[i],
+        Var::TauHat(i) => tau_hat[i],
+        Var::Qdr(_) | Var::Qddr(_) => f64::NAN,
+    });
+    let applied: Vec<f64> = tau.iter().zip(&tau_hat).map(|(t, d)| t - d).collect();
+    let want = rbd::forward_dynamics(robot, &s.q, &s.qd, &applied, &gravity());
+    let err = relative(&got, want.as_slice());
+    if err <= TOL {
+        Ok(())
+    } else {
+        Err(format!(
+            "{}: accel by {method:?} differs by {err:e} relative",
+            robot.name
+        ))
+    }
+}
+
+proptest! {
+    #![proptest_config(proptest_config(48))]
+
+    #[test]
+    fn both_methods_equal_the_numeric_reference_on_random_trees(
+        (robot, state) in robot_and_state(7, 0),
+        seed in any::<u64>(),
+    ) {
+        let closed = ClosedForm::derive(&robot, &gravity());
+        let mut rng = Rng::new(seed);
+        for method in METHODS {
+            if let Err(e) = check_method(&robot, &closed, method, &state, &mut rng) {
+                prop_assert!(false, "{}", e);
+            }
+        }
+        prop_assert_eq!(closed.accel_by(closed.accel_method), Some(closed.accel.as_slice()));
+    }
+}
+
+#[test]
+fn mimic_robots_get_the_ltdl_form() {
+    let mut rng = Rng::new(11);
+    for bodies in 2..=6 {
+        let options = RobotOptions {
+            bodies,
+            mimic: 1 + rng.index(2),
+            tree: rng.chance(0.5),
+        };
+        let robot = random_robot(&mut rng, &options);
+        let closed = ClosedForm::derive(&robot, &gravity());
+        assert_eq!(closed.accel_method, AccelMethod::Ltdl);
+        assert!(closed.accel_by(AccelMethod::ArticulatedBody).is_none());
+        let state = random_state(&mut rng, &robot);
+        check_method(&robot, &closed, AccelMethod::Ltdl, &state, &mut rng).unwrap();
+    }
+}
+
+const EXAMPLES: [&str; 6] = [
+    "planar_2link",
+    "scara",
+    "industrial_6dof",
+    "arm_7dof",
+    "prismatic_chain",
+    "gripper_mimic",
+];
+
+fn example(name: &str) -> Robot {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../examples/urdf")
+        .join(format!("{name}.urdf"));
+    load_file(&path, &Selection::default()).expect("example loads")
+}
+
+/// On every example: each applicable method equals the reference, the kept one is the cheaper
+/// (printed with `--nocapture`), and only the mimic gripper lacks the articulated-body form.
+#[test]
+fn the_example_robots_keep_the_cheaper_correct_form() {
+    let mut rng = Rng::new(7);
+    println!("robot            LtDL ops   ABA ops   kept");
+    for name in EXAMPLES {
+        let robot = example(name);
+        let closed = ClosedForm::derive(&robot, &gravity());
+        let counts = METHODS.map(|m| {
+            closed
+                .accel_by(m)
+                .map(|x| tape(&closed, x).op_count().total)
+        });
+        let has_mimic = name == "gripper_mimic";
+        assert_eq!(counts[1].is_none(), has_mimic, "{name}");
+        for (method, count) in METHODS.iter().zip(&counts) {
+            if count.is_some() {
+                for _ in 0..5 {
+                    let state = random_state(&mut rng, &robot);
+                    check_method(&robot, &closed, *method, &state, &mut rng).unwrap();
+                }
+            }
+        }
+        let kept = tape(&closed, &closed.accel).op_count().total;
+        assert_eq!(Some(kept), counts.iter().flatten().min().copied(), "{name}");
+        println!(
+            "{name:16} {:>8} {:>9}   {:?}",
+            counts[0].map_or("-".to_string(), |c| c.to_string()),
+            counts[1].map_or("-".to_string(), |c| c.to_string()),
+            closed.accel_method
+        );
+    }
+}
