@@ -103,6 +103,26 @@ fn mimic_robots_get_the_ltdl_form() {
     }
 }
 
+/// ABA is O(n) and the LᵀDL route O(n³) (Featherstone RBDA §10.4 puts the crossover near ten
+/// bodies for general geometry), so a long chain with general axes keeps the articulated-body
+/// form — and the two still agree with the reference there.
+#[test]
+fn a_long_general_chain_keeps_the_articulated_body_form() {
+    let mut rng = Rng::new(5);
+    let options = RobotOptions {
+        bodies: 16,
+        mimic: 0,
+        tree: false,
+    };
+    let robot = random_robot(&mut rng, &options);
+    let closed = ClosedForm::derive(&robot, &gravity());
+    assert_eq!(closed.accel_method, AccelMethod::ArticulatedBody);
+    let state = random_state(&mut rng, &robot);
+    for method in METHODS {
+        check_method(&robot, &closed, method, &state, &mut rng).unwrap();
+    }
+}
+
 const EXAMPLES: [&str; 6] = [
     "planar_2link",
     "scara",

@@ -8,8 +8,11 @@
 //!    the transform;
 //! 3. from the root with a_0 = (0, −g): a' = X a_λ + c, q̈ = D⁻¹ u − (U D⁻¹)ᵀ a', a = a' + S q̈.
 //!
-//! Articulated inertias are general symmetric 6×6 ([`ArticulatedInertia`]). ABA cannot express
-//! the mimic constraint, so for robots with mimic bodies there is no articulated-body form.
+//! Articulated inertias are general symmetric 6×6 ([`ArticulatedInertia`]). Two exact identities
+//! the graph cannot see are imposed where a joint's subspace S is a coordinate direction
+//! (snapped URDF axes usually are): I^a S = 0 (a zero row and column of I^a) and
+//! Sᵀ p^a = τ_i. ABA cannot express the mimic constraint, so for robots with mimic bodies
+//! there is no articulated-body form.
 
 use super::algebra::{ArticulatedInertia, Force, Motion, Vec3};
 use super::kinematics::TreeModel;
@@ -52,13 +55,7 @@ pub fn accelerations(
     }
     // Per body: U D⁻¹ and D⁻¹ u, all that pass 3 needs.
     let zero = g.zero();
-    let mut w = vec![
-        Force {
-            ang: base_v.ang,
-            lin: base_v.lin,
-        };
-        n
-    ];
+    let mut w = vec![Force::zero(g); n];
     let mut u_d = vec![zero; n];
     for i in (0..n).rev() {
         let s = tree.subspace(g, i);
@@ -72,10 +69,23 @@ pub fn accelerations(
         u_d[i] = g.mul(inv_d, u);
         if let Some(p) = tree.bodies[i].parent {
             let x = &tree.bodies[i].transform;
-            let joint_inertia = inertia[i].sub_outer(g, &w[i], &big_u);
+            let mut joint_inertia = inertia[i].sub_outer(g, &w[i], &big_u);
+            let axis = coordinate_axis(g, &s);
+            if let Some((k, _)) = axis {
+                joint_inertia = joint_inertia.without_coordinate(g, k);
+            }
             let ic = joint_inertia.apply(g, &c[i]);
             let uu = big_u.scale(g, u_d[i]);
-            let joint_bias = bias[i].add(g, &ic).add(g, &uu);
+            let mut joint_bias = bias[i].add(g, &ic).add(g, &uu);
+            // Sᵀ p^a = Sᵀ p^A + Sᵀ I^a c + u = τ_i exactly.
+            if let Some((k, sign)) = axis {
+                let tau = g.mul(sign, applied[coords[i]]);
+                if k < 3 {
+                    joint_bias.ang[k] = tau;
+                } else {
+                    joint_bias.lin[k - 3] = tau;
+                }
+            }
             let moved = x.articulated_back(g, &joint_inertia);
             inertia[p] = inertia[p].add(g, &moved);
             let moved = x.apply_force_back(g, &joint_bias);
@@ -97,4 +107,19 @@ pub fn accelerations(
         a.push(a_prime.add(g, &s_qdd));
     }
     Some(qdd)
+}
+
+/// `Some((k, s_k))` when the motion subspace `s` has the single non-zero component k
+/// (0–2 angular, 3–5 linear), necessarily ±1 for a unit axis.
+fn coordinate_axis(g: &Graph, s: &Motion) -> Option<(usize, Id)> {
+    let mut nonzero = s
+        .ang
+        .iter()
+        .chain(&s.lin)
+        .enumerate()
+        .filter(|(_, &x)| !g.is_zero(x));
+    match (nonzero.next(), nonzero.next()) {
+        (Some((k, &x)), None) => Some((k, x)),
+        _ => None,
+    }
 }

@@ -131,6 +131,13 @@ impl Motion {
 }
 
 impl Force {
+    pub fn zero(g: &Graph) -> Force {
+        Force {
+            ang: zero3(g),
+            lin: zero3(g),
+        }
+    }
+
     pub fn add(&self, g: &mut Graph, other: &Force) -> Force {
         Force {
             ang: add3(g, &self.ang, &other.ang),
@@ -311,6 +318,34 @@ impl ArticulatedInertia {
             coupling,
             lin: sub(g, &self.lin, &w.lin, &u.lin),
         }
+    }
+}
+
+impl ArticulatedInertia {
+    /// The same inertia with row and column `k` of the 6×6 matrix (0–2 angular, 3–5 linear)
+    /// set to exactly zero: for a joint whose motion subspace is the coordinate direction k,
+    /// I^a S = U − U D⁻¹ D = 0, which the graph cannot see by itself.
+    pub fn without_coordinate(&self, g: &Graph, k: usize) -> ArticulatedInertia {
+        let zero = g.zero();
+        let clear = |m: &Sym3, l: usize| {
+            let mut full = m.full();
+            for j in 0..3 {
+                full[l][j] = zero;
+                full[j][l] = zero;
+            }
+            Sym3::from_full(&full)
+        };
+        let mut out = *self;
+        if k < 3 {
+            out.ang = clear(&self.ang, k);
+            out.coupling[k] = [zero; 3];
+        } else {
+            out.lin = clear(&self.lin, k - 3);
+            for row in &mut out.coupling {
+                row[k - 3] = zero;
+            }
+        }
+        out
     }
 }
 
