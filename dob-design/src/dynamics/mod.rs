@@ -62,9 +62,11 @@ impl Quantity {
 /// builds every method that applies to the robot in the same graph and keeps the one with the
 /// smaller operation count ([`crate::expr::OpCount::total`] of the â outputs alone, shared
 /// subexpressions counted once); see [`ClosedForm::accel_method`]. Measured: LᵀDL is cheaper
-/// on every example robot (up to 7 joints; CRBA and the Newton–Euler bias fold the URDFs'
-/// sparse geometry well), ABA on long chains of general geometry (from about 12 bodies), as
-/// its O(n) against O(n³) predicts.
+/// for the 6- and 7-joint example arms by 10–25 % (CRBA and the Newton–Euler bias fold the
+/// URDFs' sparse geometry well) and for branched trees (no fill-in), the two are within a few
+/// operations on 2–4-joint robots (the SCARA under vertical gravity goes to ABA), and ABA wins
+/// on long chains of general geometry (from about 12 bodies), as its O(n) against O(n³)
+/// predicts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum AccelMethod {
     /// M⁻¹ (τ − τ̂d − (C q̇ + G)) by a symbolic LᵀDL factorisation of the closed-form M
