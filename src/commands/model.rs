@@ -4,7 +4,7 @@ use crate::args::{DynamicsPath, Format, ModelArgs, SelectionArgs};
 use crate::error::CliError;
 use crate::output::emit;
 use crate::states::{read_states, EvalOutput, EvaluatedState, State};
-use dob_design::dynamics::{ClosedForm, Quantity};
+use dob_design::dynamics::{AccelMethod, ClosedForm, Quantity};
 use dob_design::expr::Var;
 use dob_design::rbd;
 use dob_design::robot::{self, Coord, JointKind, Robot, Selection};
@@ -355,9 +355,13 @@ fn stats(robot: &Robot, gravity: &Vector3<f64>, snap: f64, json: bool) -> Result
         return Ok(format!("{report}\n"));
     }
     let mut out = String::new();
+    let method = match closed.accel_method {
+        AccelMethod::Ltdl => "an LTDL factorisation of M",
+        AccelMethod::ArticulatedBody => "an articulated-body pass",
+    };
     let _ = writeln!(
         out,
-        "robot '{}': {} joints, derived in {:.4} s",
+        "robot '{}': {} joints, derived in {:.4} s; accel by {method} (the cheaper)",
         robot.name,
         robot.dof(),
         seconds
