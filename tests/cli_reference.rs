@@ -1,7 +1,8 @@
 //! `dob model --eval` against Pinocchio (issue 2 and 3, "Done when"): for every fixture of
-//! `tests/data/reference/` (Pinocchio 4.1 on the example robots and on real robots' own URDF
-//! files, see `tests/reference/README.md`), both the closed forms (the default) and the numeric
-//! reference agree with it to 1e-9 relative, M, C, G and τ entry by entry.
+//! `tests/data/reference/` (Pinocchio 4.1 on the example robots, on real robots' own URDF files
+//! and on random robots of `tests/data/random/`, see `tests/reference/README.md`), both the
+//! closed forms (the default) and the numeric reference agree with it to 1e-9 relative, M, C, G
+//! and τ entry by entry.
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
@@ -19,9 +20,14 @@ fn root() -> PathBuf {
 
 fn urdf_of(fixture: &Path) -> PathBuf {
     let name = fixture.file_stem().unwrap().to_string_lossy().into_owned();
-    match name.strip_prefix("example_") {
-        Some(example) => root().join("examples/urdf").join(format!("{example}.urdf")),
-        None => root().join("tests/data/real").join(format!("{name}.urdf")),
+    if let Some(example) = name.strip_prefix("example_") {
+        root().join("examples/urdf").join(format!("{example}.urdf"))
+    } else if name.starts_with("random_") {
+        root()
+            .join("tests/data/random")
+            .join(format!("{name}.urdf"))
+    } else {
+        root().join("tests/data/real").join(format!("{name}.urdf"))
     }
 }
 
