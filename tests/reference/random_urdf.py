@@ -181,18 +181,19 @@ class Generator:
     # --- the robot -----------------------------------------------------------------------
     def build(self):
         rng = self.rng
-        links = {}  # name -> {"inertial": lines or None, "shapes": lines}
+        links = {}  # name -> {"inertial": lines or None, "box": has a box inertia, "shapes": lines}
         joints = []  # dicts: name, type, parent, child, mimic
         parent_of = {}
 
         def add_link(name, massive):
             if massive is None:
                 u = rng.random()
-                inertial = (self.inertial() if u < 0.65 else
-                            self.point_mass() if u < 0.72 else None)
+                box = u < 0.65
+                inertial = self.inertial() if box else self.point_mass() if u < 0.72 else None
             else:
+                box = massive
                 inertial = self.inertial() if massive else None
-            links[name] = {"inertial": inertial, "shapes": self.shapes(name)}
+            links[name] = {"inertial": inertial, "box": box, "shapes": self.shapes(name)}
 
         def add_joint(kind, parent, child):
             count = sum(j["type"] in MOVABLE for j in joints)
@@ -245,12 +246,8 @@ class Generator:
         """Deepest joints first: a subtree without a box-inertia link gets one at its top."""
         for j in reversed(movable):
             below = self.descendants(j["child"], joints)
-            if not any(links[l]["inertial"] and self.is_box(links[l]) for l in below):
-                links[j["child"]]["inertial"] = self.inertial()
-
-    @staticmethod
-    def is_box(link):
-        return not any('ixx="0"' in line and 'iyy="0"' in line for line in link["inertial"])
+            if not any(links[l]["box"] for l in below):
+                links[j["child"]].update(inertial=self.inertial(), box=True)
 
     def add_mimics(self, movable, parent_of):
         """Some joints follow another of their kind (revolute/continuous or prismatic)."""
@@ -278,8 +275,6 @@ class Generator:
             offset = None if rng.random() < 0.4 else rng.uniform(-0.5, 0.5)
             j["mimic"] = (master["name"], mult, offset)
             j["mimic_of"] = master
-        if all(j["mimic"] for j in movable):
-            movable[0]["mimic"] = None
 
     @staticmethod
     def mimic_reaches(m, j):
@@ -287,7 +282,7 @@ class Generator:
         while m is not None:
             if m is j:
                 return True
-            m = m.get("mimic_of") if m["mimic"] else None
+            m = m.get("mimic_of")
         return False
 
     @staticmethod
