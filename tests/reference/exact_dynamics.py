@@ -23,7 +23,8 @@ import xml.etree.ElementTree as ET
 
 import mpmath as mp
 
-from pinocchio_reference import MOVABLE, depth_first_movable, read_urdf
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree from the import below
+from pinocchio_reference import MOVABLE, depth_first_movable, read_urdf  # noqa: E402
 
 mp.mp.dps = 50
 STEP = mp.mpf("1e-20")
