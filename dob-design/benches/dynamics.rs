@@ -1,0 +1,200 @@
+//! Closed-form dynamics (issue 3 §5): derivation time per example robot, and each lowered
+//! tape (`Tape::eval_into`) against the numeric reference `rbd` computing the same quantity,
+//! side by side in one criterion group. See `benches/README.md` for how to run and the numbers.
+
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use dob_design::dynamics::{ClosedForm, Quantity};
+use dob_design::expr::{Tape, Var};
+use dob_design::rbd;
+use dob_design::robot::{load_file, Robot, Selection};
+use nalgebra::{DMatrix, DVector, Vector3};
+use std::path::Path;
+
+/// The example robots of `examples/urdf/`.
+const ROBOTS: [&str; 6] = [
+    "planar_2link",
+    "scara",
+    "industrial_6dof",
+    "arm_7dof",
+    "prismatic_chain",
+    "gripper_mimic",
+];
+
+/// Relative agreement demanded of tape and reference before their times are compared: the
+/// bench must time two computations of the same thing.
+const AGREEMENT: f64 = 1e-9;
+
+fn gravity() -> Vector3<f64> {
+    Vector3::new(0.0, 0.0, -9.81)
+}
+
+fn load(name: &str) -> Robot {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../examples/urdf")
+        .join(format!("{name}.urdf"));
+    load_file(&path, &Selection::default())
+        .unwrap_or_else(|e| panic!("cannot load {}: {e}", path.display()))
+}
+
+/// One fixed random state: every input of every quantity.
+struct State {
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    qdr: Vec<f64>,
+    qddr: Vec<f64>,
+    tau: Vec<f64>,
+    tau_hat: Vec<f64>,
+}
+
+impl State {
+    /// Values uniform in [−1, 1] from a fixed-seed SplitMix64, the same on every run.
+    fn random(dof: usize) -> State {
+        let mut seed: u64 = 0x5eed_d0b0;
+        let mut next = move || {
+            seed = seed.wrapping_add(0x9e37_79b9_7f4a_7c15);
+            let mut z = seed;
+            z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+            z ^= z >> 31;
+            2.0 * (z >> 11) as f64 / (1u64 << 53) as f64 - 1.0
+        };
+        let mut vector = || (0..dof).map(|_| next()).collect::<Vec<f64>>();
+        State {
+            q: vector(),
+            qd: vector(),
+            qdr: vector(),
+            qddr: vector(),
+            tau: vector(),
+            tau_hat: vector(),
+        }
+    }
+
+    fn value(&self, var: Var) -> f64 {
+        match var {
+            Var::Q(i) => self.q[i],
+            Var::Qd(i) => self.qd[i],
+            Var::Qdr(i) => self.qdr[i],
+            Var::Qddr(i) => self.qddr[i],
+            Var::Tau(i) => self.tau[i],
+            Var::TauHat(i) => self.tau_hat[i],
+        }
+    }
+}
+
+/// What a reference function returns, untouched so that the bench times the call alone.
+enum Numeric {
+    Matrix(DMatrix<f64>),
+    Vector(DVector<f64>),
+}
+
+/// The numeric reference of `quantity` at `s`.
+fn reference(robot: &Robot, s: &State, quantity: Quantity) -> Numeric {
+    match quantity {
+        Quantity::Mass => Numeric::Matrix(rbd::mass_matrix(robot, &s.q)),
+        Quantity::Coriolis => Numeric::Matrix(rbd::coriolis_matrix(robot, &s.q, &s.qd)),
+        Quantity::Gravity => Numeric::Vector(rbd::gravity_torques(robot, &s.q, &gravity())),
+        Quantity::TauRef => Numeric::Vector(tau_ref_from_matrices(robot, s)),
+        Quantity::Accel => Numeric::Vector(accel(robot, s)),
+    }
+}
+
+/// τ_ref = M q̈r + C q̇r + G from the reference matrices.
+fn tau_ref_from_matrices(robot: &Robot, s: &State) -> DVector<f64> {
+    rbd::mass_matrix(robot, &s.q) * DVector::from_column_slice(&s.qddr)
+        + rbd::coriolis_matrix(robot, &s.q, &s.qd) * DVector::from_column_slice(&s.qdr)
+        + rbd::gravity_torques(robot, &s.q, &gravity())
+}
+
+/// â = M⁻¹ (τ − C q̇ − G − τ̂d) of eq. (3): forward dynamics under the torque τ − τ̂d.
+fn accel(robot: &Robot, s: &State) -> DVector<f64> {
+    let net: Vec<f64> = s.tau.iter().zip(&s.tau_hat).map(|(t, d)| t - d).collect();
+    rbd::forward_dynamics(robot, &s.q, &s.qd, &net, &gravity())
+}
+
+impl Numeric {
+    /// The entries in the order of [`ClosedForm::outputs`]: M's lower triangle and C by rows.
+    fn in_output_order(&self, quantity: Quantity) -> Vec<f64> {
+        match (self, quantity) {
+            (Numeric::Matrix(m), Quantity::Mass) => (0..m.nrows())
+                .flat_map(|i| (0..=i).map(move |j| m[(i, j)]))
+                .collect(),
+            (Numeric::Matrix(m), _) => (0..m.nrows())
+                .flat_map(|i| (0..m.ncols()).map(move |j| m[(i, j)]))
+                .collect(),
+            (Numeric::Vector(v), _) => v.as_slice().to_vec(),
+        }
+    }
+}
+
+/// Panics unless the tape and the reference agree to [`AGREEMENT`] relative to the largest
+/// reference entry (at least 1).
+fn check_agreement(name: &str, closed: &[f64], numeric: &[f64]) {
+    let scale = numeric.iter().fold(1.0_f64, |a, x| a.max(x.abs()));
+    let worst = closed
+        .iter()
+        .zip(numeric)
+        .fold(0.0_f64, |a, (x, y)| a.max((x - y).abs()));
+    assert!(
+        closed.len() == numeric.len() && worst <= AGREEMENT * scale,
+        "{name}: closed form and reference disagree (max error {worst:e}, scale {scale:e})"
+    );
+}
+
+/// Everything `ClosedForm` delivers: the derivation and the five lowered tapes.
+fn derive_and_lower(robot: &Robot) -> (ClosedForm, Vec<Tape>) {
+    let cf = ClosedForm::derive(robot, &gravity());
+    let tapes = Quantity::ALL.iter().map(|&q| cf.tape(q)).collect();
+    (cf, tapes)
+}
+
+fn bench_derive(c: &mut Criterion) {
+    let mut group = c.benchmark_group("derive");
+    group.sample_size(10);
+    for name in ROBOTS {
+        let robot = load(name);
+        group.bench_function(name, |b| b.iter(|| derive_and_lower(black_box(&robot))));
+    }
+    group.finish();
+}
+
+fn bench_eval(c: &mut Criterion) {
+    for name in ROBOTS {
+        let robot = load(name);
+        let s = State::random(robot.dof());
+        let (_, tapes) = derive_and_lower(&robot);
+        for (quantity, tape) in Quantity::ALL.into_iter().zip(&tapes) {
+            let input: Vec<f64> = tape.inputs().iter().map(|&v| s.value(v)).collect();
+            let mut scratch = Vec::new();
+            let mut out = vec![0.0; tape.outputs().len()];
+            tape.eval_into(&input, &mut scratch, &mut out);
+            let id = format!("eval/{name}/{}", quantity.key());
+            check_agreement(
+                &id,
+                &out,
+                &reference(&robot, &s, quantity).in_output_order(quantity),
+            );
+
+            let mut group = c.benchmark_group(&id);
+            group.bench_function("closed_form", |b| {
+                b.iter(|| {
+                    tape.eval_into(black_box(&input), &mut scratch, &mut out);
+                    black_box(&mut out);
+                })
+            });
+            group.bench_function("numeric", |b| {
+                b.iter(|| reference(black_box(&robot), black_box(&s), quantity))
+            });
+            if quantity == Quantity::TauRef {
+                group.bench_function("numeric_rnea", |b| {
+                    b.iter(|| {
+                        rbd::inverse_dynamics(black_box(&robot), &s.q, &s.qd, &s.qddr, &gravity())
+                    })
+                });
+            }
+            group.finish();
+        }
+    }
+}
+
+criterion_group!(benches, bench_derive, bench_eval);
+criterion_main!(benches);
