@@ -7,6 +7,7 @@ mod diff;
 mod graph;
 mod interval;
 mod print;
+mod program;
 mod tape;
 #[cfg(test)]
 mod testing;

@@ -9,6 +9,7 @@
 
 use super::graph::{Graph, Id, Node, Var};
 use super::interval::Interval;
+use super::program::Program;
 use std::collections::HashMap;
 
 /// An operand of an [`Op`].
@@ -61,57 +62,8 @@ pub struct Tape {
     ops: Vec<Op>,
     names: Vec<String>,
     results: Vec<Operand>,
+    program: Program,
 }
-
-/// A number type the tape can be evaluated in (f64 and [`Interval`]).
-pub(crate) trait Arith: Copy {
-    fn constant(x: f64) -> Self;
-    fn add(self, o: Self) -> Self;
-    fn sub(self, o: Self) -> Self;
-    fn mul(self, o: Self) -> Self;
-    fn div(self, o: Self) -> Self;
-    fn neg(self) -> Self;
-    fn sqrt(self) -> Self;
-    fn sin(self) -> Self;
-    fn cos(self) -> Self;
-}
-
-macro_rules! impl_arith {
-    ($t:ty, $constant:expr) => {
-        impl Arith for $t {
-            fn constant(x: f64) -> Self {
-                $constant(x)
-            }
-            fn add(self, o: Self) -> Self {
-                self + o
-            }
-            fn sub(self, o: Self) -> Self {
-                self - o
-            }
-            fn mul(self, o: Self) -> Self {
-                self * o
-            }
-            fn div(self, o: Self) -> Self {
-                self / o
-            }
-            fn neg(self) -> Self {
-                -self
-            }
-            fn sqrt(self) -> Self {
-                <$t>::sqrt(self)
-            }
-            fn sin(self) -> Self {
-                <$t>::sin(self)
-            }
-            fn cos(self) -> Self {
-                <$t>::cos(self)
-            }
-        }
-    };
-}
-
-impl_arith!(f64, |x| x);
-impl_arith!(Interval, Interval::point);
 
 /// A node as it is lowered: a graph node, or a sum with a negated operand turned into a
 /// subtraction of the negation's argument.
@@ -198,11 +150,12 @@ impl Tape {
             operand[i] = Some(Operand::Temp(ops.len()));
             ops.push(op);
         }
-        let results = outputs
+        let results: Vec<Operand> = outputs
             .iter()
             .map(|&(_, id)| operand[id.index()].expect("outputs are lowered"))
             .collect();
         Tape {
+            program: Program::new(inputs.len(), &ops, &results),
             inputs,
             ops,
             names: outputs.iter().map(|(name, _)| name.clone()).collect(),
@@ -234,59 +187,44 @@ impl Tape {
     pub fn eval(&self, input: &dyn Fn(Var) -> f64) -> Vec<f64> {
         let x: Vec<f64> = self.inputs.iter().map(|&v| input(v)).collect();
         let mut out = vec![0.0; self.results.len()];
-        self.run(&x, &mut Vec::new(), &mut out);
+        self.program.run(&x, &mut Vec::new(), &mut out);
         out
     }
 
     /// Evaluate in f64, the fast path: `input[i]` is the value of `inputs()[i]`, `out` gets one
-    /// value per output. No allocation once `scratch` has grown to the number of operations.
+    /// value per output. No allocation once `scratch` has grown to the number of constants,
+    /// inputs and operations.
     ///
     /// # Panics
     /// If `input` or `out` has the wrong length (a bug of the caller).
     pub fn eval_into(&self, input: &[f64], scratch: &mut Vec<f64>, out: &mut [f64]) {
-        self.run(input, scratch, out);
+        self.program.run(input, scratch, out);
     }
 
     /// Evaluate in outward-rounded interval arithmetic: the result encloses the value of each
     /// output for every input point in the given intervals.
     pub fn eval_interval(&self, input: &dyn Fn(Var) -> Interval) -> Vec<Interval> {
         let x: Vec<Interval> = self.inputs.iter().map(|&v| input(v)).collect();
-        let mut out = vec![Interval::point(0.0); self.results.len()];
-        self.run(&x, &mut Vec::new(), &mut out);
-        out
-    }
-
-    /// The evaluator shared by every number type.
-    fn run<T: Arith>(&self, input: &[T], scratch: &mut Vec<T>, out: &mut [T]) {
-        assert_eq!(input.len(), self.inputs.len(), "one value per tape input");
-        assert_eq!(out.len(), self.results.len(), "one slot per tape output");
-        scratch.clear();
-        scratch.reserve(self.ops.len());
+        let mut temps: Vec<Interval> = Vec::with_capacity(self.ops.len());
+        let get = |o: Operand, temps: &[Interval]| match o {
+            Operand::Const(c) => Interval::point(c),
+            Operand::Input(i) => x[i],
+            Operand::Temp(k) => temps[k],
+        };
         for op in &self.ops {
-            let get = |o: Operand| match o {
-                Operand::Const(c) => T::constant(c),
-                Operand::Input(i) => input[i],
-                Operand::Temp(k) => scratch[k],
-            };
             let v = match *op {
-                Op::Add(a, b) => get(a).add(get(b)),
-                Op::Sub(a, b) => get(a).sub(get(b)),
-                Op::Mul(a, b) => get(a).mul(get(b)),
-                Op::Div(a, b) => get(a).div(get(b)),
-                Op::Neg(a) => get(a).neg(),
-                Op::Sqrt(a) => get(a).sqrt(),
-                Op::Sin(a) => get(a).sin(),
-                Op::Cos(a) => get(a).cos(),
+                Op::Add(a, b) => get(a, &temps) + get(b, &temps),
+                Op::Sub(a, b) => get(a, &temps) - get(b, &temps),
+                Op::Mul(a, b) => get(a, &temps) * get(b, &temps),
+                Op::Div(a, b) => get(a, &temps) / get(b, &temps),
+                Op::Neg(a) => -get(a, &temps),
+                Op::Sqrt(a) => get(a, &temps).sqrt(),
+                Op::Sin(a) => get(a, &temps).sin(),
+                Op::Cos(a) => get(a, &temps).cos(),
             };
-            scratch.push(v);
+            temps.push(v);
         }
-        for (o, r) in out.iter_mut().zip(&self.results) {
-            *o = match *r {
-                Operand::Const(c) => T::constant(c),
-                Operand::Input(i) => input[i],
-                Operand::Temp(k) => scratch[k],
-            };
-        }
+        self.results.iter().map(|&r| get(r, &temps)).collect()
     }
 }
 
