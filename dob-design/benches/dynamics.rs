@@ -6,19 +6,13 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use dob_design::dynamics::{ClosedForm, Quantity};
 use dob_design::expr::{Tape, Var};
 use dob_design::rbd;
-use dob_design::robot::{load_file, Robot, Selection};
+use dob_design::robot::Robot;
 use nalgebra::{DMatrix, DVector, Vector3};
-use std::path::Path;
 
-/// The example robots of `examples/urdf/`.
-const ROBOTS: [&str; 6] = [
-    "planar_2link",
-    "scara",
-    "industrial_6dof",
-    "arm_7dof",
-    "prismatic_chain",
-    "gripper_mimic",
-];
+#[path = "../tests/common/examples.rs"]
+mod examples;
+
+use examples::{example, EXAMPLES};
 
 /// Relative agreement demanded of tape and reference before their times are compared: the
 /// bench must time two computations of the same thing.
@@ -26,14 +20,6 @@ const AGREEMENT: f64 = 1e-9;
 
 fn gravity() -> Vector3<f64> {
     Vector3::new(0.0, 0.0, -9.81)
-}
-
-fn load(name: &str) -> Robot {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../examples/urdf")
-        .join(format!("{name}.urdf"));
-    load_file(&path, &Selection::default())
-        .unwrap_or_else(|e| panic!("cannot load {}: {e}", path.display()))
 }
 
 /// One fixed random state: every input of every quantity.
@@ -150,16 +136,16 @@ fn derive_and_lower(robot: &Robot) -> (ClosedForm, Vec<Tape>) {
 fn bench_derive(c: &mut Criterion) {
     let mut group = c.benchmark_group("derive");
     group.sample_size(10);
-    for name in ROBOTS {
-        let robot = load(name);
+    for name in EXAMPLES {
+        let robot = example(name);
         group.bench_function(name, |b| b.iter(|| derive_and_lower(black_box(&robot))));
     }
     group.finish();
 }
 
 fn bench_eval(c: &mut Criterion) {
-    for name in ROBOTS {
-        let robot = load(name);
+    for name in EXAMPLES {
+        let robot = example(name);
         let s = State::random(robot.dof());
         let (_, tapes) = derive_and_lower(&robot);
         for (quantity, tape) in Quantity::ALL.into_iter().zip(&tapes) {
