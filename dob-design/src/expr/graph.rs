@@ -18,9 +18,12 @@
 //!   `c1·(c2·x) = (c1c2)·x`, `c·(−x) = (−c)·x`, `x·(c·y) = c·(x·y)`; signs are pulled out of
 //!   products and quotients, `(−x)·y = −(x·y)`, `(−x)/y = x/(−y) = −(x/y)`, and constant factors
 //!   out of numerators, `(c·x)/y = c·(x/y)`.
-//! * **Constant terms** of a sum merge: `c1 + (c2 + x) = (c1 + c2) + x`.
-//! * **Like terms** of a sum merge: with `x` written as `1·x` and `−x` as `(−1)·x`,
-//!   `(c·x) + (d·x) = (c + d)·x`; this covers `x + x = 2·x`, `x + (−x) = 0` and `x − x = 0`.
+//! * **Like terms** of a sum merge: with `x` written as `1·x`, `−x` as `(−1)·x` and a
+//!   constant `c` as `c·1`, `(c·x) + (d·x) = (c + d)·x`; this covers `x + x = 2·x`,
+//!   `x + (−x) = 0` and `x − x = 0`. One level into a sum operand too:
+//!   `p + (x + y) = (p + x) + y` (or `x + (p + y)`) whenever `p` and `x` (or `y`) are like
+//!   terms, e.g. `c1 + (c2 + x) = (c1 + c2) + x` and `a + (b − a) = b`. Products of sums are
+//!   never expanded.
 //! * **Trigonometric symmetry**: `sin(−x) = −sin x`, `cos(−x) = cos x`; sin/cos of the same
 //!   argument are shared by hash-consing.
 //!
@@ -234,10 +237,11 @@ impl Graph {
         }
     }
 
-    /// `x` as a constant coefficient times a base: `c·y → (c, y)`, `−y → (−1, y)`,
-    /// otherwise `(1, x)`.
+    /// `x` as a constant coefficient times a base: `c·y → (c, y)`, `−y → (−1, y)`, a
+    /// constant `c → (c, 1)`, otherwise `(1, x)`.
     fn split_coefficient(&self, x: Id) -> (f64, Id) {
         match *self.node(x) {
+            Node::Const(bits) => (f64::from_bits(bits), self.one()),
             Node::Mul(c, y) => match self.as_const(c) {
                 Some(c) => (c, y),
                 None => (1.0, x),
@@ -260,20 +264,33 @@ impl Graph {
         if self.is_zero(b) {
             return a;
         }
+        if let Some(m) = self.merge_like(a, b) {
+            return m;
+        }
+        for (p, q) in [(a, b), (b, a)] {
+            if let Node::Add(x, y) = *self.node(q) {
+                if let Some(m) = self.merge_like(p, x) {
+                    return self.add(m, y);
+                }
+                if let Some(m) = self.merge_like(p, y) {
+                    return self.add(x, m);
+                }
+            }
+        }
         let (a, b) = self.canonical(a, b);
-        if let (Some(c), Node::Add(d, y)) = (self.as_const(a), *self.node(b)) {
-            if let Some(k) = self.as_const(d).and_then(|d| self.folded(c + d)) {
-                return self.add(k, y);
-            }
-        }
-        let (ca, xa) = self.split_coefficient(a);
-        let (cb, xb) = self.split_coefficient(b);
-        if xa == xb && self.as_const(xa).is_none() {
-            if let Some(c) = self.folded(ca + cb) {
-                return self.mul(c, xa);
-            }
-        }
         self.intern(Node::Add(a, b))
+    }
+
+    /// `(c·u) + (d·u) = (c + d)·u` when `p` and `x` share the base `u` (see
+    /// [`Graph::split_coefficient`]); `None` otherwise.
+    fn merge_like(&mut self, p: Id, x: Id) -> Option<Id> {
+        let (cp, up) = self.split_coefficient(p);
+        let (cx, ux) = self.split_coefficient(x);
+        if up != ux {
+            return None;
+        }
+        let c = self.folded(cp + cx)?;
+        Some(self.mul(c, up))
     }
 
     /// a − b, built as a + (−b) (lowered back to one subtraction by the tape).
@@ -577,6 +594,28 @@ mod tests {
         let nxy = g.neg(xy);
         assert_eq!(g.mul(x, ny), nxy, "x·(−y)");
         assert_eq!(g.mul(nx, ny), xy, "(−x)·(−y)");
+    }
+
+    #[test]
+    fn like_terms_merge_one_level_into_sums() {
+        let mut g = Graph::new();
+        let (x, y, z) = xyz(&mut g);
+        let p = g.mul(x, z);
+        let d = g.sub(y, p);
+        assert_eq!(g.add(p, d), y, "a + (b − a) = b");
+        assert_eq!(g.add(d, p), y, "(b − a) + a = b");
+        let s = g.add(p, y);
+        let ny = g.neg(y);
+        assert_eq!(g.add(s, ny), p, "(a + b) − b = a");
+        let two = g.constant(2.0);
+        let three = g.constant(3.0);
+        let two_p = g.mul(two, p);
+        let three_p = g.mul(three, p);
+        let t = g.add(y, three_p);
+        let five = g.constant(5.0);
+        let five_p = g.mul(five, p);
+        let want = g.add(five_p, y);
+        assert_eq!(g.add(two_p, t), want, "2a + (b + 3a) = 5a + b");
     }
 
     #[test]
