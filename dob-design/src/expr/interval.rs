@@ -102,12 +102,13 @@ impl Interval {
         }
     }
 
-    /// sin x: see [`Interval::trig`].
+    /// sin x: the hull of the endpoint values, extended to ±1 when the interval contains a
+    /// maximum or minimum; [−1, 1] for widths of a full period or more.
     pub fn sin(self) -> Interval {
         self.trig(f64::sin, FRAC_PI_2, -FRAC_PI_2)
     }
 
-    /// cos x: see [`Interval::trig`].
+    /// cos x, like [`Interval::sin`].
     pub fn cos(self) -> Interval {
         self.trig(f64::cos, 0.0, PI)
     }
