@@ -10,7 +10,7 @@ use super::{skew, Force, Motion};
 /// h = m·c (c the centre of mass) and rotational inertia Ī about the frame origin.
 ///
 /// The parameters enter the 6×6 matrix [[Ī, h×], [−h×, m·1]] linearly, so sums (composite
-/// bodies) and derivatives of inertias are again of this type (Featherstone eq. 2.63).
+/// bodies) and derivatives of inertias are again of this type.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SpatialInertia {
     pub mass: f64,

@@ -23,7 +23,7 @@ impl Motion {
     }
 
     /// The motion cross product `self × m` = (ω × ω_m; ω × v_m + v × ω_m): the rate of change of
-    /// a motion vector m fixed in a body moving with velocity `self` (Featherstone eq. 2.31).
+    /// a motion vector m fixed in a body moving with velocity `self`.
     pub fn cross(&self, m: &Motion) -> Motion {
         Motion::new(
             self.angular.cross(&m.angular),
@@ -32,7 +32,7 @@ impl Motion {
     }
 
     /// The force cross product `self ×* f` = (ω × n + v × f; ω × f), the dual of
-    /// [`Motion::cross`]: `self ×* = −(self ×)ᵀ` (Featherstone eq. 2.32).
+    /// [`Motion::cross`]: `self ×* = −(self ×)ᵀ`.
     pub fn cross_force(&self, f: &Force) -> Force {
         Force::new(
             self.angular.cross(&f.angular) + self.linear.cross(&f.linear),

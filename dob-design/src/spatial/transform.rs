@@ -7,7 +7,7 @@ use super::{skew, Force, Motion, SpatialInertia};
 /// The pose of a frame b in a frame a: `x_a = rotation · x_b + translation` (Pinocchio's `aMb`).
 ///
 /// As a Plücker transform it maps motion vectors from b to a with the 6×6 matrix
-/// X = [[R, 0], [p×R, R]] and force vectors with X* = X⁻ᵀ (Featherstone eq. 2.24–2.25).
+/// X = [[R, 0], [p×R, R]] and force vectors with X* = X⁻ᵀ.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Transform {
     pub rotation: Matrix3<f64>,
