@@ -4,7 +4,7 @@
 mod common;
 
 use common::textbook::{Scara, TwoLink};
-use common::{max_abs, max_diff, Rng};
+use common::{max_abs, max_diff, Rng, Robot};
 use dob_design::rbd;
 use nalgebra::{DMatrix, DVector, Vector3};
 
@@ -18,6 +18,39 @@ fn assert_close(what: &str, got: &[f64], expected: &[f64]) {
         err <= tol,
         "{what}: error {err:.3e} > {tol:.3e}\n got {got:?}\n expected {expected:?}"
     );
+}
+
+/// The closed forms at one state.
+struct Expected<'a> {
+    m: &'a DMatrix<f64>,
+    c: &'a DMatrix<f64>,
+    g: &'a DVector<f64>,
+}
+
+struct State<'a> {
+    q: &'a [f64],
+    qd: &'a [f64],
+    qdd: &'a [f64],
+}
+
+/// Checks M, C, G and RNEA's τ against the closed forms; returns the closed-form τ.
+fn assert_dynamics(robot: &Robot, s: &State, gravity: &Vector3<f64>, e: &Expected) -> DVector<f64> {
+    assert_close("M", rbd::mass_matrix(robot, s.q).as_slice(), e.m.as_slice());
+    assert_close(
+        "C",
+        rbd::coriolis_matrix(robot, s.q, s.qd).as_slice(),
+        e.c.as_slice(),
+    );
+    assert_close(
+        "G",
+        rbd::gravity_torques(robot, s.q, gravity).as_slice(),
+        e.g.as_slice(),
+    );
+    let tau =
+        e.m * DVector::from_column_slice(s.qdd) + e.c * DVector::from_column_slice(s.qd) + e.g;
+    let got = rbd::inverse_dynamics(robot, s.q, s.qd, s.qdd, gravity);
+    assert_close("tau", got.as_slice(), tau.as_slice());
+    tau
 }
 
 /// The Christoffel C of an M whose only configuration dependence is
@@ -63,20 +96,21 @@ fn two_link_arm_matches_spong() {
         ]);
         let v = (p.m1 * p.lc1 + p.m2 * p.l1) * G * s1 + p.m2 * p.lc2 * G * s12;
 
-        assert_close("M", rbd::mass_matrix(&robot, &q).as_slice(), m.as_slice());
-        assert_close(
-            "C",
-            rbd::coriolis_matrix(&robot, &q, &qd).as_slice(),
-            c.as_slice(),
+        let expected = Expected {
+            m: &m,
+            c: &c,
+            g: &g,
+        };
+        let tau = assert_dynamics(
+            &robot,
+            &State {
+                q: &q,
+                qd: &qd,
+                qdd: &qdd,
+            },
+            &gravity,
+            &expected,
         );
-        assert_close(
-            "G",
-            rbd::gravity_torques(&robot, &q, &gravity).as_slice(),
-            g.as_slice(),
-        );
-        let tau = &m * DVector::from_vec(qdd.clone()) + &c * DVector::from_vec(qd.clone()) + &g;
-        let got = rbd::inverse_dynamics(&robot, &q, &qd, &qdd, &gravity);
-        assert_close("tau", got.as_slice(), tau.as_slice());
         assert_close("V", &[rbd::potential_energy(&robot, &q, &gravity)], &[v]);
         let t = 0.5
             * (DVector::from_vec(qd.clone()).transpose() * &m * DVector::from_vec(qd.clone()))
@@ -115,20 +149,21 @@ fn scara_matches_the_grouped_parameter_model() {
         let c = planar_coriolis(4, -0.5 * p2 * s2, &qd);
         let g = DVector::from_vec(vec![0.0, 0.0, p4 * G, 0.0]);
 
-        assert_close("M", rbd::mass_matrix(&robot, &q).as_slice(), m.as_slice());
-        assert_close(
-            "C",
-            rbd::coriolis_matrix(&robot, &q, &qd).as_slice(),
-            c.as_slice(),
+        let expected = Expected {
+            m: &m,
+            c: &c,
+            g: &g,
+        };
+        let tau = assert_dynamics(
+            &robot,
+            &State {
+                q: &q,
+                qd: &qd,
+                qdd: &qdd,
+            },
+            &gravity,
+            &expected,
         );
-        assert_close(
-            "G",
-            rbd::gravity_torques(&robot, &q, &gravity).as_slice(),
-            g.as_slice(),
-        );
-        let tau = &m * DVector::from_vec(qdd.clone()) + &c * DVector::from_vec(qd.clone()) + &g;
-        let got = rbd::inverse_dynamics(&robot, &q, &qd, &qdd, &gravity);
-        assert_close("tau", got.as_slice(), tau.as_slice());
         let qdd_aba = rbd::forward_dynamics(&robot, &q, &qd, tau.as_slice(), &gravity);
         let solved = m
             .clone()
