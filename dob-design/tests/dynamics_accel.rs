@@ -83,7 +83,6 @@ proptest! {
                 prop_assert!(false, "{}", e);
             }
         }
-        prop_assert_eq!(closed.accel_by(closed.accel_method), Some(closed.accel.as_slice()));
     }
 }
 
@@ -149,7 +148,7 @@ fn the_example_robots_keep_the_cheaper_correct_form() {
                 }
             }
         }
-        let kept = tape(&closed, &closed.accel).op_count().total;
+        let kept = tape(&closed, closed.accel()).op_count().total;
         assert_eq!(Some(kept), counts.iter().flatten().min().copied(), "{name}");
         println!(
             "{name:16} {:>8} {:>9}   {:?}",

@@ -86,8 +86,6 @@ pub struct ClosedForm {
     pub coriolis: Vec<Vec<Id>>,
     pub gravity: Vec<Id>,
     pub tau_ref: Vec<Id>,
-    /// â by [`ClosedForm::accel_method`].
-    pub accel: Vec<Id>,
     /// The cheaper method of â for this robot (ties go to [`AccelMethod::Ltdl`]); robots with
     /// mimic bodies always get `Ltdl`.
     pub accel_method: AccelMethod,
@@ -181,9 +179,9 @@ impl ClosedForm {
                 .op_count()
                 .total
         };
-        let (accel_method, accel) = match &accel_aba {
-            Some(x) if cost(x) < cost(&accel_ltdl) => (AccelMethod::ArticulatedBody, x.clone()),
-            _ => (AccelMethod::Ltdl, accel_ltdl.clone()),
+        let accel_method = match &accel_aba {
+            Some(x) if cost(x) < cost(&accel_ltdl) => AccelMethod::ArticulatedBody,
+            _ => AccelMethod::Ltdl,
         };
         ClosedForm {
             graph: g,
@@ -192,10 +190,17 @@ impl ClosedForm {
             coriolis,
             gravity: gravity_torques,
             tau_ref,
-            accel,
             accel_method,
             accel_ltdl,
             accel_aba,
+        }
+    }
+
+    /// â by [`ClosedForm::accel_method`], the cheaper form.
+    pub fn accel(&self) -> &[Id] {
+        match (self.accel_method, &self.accel_aba) {
+            (AccelMethod::ArticulatedBody, Some(aba)) => aba,
+            _ => &self.accel_ltdl,
         }
     }
 
@@ -223,7 +228,7 @@ impl ClosedForm {
                 .collect(),
             Quantity::Gravity => vector(&self.gravity),
             Quantity::TauRef => vector(&self.tau_ref),
-            Quantity::Accel => vector(&self.accel),
+            Quantity::Accel => vector(self.accel()),
         }
     }
 
