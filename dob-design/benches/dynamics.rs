@@ -1,10 +1,11 @@
-//! Closed-form dynamics (issue 3 §5): derivation time per example robot, and each lowered
-//! tape (`Tape::eval_into`) against the numeric reference `rbd` computing the same quantity,
+//! Closed-form dynamics: derivation time per example robot, and each lowered quantity (its
+//! compiled `Program`) against the numeric reference `rbd` computing the same quantity,
 //! side by side in one criterion group. See `benches/README.md` for how to run and the numbers.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use dob_design::dynamics::symbols::StateInputs;
 use dob_design::dynamics::{ClosedForm, Quantity};
-use dob_design::expr::{Tape, Var};
+use dob_design::expr::{Ir, Program};
 use dob_design::rbd;
 use dob_design::robot::Robot;
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -55,14 +56,14 @@ impl State {
         }
     }
 
-    fn value(&self, var: Var) -> f64 {
-        match var {
-            Var::Q(i) => self.q[i],
-            Var::Qd(i) => self.qd[i],
-            Var::Qdr(i) => self.qdr[i],
-            Var::Qddr(i) => self.qddr[i],
-            Var::Tau(i) => self.tau[i],
-            Var::TauHat(i) => self.tau_hat[i],
+    fn inputs(&self) -> StateInputs<'_> {
+        StateInputs {
+            q: &self.q,
+            qd: &self.qd,
+            qd_r: &self.qdr,
+            qdd_r: &self.qddr,
+            tau: &self.tau,
+            tau_hat: &self.tau_hat,
         }
     }
 }
@@ -112,7 +113,7 @@ impl Numeric {
     }
 }
 
-/// Panics unless the tape and the reference agree to [`AGREEMENT`] relative to the largest
+/// Panics unless the closed form and the reference agree to [`AGREEMENT`] relative to the largest
 /// reference entry (at least 1).
 fn check_agreement(name: &str, closed: &[f64], numeric: &[f64]) {
     let scale = numeric.iter().fold(1.0_f64, |a, x| a.max(x.abs()));
@@ -126,11 +127,11 @@ fn check_agreement(name: &str, closed: &[f64], numeric: &[f64]) {
     );
 }
 
-/// Everything `ClosedForm` delivers: the derivation and the five lowered tapes.
-fn derive_and_lower(robot: &Robot) -> (ClosedForm, Vec<Tape>) {
+/// Everything `ClosedForm` delivers: the derivation and the five lowered quantities.
+fn derive_and_lower(robot: &Robot) -> (ClosedForm, Vec<Ir>) {
     let cf = ClosedForm::derive(robot, &gravity());
-    let tapes = Quantity::ALL.iter().map(|&q| cf.tape(q)).collect();
-    (cf, tapes)
+    let irs = Quantity::ALL.iter().map(|&q| cf.ir(&[q])).collect();
+    (cf, irs)
 }
 
 fn bench_derive(c: &mut Criterion) {
@@ -147,12 +148,13 @@ fn bench_eval(c: &mut Criterion) {
     for name in EXAMPLES {
         let robot = example(name);
         let s = State::random(robot.dof());
-        let (_, tapes) = derive_and_lower(&robot);
-        for (quantity, tape) in Quantity::ALL.into_iter().zip(&tapes) {
-            let input: Vec<f64> = tape.inputs().iter().map(|&v| s.value(v)).collect();
+        let (_, irs) = derive_and_lower(&robot);
+        for (quantity, ir) in Quantity::ALL.into_iter().zip(&irs) {
+            let input = ir.bind(|v| s.inputs().value(v));
+            let program = Program::new(ir);
             let mut scratch = Vec::new();
-            let mut out = vec![0.0; tape.outputs().len()];
-            tape.eval_into(&input, &mut scratch, &mut out);
+            let mut out = vec![0.0; ir.results().len()];
+            program.run(&input, &mut scratch, &mut out);
             let id = format!("eval/{name}/{}", quantity.key());
             check_agreement(
                 &id,
@@ -163,7 +165,7 @@ fn bench_eval(c: &mut Criterion) {
             let mut group = c.benchmark_group(&id);
             group.bench_function("closed_form", |b| {
                 b.iter(|| {
-                    tape.eval_into(black_box(&input), &mut scratch, &mut out);
+                    program.run(black_box(&input), &mut scratch, &mut out);
                     black_box(&mut out);
                 })
             });

@@ -3,8 +3,7 @@
 //! One module per pipeline step (see `shared/design/architecture.md`).
 //!
 //! ```
-//! use dob_design::dynamics::{ClosedForm, Quantity};
-//! use dob_design::expr::Var;
+//! use dob_design::dynamics::{symbols::Q, ClosedForm, Quantity};
 //! use dob_design::robot::{load_str, Selection};
 //!
 //! // A 2 kg point-like bob 0.5 m from a horizontal revolute axis.
@@ -20,12 +19,12 @@
 //! </robot>"#;
 //! let robot = load_str(urdf, "pendulum.urdf", &Selection::default()).unwrap();
 //! let closed = ClosedForm::derive(&robot, &nalgebra::Vector3::new(0.0, 0.0, -9.81));
-//! let m = closed.tape(Quantity::Mass).eval(&|_| 0.3);
+//! let m = closed.ir(&[Quantity::Mass]).eval_with(|_| 0.3);
 //! // M = I_yy + m l², the same at every angle.
 //! assert!((m[0] - (0.01 + 2.0 * 0.25)).abs() < 1e-12);
 //! // The bob is level at q = 0 and turning about +y lowers it by l sin q, so the potential
 //! // energy is −m g l sin q and G = ∂V/∂q = −m g l cos q.
-//! let g = closed.tape(Quantity::Gravity).eval(&|v| if v == Var::Q(0) { 0.3 } else { 0.0 });
+//! let g = closed.ir(&[Quantity::Gravity]).eval_with(|v| if v == Q.at(0) { 0.3 } else { 0.0 });
 //! assert!((g[0] + 2.0 * 9.81 * 0.5 * 0.3f64.cos()).abs() < 1e-12);
 //! ```
 

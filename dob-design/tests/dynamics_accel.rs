@@ -1,4 +1,4 @@
-//! Both closed forms of â = M⁻¹ (τ − C q̇ − G − τ̂d) (controller.md eq. (3), issue 3 §2) — the
+//! Both closed forms of â = M⁻¹ (τ − C q̇ − G − τ̂d) (controller.md eq. (3)) — the
 //! LᵀDL solve and the articulated-body pass — against the numeric reference
 //! `rbd::forward_dynamics` to 1e-10 relative, on random trees and on the example robots; the
 //! choice between them (the cheaper by operation count; LᵀDL for mimic robots).
@@ -11,13 +11,13 @@ use common::{
     proptest_config, random_robot, random_state, relative, robot_and_state, Rng, RobotOptions,
     State, TOL,
 };
-use dob_design::dynamics::{AccelMethod, ClosedForm};
-use dob_design::expr::{Id, Tape, Var};
+use dob_design::dynamics::symbols::StateInputs;
+use dob_design::dynamics::{AccelMethod, ClosedForm, Quantity};
+use dob_design::expr::{Id, Ir, Output, Shape};
 use dob_design::rbd;
 use dob_design::robot::Robot;
 use nalgebra::Vector3;
 use proptest::prelude::*;
-use std::path::PathBuf;
 
 const METHODS: [AccelMethod; 2] = [AccelMethod::Ltdl, AccelMethod::ArticulatedBody];
 
@@ -25,13 +25,13 @@ fn gravity() -> Vector3<f64> {
     Vector3::new(0.3, -0.2, -9.81)
 }
 
-fn tape(closed: &ClosedForm, accel: &[Id]) -> Tape {
-    let named: Vec<(String, Id)> = accel
-        .iter()
-        .enumerate()
-        .map(|(i, &id)| (format!("accel[{}]", i + 1), id))
-        .collect();
-    Tape::new(&closed.graph, &named)
+fn lowered(closed: &ClosedForm, accel: &[Id]) -> Ir {
+    let output = Output {
+        label: Quantity::Accel.label(),
+        shape: Shape::Vector(accel.len()),
+        nodes: accel.to_vec(),
+    };
+    Ir::lower(&closed.graph, &[output])
 }
 
 /// â by `method` against `rbd::forward_dynamics` at `s` with random τ and τ̂d.
@@ -48,13 +48,14 @@ fn check_method(
     let n = robot.dof();
     let tau = rng.values(n, 20.0);
     let tau_hat = rng.values(n, 3.0);
-    let got = tape(closed, accel).eval(&|v| match v {
-        Var::Q(i) => s.q[i],
-        Var::Qd(i) => s.qd[i],
-        Var::Tau(i) => tau[i],
-        Var::TauHat(i) => tau_hat[i],
-        Var::Qdr(_) | Var::Qddr(_) => f64::NAN,
-    });
+    let inputs = StateInputs {
+        q: &s.q,
+        qd: &s.qd,
+        tau: &tau,
+        tau_hat: &tau_hat,
+        ..StateInputs::default()
+    };
+    let got = lowered(closed, accel).eval_with(|v| inputs.value(v));
     let applied: Vec<f64> = tau.iter().zip(&tau_hat).map(|(t, d)| t - d).collect();
     let want = rbd::forward_dynamics(robot, &s.q, &s.qd, &applied, &gravity());
     let err = relative(&got, want.as_slice());
@@ -136,7 +137,7 @@ fn the_example_robots_keep_the_cheaper_correct_form() {
         let counts = METHODS.map(|m| {
             closed
                 .accel_by(m)
-                .map(|x| tape(&closed, x).op_count().total)
+                .map(|x| lowered(&closed, x).op_count().total)
         });
         let has_mimic = name == "gripper_mimic";
         assert_eq!(counts[1].is_none(), has_mimic, "{name}");
@@ -148,7 +149,7 @@ fn the_example_robots_keep_the_cheaper_correct_form() {
                 }
             }
         }
-        let kept = tape(&closed, closed.accel()).op_count().total;
+        let kept = lowered(&closed, closed.accel()).op_count().total;
         assert_eq!(Some(kept), counts.iter().flatten().min().copied(), "{name}");
         println!(
             "{name:16} {:>8} {:>9}   {:?}",

@@ -1,4 +1,4 @@
-//! Structure of the closed forms (issue 3 §1 and §3): the SCARA's M has the p1…p5 form of
+//! Structure of the closed forms: the SCARA's M has the p1…p5 form of
 //! controller.md §9, Ṁ − 2C is skew-symmetric on the graph, and snapping removes the dead
 //! terms of rounded right angles while the results still match the numeric reference.
 
@@ -6,8 +6,9 @@ mod common;
 
 use common::examples::{example, example_path, EXAMPLES};
 use common::{proptest_config, random_state, robot_and_state, Rng};
+use dob_design::dynamics::symbols::{StateInputs, Q, QD};
 use dob_design::dynamics::{ClosedForm, Quantity};
-use dob_design::expr::{Graph, Id, Tape, Var};
+use dob_design::expr::{Graph, Id, Ir, Label, Output, Shape, Symbol, SymbolInfo};
 use dob_design::rbd;
 use dob_design::robot::{load_str, Robot, Selection};
 use nalgebra::Vector3;
@@ -54,10 +55,10 @@ fn scara_mass_matrix_is_the_p1_to_p5_matrix() {
     close(m[3][0], -p5);
     close(m[3][1], -p5);
     // The rest depends on q2 alone, through one cosine, as p + k·cos q2.
-    let tape = closed.tape(Quantity::Mass);
-    assert_eq!(tape.inputs(), &[Var::Q(1)]);
-    assert_eq!(tape.op_count().trig, 1);
-    let at = |q2: f64| tape.eval(&|v| if v == Var::Q(1) { q2 } else { f64::NAN });
+    let ir = closed.ir(&[Quantity::Mass]);
+    assert_eq!(ir.inputs(), &[Q.at(1)]);
+    assert_eq!(ir.op_count().trig, 1);
+    let at = |q2: f64| ir.eval_with(|v| if v == Q.at(1) { q2 } else { f64::NAN });
     let (m11, m21) = (0, 1);
     for (q2, c2) in [
         (0.0, 1.0),
@@ -70,11 +71,19 @@ fn scara_mass_matrix_is_the_p1_to_p5_matrix() {
     }
 }
 
+/// N + Nᵀ for N = Ṁ − 2C, this test's output quantity.
+const SKEW_DEFECT: Symbol = Symbol::new(&SymbolInfo {
+    text: "N",
+    latex: "N",
+    latex_subscript: "",
+    angle: false,
+});
+
 /// N + Nᵀ for N = Ṁ − 2C, built on the graph (Ṁ by symbolic differentiation).
 fn skew_defect(closed: &mut ClosedForm) -> Vec<Id> {
     let n = closed.dof;
     let entries: Vec<Id> = closed.mass.iter().flatten().copied().collect();
-    let m_dot = closed.graph.time_derivatives(&entries, n);
+    let m_dot = closed.graph.time_derivatives(&entries, Q, QD);
     let g: &mut Graph = &mut closed.graph;
     let mut defect = Vec::new();
     for i in 0..n {
@@ -99,25 +108,30 @@ fn check_skew(robot: &Robot, rng: &mut Rng) -> Result<usize, String> {
         .iter()
         .filter(|&&id| closed.graph.is_zero(id))
         .count();
-    let outputs: Vec<(String, Id)> = defect
-        .iter()
-        .enumerate()
-        .map(|(k, &id)| (format!("N[{k}]"), id))
-        .collect();
-    let tape = Tape::new(&closed.graph, &outputs);
-    let c_tape = closed.tape(Quantity::Coriolis);
+    let defect_ir = Ir::lower(
+        &closed.graph,
+        &[Output {
+            label: Label::of(SKEW_DEFECT),
+            shape: Shape::Symmetric(robot.dof()),
+            nodes: defect,
+        }],
+    );
+    let c_ir = closed.ir(&[Quantity::Coriolis]);
     for _ in 0..3 {
         let s = random_state(rng, robot);
-        let input = |v: Var| match v {
-            Var::Q(i) => s.q[i],
-            Var::Qd(i) => s.qd[i],
-            _ => 0.0,
+        let inputs = StateInputs {
+            q: &s.q,
+            qd: &s.qd,
+            ..StateInputs::default()
         };
-        let scale = c_tape
-            .eval(&input)
+        let scale = c_ir
+            .eval_with(|v| inputs.value(v))
             .iter()
             .fold(1e-3f64, |m, x| m.max(x.abs()));
-        let worst = tape.eval(&input).iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let worst = defect_ir
+            .eval_with(|v| inputs.value(v))
+            .iter()
+            .fold(0.0f64, |m, x| m.max(x.abs()));
         if worst > 1e-12 * scale {
             return Err(format!(
                 "{}: Ṁ − 2C not skew: {worst:e} at scale {scale:e}",
@@ -161,7 +175,7 @@ fn rounded_right_angles() -> Robot {
 fn snapping_removes_the_dead_terms_of_rounded_right_angles() {
     let exact = example("industrial_6dof");
     let rounded = rounded_right_angles();
-    let total = |c: &ClosedForm| c.tape(Quantity::TauRef).op_count().total;
+    let total = |c: &ClosedForm| c.ir(&[Quantity::TauRef]).op_count().total;
     let exact_forms = ClosedForm::derive(&exact, &gravity());
     let kept = ClosedForm::derive(&rounded, &gravity());
     let tolerance = 1e-7;
@@ -180,10 +194,11 @@ fn snapping_removes_the_dead_terms_of_rounded_right_angles() {
     let mut rng = Rng::new(5);
     for _ in 0..5 {
         let s = random_state(&mut rng, &exact);
-        let m = snapped.tape(Quantity::Mass).eval(&|v| match v {
-            Var::Q(i) => s.q[i],
-            _ => 0.0,
-        });
+        let inputs = StateInputs {
+            q: &s.q,
+            ..StateInputs::default()
+        };
+        let m = snapped.ir(&[Quantity::Mass]).eval_with(|v| inputs.value(v));
         let lower = |a: &nalgebra::DMatrix<f64>| -> Vec<f64> {
             (0..6)
                 .flat_map(|i| (0..=i).map(move |j| (i, j)))

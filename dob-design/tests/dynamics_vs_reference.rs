@@ -1,4 +1,4 @@
-//! The closed forms (issue 3 §3) against the independent numeric reference: M, C, G, τ_ref
+//! The closed forms against the independent numeric reference: M, C, G, τ_ref
 //! and â to 1e-10 relative on random trees (revolute, continuous, prismatic, mimic) and on
 //! the example robots.
 
@@ -6,8 +6,8 @@ mod common;
 
 use common::examples::{example, EXAMPLES};
 use common::{proptest_config, random_state, relative, robot_and_state, Rng, State, TOL};
+use dob_design::dynamics::symbols::StateInputs;
 use dob_design::dynamics::{ClosedForm, Quantity};
-use dob_design::expr::Var;
 use dob_design::rbd;
 use dob_design::robot::Robot;
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -23,26 +23,23 @@ struct Evaluated {
 
 /// Evaluates every closed form at one state, with q̇r, q̈r, τ, τ̂d drawn from `rng`.
 fn closed_form_at(closed: &ClosedForm, s: &State, extra: &Extra) -> Evaluated {
-    let n = closed.dof;
-    let input = |v: Var| match v {
-        Var::Q(i) => s.q[i],
-        Var::Qd(i) => s.qd[i],
-        Var::Qdr(i) => extra.qdr[i],
-        Var::Qddr(i) => extra.qddr[i],
-        Var::Tau(i) => extra.tau[i],
-        Var::TauHat(i) => extra.tau_hat[i],
+    let inputs = StateInputs {
+        q: &s.q,
+        qd: &s.qd,
+        qd_r: &extra.qdr,
+        qdd_r: &extra.qddr,
+        tau: &extra.tau,
+        tau_hat: &extra.tau_hat,
     };
-    let eval = |q: Quantity| closed.tape(q).eval(&input);
-    let lower = eval(Quantity::Mass);
+    let ir = closed.ir(&Quantity::ALL);
+    let values = ir.eval_with(|v| inputs.value(v));
+    let block = |q: Quantity| *ir.block(q.label()).expect("every quantity is lowered");
     Evaluated {
-        m: DMatrix::from_fn(n, n, |i, j| {
-            let (a, b) = if j <= i { (i, j) } else { (j, i) };
-            lower[a * (a + 1) / 2 + b]
-        }),
-        c: DMatrix::from_row_slice(n, n, &eval(Quantity::Coriolis)),
-        g: DVector::from_vec(eval(Quantity::Gravity)),
-        tau_ref: DVector::from_vec(eval(Quantity::TauRef)),
-        accel: DVector::from_vec(eval(Quantity::Accel)),
+        m: block(Quantity::Mass).matrix(&values),
+        c: block(Quantity::Coriolis).matrix(&values),
+        g: block(Quantity::Gravity).vector(&values),
+        tau_ref: block(Quantity::TauRef).vector(&values),
+        accel: block(Quantity::Accel).vector(&values),
     }
 }
 

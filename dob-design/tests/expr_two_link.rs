@@ -1,7 +1,16 @@
 //! The expression graph end to end through its public API, on a planar two-link arm with point
 //! masses at the link ends, against the textbook closed forms of M(q), Ṁ(q, q̇) and G(q).
 
-use dob_design::expr::{Graph, Id, Interval, Tape, Var};
+use dob_design::dynamics::symbols::{GRAVITY, MASS, Q, QD};
+use dob_design::expr::{Graph, Id, Interval, Ir, Label, Output, Shape, Symbol, SymbolInfo, Var};
+
+/// Ṁ, an output of this test only.
+const MDOT: Symbol = Symbol::new(&SymbolInfo {
+    text: "Mdot",
+    latex: "\\dot M",
+    latex_subscript: "",
+    angle: false,
+});
 
 const M1: f64 = 1.3;
 const M2: f64 = 0.7;
@@ -9,10 +18,10 @@ const L1: f64 = 0.9;
 const L2: f64 = 0.6;
 const GRAV: f64 = 9.81;
 
-/// M (upper triangle, row-major), Ṁ of the same entries, and G, built from the positions of
-/// the masses: M = Σ m_k J_kᵀ J_k with J_k by symbolic differentiation, G = ∂V/∂q.
-fn closed_forms(g: &mut Graph) -> Vec<(String, Id)> {
-    let q = [g.var(Var::Q(0)), g.var(Var::Q(1))];
+/// M, Ṁ (both symmetric) and G, built from the positions of the masses: M = Σ m_k J_kᵀ J_k
+/// with J_k by symbolic differentiation, G = ∂V/∂q.
+fn closed_forms(g: &mut Graph) -> Ir {
+    let q = [g.var(Q.at(0)), g.var(Q.at(1))];
     let q12 = g.add(q[0], q[1]);
     let (c1, s1, c12, s12) = (g.cos(q[0]), g.sin(q[0]), g.cos(q12), g.sin(q12));
     let (l1, l2) = (g.constant(L1), g.constant(L2));
@@ -23,38 +32,42 @@ fn closed_forms(g: &mut Graph) -> Vec<(String, Id)> {
     let x2 = g.add(x1, l2c12);
     let y2 = g.add(y1, l2s12);
     let masses = [(M1, x1, y1), (M2, x2, y2)];
-    let mut out = Vec::new();
     let mut m_entries = Vec::new();
     for i in 0..2 {
-        for j in i..2 {
+        for j in 0..=i {
             let mut terms = Vec::new();
             for &(m, x, y) in &masses {
                 let jac: Vec<Id> = [x, y]
                     .iter()
-                    .flat_map(|&p| [g.derivative(p, Var::Q(i)), g.derivative(p, Var::Q(j))])
+                    .flat_map(|&p| [g.derivative(p, Q.at(i)), g.derivative(p, Q.at(j))])
                     .collect();
                 let d = g.dot(&[jac[0], jac[2]], &[jac[1], jac[3]]);
                 let m = g.constant(m);
                 terms.push(g.mul(m, d));
             }
-            let mij = g.sum(&terms);
-            m_entries.push(mij);
-            out.push((format!("M[{}][{}]", i + 1, j + 1), mij));
+            m_entries.push(g.sum(&terms));
         }
     }
-    for (k, md) in g.time_derivatives(&m_entries, 2).into_iter().enumerate() {
-        out.push((format!("Mdot[{k}]"), md));
-    }
+    let m_dot = g.time_derivatives(&m_entries, Q, QD);
     let weights = [g.constant(M1 * GRAV), g.constant(M2 * GRAV)];
     let v = g.dot(&weights, &[y1, y2]);
-    for i in 0..2 {
-        let gi = g.derivative(v, Var::Q(i));
-        out.push((format!("G[{}]", i + 1), gi));
-    }
-    out
+    let gravity = (0..2).map(|i| g.derivative(v, Q.at(i))).collect();
+    let block = |symbol, shape, nodes| Output {
+        label: Label::of(symbol),
+        shape,
+        nodes,
+    };
+    Ir::lower(
+        g,
+        &[
+            block(MASS, Shape::Symmetric(2), m_entries),
+            block(MDOT, Shape::Symmetric(2), m_dot),
+            block(GRAVITY, Shape::Vector(2), gravity),
+        ],
+    )
 }
 
-/// The textbook values, in the order of `closed_forms`.
+/// The textbook values, in the storage order of `closed_forms` (lower triangles row by row).
 fn textbook(q: [f64; 2], qd: [f64; 2]) -> Vec<f64> {
     let (c1, c2, c12) = (q[0].cos(), q[1].cos(), (q[0] + q[1]).cos());
     let s2 = q[1].sin();
@@ -82,9 +95,9 @@ fn states() -> impl Iterator<Item = ([f64; 2], [f64; 2])> {
 }
 
 fn input(q: [f64; 2], qd: [f64; 2]) -> impl Fn(Var) -> f64 {
-    move |v| match v {
-        Var::Q(i) => q[i],
-        Var::Qd(i) => qd[i],
+    move |v| match (v.of(Q), v.of(QD)) {
+        (Some(i), _) => q[i],
+        (_, Some(i)) => qd[i],
         _ => f64::NAN,
     }
 }
@@ -92,62 +105,49 @@ fn input(q: [f64; 2], qd: [f64; 2]) -> impl Fn(Var) -> f64 {
 #[test]
 fn closed_forms_match_the_textbook() {
     let mut g = Graph::new();
-    let outs = closed_forms(&mut g);
-    let tape = Tape::new(&g, &outs);
+    let ir = closed_forms(&mut g);
+    assert_eq!(ir.inputs(), &[Q.at(0), Q.at(1), QD.at(0), QD.at(1)]);
+    let names: Vec<Label> = ir.blocks().iter().map(|b| b.label).collect();
     assert_eq!(
-        tape.inputs(),
-        &[Var::Q(0), Var::Q(1), Var::Qd(0), Var::Qd(1)]
+        names,
+        [Label::of(MASS), Label::of(MDOT), Label::of(GRAVITY)]
     );
-    assert_eq!(tape.outputs()[0], "M[1][1]");
-    let mut scratch = Vec::new();
-    let mut fast = vec![0.0; tape.outputs().len()];
     for (q, qd) in states() {
-        let got = tape.eval(&input(q, qd));
-        tape.eval_into(&[q[0], q[1], qd[0], qd[1]], &mut scratch, &mut fast);
-        for ((name, (a, b)), want) in tape
-            .outputs()
-            .iter()
-            .zip(got.iter().zip(&fast))
-            .zip(textbook(q, qd))
-        {
+        let got = ir.eval_with(input(q, qd));
+        for (k, (a, want)) in got.iter().zip(textbook(q, qd)).enumerate() {
             assert!(
                 (a - want).abs() <= 1e-12 * (1.0 + want.abs()),
-                "{name}: {a} vs {want}"
-            );
-            assert_eq!(
-                a.to_bits(),
-                b.to_bits(),
-                "{name}: eval and eval_into differ"
+                "entry {k}: {a} vs {want}"
             );
         }
+        let m = ir.block(Label::of(MASS)).expect("M").matrix(&got);
+        assert_eq!(
+            m[(0, 1)],
+            m[(1, 0)],
+            "a symmetric block unpacks both triangles"
+        );
     }
 }
 
 #[test]
 fn interval_enclosure_contains_the_textbook_values() {
     let mut g = Graph::new();
-    let outs = closed_forms(&mut g);
-    let tape = Tape::new(&g, &outs);
-    let boxes = |v: Var| match v {
-        Var::Q(0) => Interval::new(-0.5, 0.25),
-        Var::Q(1) => Interval::new(1.0, 2.5),
-        Var::Qd(_) => Interval::new(-1.0, 1.0),
+    let ir = closed_forms(&mut g);
+    let boxes = |v: Var| match (v.of(Q), v.of(QD)) {
+        (Some(0), _) => Interval::new(-0.5, 0.25),
+        (Some(_), _) => Interval::new(1.0, 2.5),
+        (_, Some(_)) => Interval::new(-1.0, 1.0),
         _ => Interval::ENTIRE,
     };
-    let enclosure = tape.eval_interval(&boxes);
+    let enclosure = ir.eval_with(boxes);
     for a in 0..=10 {
         for b in 0..=10 {
             let q = [-0.5 + 0.075 * a as f64, 1.0 + 0.15 * b as f64];
             let qd = [1.0 - 0.2 * a as f64, -1.0 + 0.2 * b as f64];
-            for ((name, iv), want) in outs
-                .iter()
-                .map(|(n, _)| n)
-                .zip(&enclosure)
-                .zip(textbook(q, qd))
-            {
+            for (k, (iv, want)) in enclosure.iter().zip(textbook(q, qd)).enumerate() {
                 assert!(
                     iv.lo - 1e-12 <= want && want <= iv.hi + 1e-12,
-                    "{name}: {want} outside {iv:?}"
+                    "entry {k}: {want} outside {iv:?}"
                 );
             }
         }
@@ -165,9 +165,8 @@ fn interval_enclosure_contains_the_textbook_values() {
 #[test]
 fn printed_forms_name_the_shared_trig_calls() {
     let mut g = Graph::new();
-    let outs = closed_forms(&mut g);
-    let tape = Tape::new(&g, &outs);
-    let text = tape.to_text();
+    let ir = closed_forms(&mut g);
+    let text = ir.to_text();
     for def in ["c1 = cos(q1)", "s1 = sin(q1)", "t1 = q1 + q2"] {
         assert_eq!(
             text.lines().filter(|l| *l == def).count(),
@@ -185,16 +184,12 @@ fn printed_forms_name_the_shared_trig_calls() {
         3,
         "{text}"
     );
-    let latex = tape.to_latex();
+    let latex = ir.to_latex();
     assert!(
         latex.starts_with("\\begin{aligned}") && latex.contains("M_{1,1} &= "),
         "{latex}"
     );
-    let counts = tape.op_count();
-    assert_eq!(
-        counts.total,
-        counts.add + counts.mul + counts.div + counts.trig
-    );
+    let counts = ir.op_count();
     assert_eq!(
         counts.trig, 4,
         "sin/cos of q1 and q1 + q2 once each: {counts:?}"

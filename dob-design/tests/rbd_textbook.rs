@@ -101,7 +101,7 @@ fn two_link_arm_matches_spong() {
             c: &c,
             g: &g,
         };
-        let tau = assert_dynamics(
+        assert_dynamics(
             &robot,
             &State {
                 q: &q,

@@ -4,8 +4,8 @@ use crate::args::{DynamicsPath, Format, ModelArgs, SelectionArgs};
 use crate::error::CliError;
 use crate::output::emit;
 use crate::states::{read_states, EvalOutput, EvaluatedState, State};
+use dob_design::dynamics::symbols::StateInputs;
 use dob_design::dynamics::{AccelMethod, ClosedForm, Quantity};
-use dob_design::expr::Var;
 use dob_design::rbd;
 use dob_design::robot::{self, Coord, JointKind, Robot, Selection};
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -123,28 +123,29 @@ fn evaluate(
                 Quantity::Gravity,
                 Quantity::TauRef,
             ];
-            let tape = closed.combined_tape(&quantities);
+            let ir = closed.ir(&quantities);
+            let block = |q: Quantity| *ir.block(q.label()).expect("every quantity is lowered");
             let n = robot.dof();
+            let zeros = vec![0.0; n];
             states
                 .iter()
                 .map(|state| {
                     // τ = τ_ref(q, q̇, q̇r = q̇, q̈r = q̈) = M q̈ + C q̇ + G.
-                    let values = tape.eval(&|var| match var {
-                        Var::Q(i) => state.q[i],
-                        Var::Qd(i) | Var::Qdr(i) => state.qd[i],
-                        Var::Qddr(i) => state.qdd.as_ref().map_or(0.0, |qdd| qdd[i]),
-                        Var::Tau(_) | Var::TauHat(_) => 0.0,
-                    });
-                    let (lower, rest) = values.split_at(n * (n + 1) / 2);
-                    let (c, rest) = rest.split_at(n * n);
-                    let (g, tau) = rest.split_at(n);
-                    let m = DMatrix::from_fn(n, n, |i, j| {
-                        let (a, b) = if j <= i { (i, j) } else { (j, i) };
-                        lower[a * (a + 1) / 2 + b]
-                    });
-                    let c = DMatrix::from_row_slice(n, n, c);
-                    let g = DVector::from_column_slice(g);
-                    let tau = state.qdd.as_ref().map(|_| DVector::from_column_slice(tau));
+                    let inputs = StateInputs {
+                        q: &state.q,
+                        qd: &state.qd,
+                        qd_r: &state.qd,
+                        qdd_r: state.qdd.as_deref().unwrap_or(&zeros),
+                        ..StateInputs::default()
+                    };
+                    let values = ir.eval_with(|v| inputs.value(v));
+                    let m = block(Quantity::Mass).matrix(&values);
+                    let c = block(Quantity::Coriolis).matrix(&values);
+                    let g = block(Quantity::Gravity).vector(&values);
+                    let tau = state
+                        .qdd
+                        .as_ref()
+                        .map(|_| block(Quantity::TauRef).vector(&values));
                     evaluated_state(state, &m, &c, &g, tau.as_ref())
                 })
                 .collect()
@@ -302,7 +303,7 @@ const PRINTED: [Quantity; 4] = [
 /// M, C, G and τ_ref as one straight-line listing with named intermediates.
 fn closed_forms(robot: &Robot, gravity: &Vector3<f64>, snap: f64, latex: bool) -> String {
     let closed = ClosedForm::derive_snapped(robot, gravity, snap);
-    let tape = closed.combined_tape(&PRINTED);
+    let ir = closed.ir(&PRINTED);
     let mut out = String::new();
     let comment = if latex { "%" } else { "#" };
     let _ = writeln!(
@@ -325,11 +326,7 @@ fn closed_forms(robot: &Robot, gravity: &Vector3<f64>, snap: f64, latex: bool) -
         out,
         "{comment} M is symmetric (lower triangle shown); tau_ref = M qdd_r + C qd_r + G"
     );
-    out.push_str(&if latex {
-        tape.to_latex()
-    } else {
-        tape.to_text()
-    });
+    out.push_str(&if latex { ir.to_latex() } else { ir.to_text() });
     out
 }
 
@@ -339,7 +336,7 @@ fn stats(robot: &Robot, gravity: &Vector3<f64>, snap: f64, json: bool) -> Result
     let closed = ClosedForm::derive_snapped(robot, gravity, snap);
     let counts: Vec<_> = Quantity::ALL
         .iter()
-        .map(|&q| (q, closed.tape(q).op_count()))
+        .map(|&q| (q, closed.ir(&[q]).op_count()))
         .collect();
     let seconds = start.elapsed().as_secs_f64();
     if json {

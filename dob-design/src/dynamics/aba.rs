@@ -1,5 +1,5 @@
 //! The model acceleration â of controller.md eq. (3) by the articulated-body algorithm traced
-//! through the graph (Featherstone RBDA §7.3; issue 3 §2), the alternative to the LᵀDL solve of
+//! through the graph (Featherstone RBDA §7.3), the alternative to the LᵀDL solve of
 //! [`super::accel`]:
 //!
 //! 1. from the root: v_i = X_i v_λ + S_i q̇_i, c_i = v_i × S_i q̇_i, p^A_i = v_i ×* I_i v_i;

@@ -1,5 +1,5 @@
 //! The model acceleration â = M⁻¹ (τ − C q̇ − G − τ̂d) of controller.md eq. (3), by a
-//! symbolic LᵀDL factorisation of the closed-form M (issue 3 §2).
+//! symbolic LᵀDL factorisation of the closed-form M.
 //!
 //! Eliminating from the last coordinate to the first (Featherstone's LTDL order) factors a
 //! tree's M without fill-in: an entry that is zero because two joints lie on different

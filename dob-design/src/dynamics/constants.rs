@@ -3,7 +3,7 @@
 //! URDF files carry values that are zero or one up to rounding: `rpy="1.5707963267948966 0 0"`
 //! gives cos = 6·10⁻¹⁷ in a rotation matrix, composed fixed joints and xacro arithmetic leave
 //! 10⁻¹⁷ m offsets. Kept, they would keep dead terms alive in every expression downstream, so
-//! they are snapped before they become graph constants (issue 3 §1):
+//! they are snapped before they become graph constants:
 //!
 //! * a rotation matrix whose every entry is within the unit tolerance of 0 or ±1 becomes that
 //!   signed permutation, and a joint axis whose every component is becomes that coordinate
@@ -75,6 +75,8 @@ mod tests {
     use nalgebra::Rotation3;
 
     #[test]
+    // The rounded values of π/2 are the point of the test: URDF files are written with them.
+    #[allow(clippy::approx_constant)]
     fn snaps_right_angles_all_or_nothing() {
         let exact = Rotation3::from_euler_angles(std::f64::consts::FRAC_PI_2, 0.0, 0.0);
         let snapped = rotation(exact.matrix(), ROUND_OFF_SNAP);

@@ -1,5 +1,5 @@
 //! The joint-space inertia matrix M(q) by the composite-rigid-body algorithm traced through
-//! the graph (issue 3 §2): composite inertias accumulate from the leaves, then each column is
+//! the graph: composite inertias accumulate from the leaves, then each column is
 //! the composite inertia's force for unit joint speed, carried up the path to the base.
 //! Only one triangle is built; the other is the same nodes.
 

@@ -3,7 +3,8 @@
 
 use super::algebra::{mat_mul, transpose, Mat3, Motion, RigidInertia, Sym3, Transform, Vec3};
 use super::constants;
-use crate::expr::{Graph, Id, Var};
+use super::symbols::Q;
+use crate::expr::{Graph, Id, Symbol};
 use crate::robot::{Coord, JointKind, Robot};
 use nalgebra::{Matrix3, Vector3};
 
@@ -33,7 +34,7 @@ impl TreeModel {
             .iter()
             .map(|body| {
                 let axis = constants::axis(&body.axis, unit_snap);
-                let q = body_coordinate(g, body.coord, Var::Q);
+                let q = body_coordinate(g, body.coord, Q);
                 let transform = joint_transform(
                     g,
                     &constants::rotation(&body.origin.rotation, unit_snap),
@@ -118,17 +119,18 @@ impl TreeModel {
     }
 }
 
-/// The body's joint position (or rate) expression: `var(k)` or `multiplier·var(k) + offset`.
-fn body_coordinate(g: &mut Graph, coord: Coord, var: fn(usize) -> Var) -> Id {
+/// The body's joint position (or rate) expression: `x_k` or `multiplier·x_k + offset` for the
+/// members `x_k` of `symbol`.
+fn body_coordinate(g: &mut Graph, coord: Coord, symbol: Symbol) -> Id {
     match coord {
-        Coord::Independent(k) => g.var(var(k)),
+        Coord::Independent(k) => g.var(symbol.at(k)),
         Coord::Mimic {
             master,
             multiplier,
             offset,
         } => {
             let m = g.constant(multiplier);
-            let x = g.var(var(master));
+            let x = g.var(symbol.at(master));
             let mx = g.mul(m, x);
             let o = g.constant(offset);
             g.add(mx, o)

@@ -1,10 +1,10 @@
-//! Closed-form dynamics (issue 3): M(q), C(q, q̇), G(q), the reference torque
-//! τ_ref = M q̈r + C q̇r + G (controller.md §3) and the model acceleration â of eq. (3), derived
-//! by tracing the recursive algorithms through the expression graph rather than expanding a
-//! Lagrangian, so that expression size stays linear in the tree.
+//! Closed-form dynamics: M(q), C(q, q̇), G(q), the reference torque τ_ref = M q̈r + C q̇r + G
+//! (controller.md §3) and the model acceleration â of eq. (3), derived by tracing the
+//! recursive algorithms through the expression graph rather than expanding a Lagrangian, so
+//! that expression size stays linear in the tree.
 //!
-//! Inputs are [`Var`]s: q, q̇ (`Qd`), q̇r (`Qdr`), q̈r (`Qddr`), the applied torque τ (`Tau`) and
-//! the disturbance estimate τ̂d (`TauHat`); gravity is a constant of the derivation.
+//! Inputs are the [`symbols`]: q, q̇, q̇r, q̈r, the applied torque τ and the disturbance
+//! estimate τ̂d; gravity is a constant of the derivation.
 
 mod aba;
 mod accel;
@@ -13,10 +13,11 @@ mod constants;
 mod crba;
 mod kinematics;
 mod rnea;
+pub mod symbols;
 
 pub use constants::ROUND_OFF_SNAP;
 
-use crate::expr::{Graph, Id, Tape, Var};
+use crate::expr::{Graph, Id, Ir, Label, Output, Shape, Symbol};
 use crate::robot::Robot;
 use kinematics::{constant_vec, TreeModel};
 use nalgebra::Vector3;
@@ -46,19 +47,29 @@ impl Quantity {
         Quantity::Accel,
     ];
 
-    /// The name used in reports (`--stats`).
-    pub fn key(self) -> &'static str {
+    /// The output symbol.
+    pub fn symbol(self) -> Symbol {
         match self {
-            Quantity::Mass => "M",
-            Quantity::Coriolis => "C",
-            Quantity::Gravity => "G",
-            Quantity::TauRef => "tau_ref",
-            Quantity::Accel => "accel",
+            Quantity::Mass => symbols::MASS,
+            Quantity::Coriolis => symbols::CORIOLIS,
+            Quantity::Gravity => symbols::GRAVITY,
+            Quantity::TauRef => symbols::TAU_REF,
+            Quantity::Accel => symbols::ACCEL,
         }
+    }
+
+    /// The name used in reports (`--stats`): the symbol's text, e.g. `tau_ref`.
+    pub fn key(self) -> &'static str {
+        self.symbol().text()
+    }
+
+    /// The label of its block in a lowered form.
+    pub fn label(self) -> Label {
+        Label::of(self.symbol())
     }
 }
 
-/// How the closed form of â (eq. (3)) is derived (issue 3 §2). [`ClosedForm::derive_snapped`]
+/// How the closed form of â (eq. (3)) is derived. [`ClosedForm::derive_snapped`]
 /// builds every method that applies to the robot in the same graph and keeps the one with the
 /// smaller operation count ([`crate::expr::OpCount::total`] of the â outputs alone, shared
 /// subexpressions counted once); see [`ClosedForm::accel_method`]. Measured: LᵀDL is cheaper
@@ -108,14 +119,14 @@ impl ClosedForm {
         let mut g = Graph::new();
         let tree = TreeModel::new(&mut g, robot, unit_snap);
         let n = robot.dof();
-        let vars = |g: &mut Graph, var: fn(usize) -> Var| -> Vec<Id> {
-            (0..n).map(|i| g.var(var(i))).collect()
+        let vars = |g: &mut Graph, symbol: Symbol| -> Vec<Id> {
+            (0..n).map(|i| g.var(symbol.at(i))).collect()
         };
-        let qd = vars(&mut g, Var::Qd);
-        let qdr = vars(&mut g, Var::Qdr);
-        let qddr = vars(&mut g, Var::Qddr);
-        let tau = vars(&mut g, Var::Tau);
-        let tau_hat = vars(&mut g, Var::TauHat);
+        let qd = vars(&mut g, symbols::QD);
+        let qdr = vars(&mut g, symbols::QD_R);
+        let qddr = vars(&mut g, symbols::QDD_R);
+        let tau = vars(&mut g, symbols::TAU);
+        let tau_hat = vars(&mut g, symbols::TAU_HAT);
         let zeros = vec![g.zero(); n];
         let gravity = constant_vec(&mut g, gravity);
         let no_gravity = [g.zero(); 3];
@@ -175,9 +186,12 @@ impl ClosedForm {
         let accel_ltdl = accel::solve(&mut g, &mass, &rhs);
         let accel_aba = aba::accelerations(&mut g, &tree, &qd, &applied, &gravity);
         let cost = |x: &[Id]| {
-            Tape::new(&g, &numbered(Quantity::Accel.key(), x))
-                .op_count()
-                .total
+            let output = Output {
+                label: Quantity::Accel.label(),
+                shape: Shape::Vector(n),
+                nodes: x.to_vec(),
+            };
+            Ir::lower(&g, &[output]).op_count().total
         };
         let accel_method = match &accel_aba {
             Some(x) if cost(x) < cost(&accel_ltdl) => AccelMethod::ArticulatedBody,
@@ -214,40 +228,37 @@ impl ClosedForm {
         }
     }
 
-    /// The named outputs of a quantity (1-based names: `M[1][1]`, `C[1][2]`, `G[1]`, …).
-    pub fn outputs(&self, quantity: Quantity) -> Vec<(String, Id)> {
-        let vector = |v: &[Id]| numbered(quantity.key(), v);
-        match quantity {
-            Quantity::Mass => (0..self.dof)
-                .flat_map(|i| (0..=i).map(move |j| (i, j)))
-                .map(|(i, j)| (format!("M[{}][{}]", i + 1, j + 1), self.mass[i][j]))
-                .collect(),
-            Quantity::Coriolis => (0..self.dof)
-                .flat_map(|i| (0..self.dof).map(move |j| (i, j)))
-                .map(|(i, j)| (format!("C[{}][{}]", i + 1, j + 1), self.coriolis[i][j]))
-                .collect(),
-            Quantity::Gravity => vector(&self.gravity),
-            Quantity::TauRef => vector(&self.tau_ref),
-            Quantity::Accel => vector(self.accel()),
+    /// The output block of a quantity: M as its lower triangle ([`Shape::Symmetric`]), C as
+    /// an n×n matrix, the others as vectors.
+    pub fn output(&self, quantity: Quantity) -> Output {
+        let n = self.dof;
+        let (shape, nodes) = match quantity {
+            Quantity::Mass => (
+                Shape::Symmetric(n),
+                (0..n)
+                    .flat_map(|i| (0..=i).map(move |j| (i, j)))
+                    .map(|(i, j)| self.mass[i][j])
+                    .collect(),
+            ),
+            Quantity::Coriolis => (
+                Shape::Matrix { rows: n, cols: n },
+                self.coriolis.iter().flatten().copied().collect(),
+            ),
+            Quantity::Gravity => (Shape::Vector(n), self.gravity.clone()),
+            Quantity::TauRef => (Shape::Vector(n), self.tau_ref.clone()),
+            Quantity::Accel => (Shape::Vector(n), self.accel().to_vec()),
+        };
+        Output {
+            label: quantity.label(),
+            shape,
+            nodes,
         }
     }
 
-    /// The lowered form of one quantity (only the nodes it needs).
-    pub fn tape(&self, quantity: Quantity) -> Tape {
-        Tape::new(&self.graph, &self.outputs(quantity))
+    /// The lowered form of some quantities, one block each, sharing their common
+    /// subexpressions (only the nodes they need).
+    pub fn ir(&self, quantities: &[Quantity]) -> Ir {
+        let outputs: Vec<Output> = quantities.iter().map(|&q| self.output(q)).collect();
+        Ir::lower(&self.graph, &outputs)
     }
-
-    /// One tape for several quantities, sharing their common subexpressions.
-    pub fn combined_tape(&self, quantities: &[Quantity]) -> Tape {
-        let outputs: Vec<(String, Id)> = quantities.iter().flat_map(|&q| self.outputs(q)).collect();
-        Tape::new(&self.graph, &outputs)
-    }
-}
-
-/// `key[1]`, `key[2]`, … for the entries of a vector quantity.
-fn numbered(key: &str, v: &[Id]) -> Vec<(String, Id)> {
-    v.iter()
-        .enumerate()
-        .map(|(i, &id)| (format!("{key}[{}]", i + 1), id))
-        .collect()
 }

@@ -1,9 +1,11 @@
-//! Operation counts of a tape (issue 3 §4–5: `dob model --stats` and the README's tables).
+//! Operation counts of the lowered form (`dob model --stats`, the README's tables, the
+//! emitted step's cost).
 
-use super::tape::{Op, Tape};
+use super::ir::Ir;
+use super::ops::Op;
 
-/// Arithmetic cost of a closed form, counted on its [`Tape`] (so shared subexpressions count
-/// once, constants and inputs not at all). Per issue 3 §4, each add, sub, mul, div, neg and
+/// Arithmetic cost of a closed form, counted on its [`Ir`] (so shared subexpressions count
+/// once, constants and inputs not at all). Each add, sub, mul, div, neg, sqrt and
 /// trigonometric call counts once and `total` is their sum:
 /// * `add` counts additions, subtractions and negations,
 /// * `mul` counts multiplications,
@@ -23,8 +25,8 @@ pub struct OpCount {
     pub total: usize,
 }
 
-impl Tape {
-    /// The operation counts of this tape (see [`OpCount`]).
+impl Ir {
+    /// The operation counts of this lowered form (see [`OpCount`]).
     pub fn op_count(&self) -> OpCount {
         let mut c = OpCount::default();
         for op in self.ops() {
@@ -43,16 +45,16 @@ impl Tape {
 
 #[cfg(test)]
 mod tests {
-    use super::super::graph::{Graph, Id, Var};
+    use super::super::graph::{Graph, Id};
+    use super::super::testing::{vector_ir, Q, QD};
     use super::*;
 
     fn count(g: &Graph, outs: &[Id]) -> OpCount {
-        let named: Vec<(String, Id)> = outs.iter().map(|&id| (format!("{id:?}"), id)).collect();
-        Tape::new(g, &named).op_count()
+        vector_ir(g, outs).op_count()
     }
 
     fn abcd(g: &mut Graph) -> [Id; 4] {
-        [Var::Q(0), Var::Q(1), Var::Qd(0), Var::Qd(1)].map(|v| g.var(v))
+        [Q.at(0), Q.at(1), QD.at(0), QD.at(1)].map(|v| g.var(v))
     }
 
     #[test]

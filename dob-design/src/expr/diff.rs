@@ -1,5 +1,5 @@
-//! Symbolic differentiation on the graph (issue 3 §1: ∂M/∂q for the Christoffel symbols, Ṁ,
-//! and the bounds).
+//! Symbolic differentiation on the graph: ∂M/∂q for the Christoffel symbols of
+//! controller.md §1, Ṁ(q, q̇) and d/dt M⁻¹ for the bounds of §5–§6b.
 //!
 //! Forward mode: one pass over the nodes reachable from the differentiated expressions, in id
 //! order (which is topological), assigning each node its tangent through the same simplifying
@@ -7,7 +7,8 @@
 //! ∂f/∂v (seed 1 on v) and the time derivative along q̇ (seed q̇_i on q_i) are one pass, and
 //! the tangents of shared subexpressions are shared by all expressions of one call.
 
-use super::graph::{Graph, Id, Node, Var};
+use super::graph::{Graph, Id, Node};
+use super::var::{Symbol, Var};
 
 impl Graph {
     /// Symbolic ∂f/∂v, memoised per node within the call.
@@ -22,18 +23,22 @@ impl Graph {
         self.directional(fs, &|w| (w == v).then_some(one))
     }
 
-    /// d f/dt when only the first `n` joint positions depend on time:
-    /// Σ_{i<n} ∂f/∂q_i · q̇_i (what Ṁ(q, q̇) needs).
-    pub fn time_derivative(&mut self, f: Id, n: usize) -> Id {
-        self.time_derivatives(&[f], n)[0]
+    /// d f/dt when the members of `position` move with the rates `rate` (member for member):
+    /// Σ_i ∂f/∂position_i · rate_i, e.g. Ṁ(q, q̇) = Σ_i ∂M/∂q_i q̇_i.
+    pub fn time_derivative(&mut self, f: Id, position: Symbol, rate: Symbol) -> Id {
+        self.time_derivatives(&[f], position, rate)[0]
     }
 
     /// [`Graph::time_derivative`] of each `f` in `fs`, memoised per node across all of them.
-    pub fn time_derivatives(&mut self, fs: &[Id], n: usize) -> Vec<Id> {
-        let seeds: Vec<Id> = (0..n).map(|i| self.var(Var::Qd(i))).collect();
-        self.directional(fs, &|w| match w {
-            Var::Q(i) => seeds.get(i).copied(),
-            _ => None,
+    pub fn time_derivatives(&mut self, fs: &[Id], position: Symbol, rate: Symbol) -> Vec<Id> {
+        let seeds: Vec<(Var, Id)> = self
+            .variables()
+            .into_iter()
+            .filter_map(|v| v.of(position).map(|i| (v, rate.at(i))))
+            .map(|(v, r)| (v, self.var(r)))
+            .collect();
+        self.directional(fs, &|w| {
+            seeds.iter().find(|&&(v, _)| v == w).map(|&(_, r)| r)
         })
     }
 
@@ -100,7 +105,7 @@ impl Graph {
 
 #[cfg(test)]
 mod tests {
-    use super::super::testing::{eval_node, point, recipe, VARS};
+    use super::super::testing::{eval_node, point, recipe, vars, Q, QD};
     use super::*;
     use proptest::prelude::*;
 
@@ -114,7 +119,7 @@ mod tests {
         ) {
             let mut g = Graph::new();
             let f = r.build(&mut g);
-            let df = g.derivative(f, VARS[k]);
+            let df = g.derivative(f, vars()[k]);
             let h = 1e-5;
             let mut xp = x;
             let mut xm = x;
@@ -132,13 +137,10 @@ mod tests {
         fn time_derivative_is_the_chain_rule(r in recipe(), x in prop::array::uniform3(-2.0..2.0f64)) {
             let mut g = Graph::new();
             let f = r.build(&mut g);
-            let dt = g.time_derivative(f, 2);
-            let d0 = g.derivative(f, Var::Q(0));
-            let d1 = g.derivative(f, Var::Q(1));
-            let input = |v: Var| match v {
-                Var::Qd(1) => 0.75,
-                v => point(x)(v),
-            };
+            let dt = g.time_derivative(f, Q, QD);
+            let d0 = g.derivative(f, Q.at(0));
+            let d1 = g.derivative(f, Q.at(1));
+            let input = |v: Var| if v == QD.at(1) { 0.75 } else { point(x)(v) };
             let want = eval_node(&g, d0, &input) * x[2] + eval_node(&g, d1, &input) * 0.75;
             let got = eval_node(&g, dt, &input);
             prop_assert!((got - want).abs() <= 1e-9 * (1.0 + want.abs()), "{got} vs {want}");
@@ -148,39 +150,39 @@ mod tests {
     #[test]
     fn hand_derivatives() {
         let mut g = Graph::new();
-        let q = g.var(Var::Q(0));
-        let p = g.var(Var::Q(1));
+        let q = g.var(Q.at(0));
+        let p = g.var(Q.at(1));
         let s = g.sin(q);
         let c = g.cos(q);
-        assert_eq!(g.derivative(s, Var::Q(0)), c);
+        assert_eq!(g.derivative(s, Q.at(0)), c);
         let ns = g.neg(s);
-        assert_eq!(g.derivative(c, Var::Q(0)), ns);
-        assert_eq!(g.derivative(s, Var::Q(1)), g.zero());
+        assert_eq!(g.derivative(c, Q.at(0)), ns);
+        assert_eq!(g.derivative(s, Q.at(1)), g.zero());
         let sp = g.mul(s, p);
-        assert_eq!(g.derivative(sp, Var::Q(1)), s);
+        assert_eq!(g.derivative(sp, Q.at(1)), s);
         let cp = g.mul(c, p);
-        assert_eq!(g.derivative(sp, Var::Q(0)), cp);
+        assert_eq!(g.derivative(sp, Q.at(0)), cp);
         let n_before = g.len();
-        assert_eq!(g.derivative(p, Var::Q(0)), g.zero());
+        assert_eq!(g.derivative(p, Q.at(0)), g.zero());
         assert_eq!(g.len(), n_before, "a constant derivative creates no nodes");
     }
 
     #[test]
     fn batched_derivatives_equal_single_ones() {
         let mut g = Graph::new();
-        let q = g.var(Var::Q(0));
-        let p = g.var(Var::Q(1));
+        let q = g.var(Q.at(0));
+        let p = g.var(Q.at(1));
         let s = g.sin(q);
         let f = g.mul(s, p);
         let h = g.div(s, p);
         let k = g.add(f, h);
         let fs = [f, h, k, p];
-        let batch = g.derivatives(&fs, Var::Q(0));
-        let single: Vec<Id> = fs.iter().map(|&f| g.derivative(f, Var::Q(0))).collect();
+        let batch = g.derivatives(&fs, Q.at(0));
+        let single: Vec<Id> = fs.iter().map(|&f| g.derivative(f, Q.at(0))).collect();
         assert_eq!(batch, single, "hash-consing makes the same nodes");
-        let batch = g.time_derivatives(&fs, 2);
-        let single: Vec<Id> = fs.iter().map(|&f| g.time_derivative(f, 2)).collect();
+        let batch = g.time_derivatives(&fs, Q, QD);
+        let single: Vec<Id> = fs.iter().map(|&f| g.time_derivative(f, Q, QD)).collect();
         assert_eq!(batch, single);
-        assert!(g.derivatives(&[], Var::Q(0)).is_empty());
+        assert!(g.derivatives(&[], Q.at(0)).is_empty());
     }
 }

@@ -1,4 +1,4 @@
-//! The hash-consed expression DAG with local simplification at construction (issue 3 §1).
+//! The hash-consed expression DAG with local simplification at construction.
 //!
 //! Every distinct [`Node`] exists once ([`Graph`] keeps a `HashMap<Node, Id>`), children are
 //! referred to by index, and a child always has a smaller [`Id`] than its parent, so the node
@@ -30,6 +30,7 @@
 //! Products of sums are never expanded: expressions stay linear in the size of the traced
 //! algorithm. Division and square root appear only where the caller asks for them.
 
+use super::var::Var;
 use std::collections::HashMap;
 
 /// Index of a node; children always have smaller ids than their parents (so node order is
@@ -47,23 +48,6 @@ impl Id {
     pub(crate) fn from_index(i: usize) -> Id {
         Id(u32::try_from(i).expect("expression graph exceeds 2^32 nodes"))
     }
-}
-
-/// Inputs of a closed form (indices are 0-based joint indices).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Var {
-    /// Joint position q_i.
-    Q(usize),
-    /// Joint velocity q̇_i.
-    Qd(usize),
-    /// Reference velocity q̇r_i.
-    Qdr(usize),
-    /// Reference acceleration q̈r_i.
-    Qddr(usize),
-    /// Applied torque τ_i.
-    Tau(usize),
-    /// Disturbance estimate τ̂d_i.
-    TauHat(usize),
 }
 
 /// One node of the graph.
@@ -177,6 +161,17 @@ impl Graph {
             Node::Add(a, b) | Node::Mul(a, b) | Node::Div(a, b) => (Some(a), Some(b)),
         };
         a.into_iter().chain(b)
+    }
+
+    /// Every input occurring in the graph, in node order.
+    pub fn variables(&self) -> Vec<Var> {
+        self.nodes
+            .iter()
+            .filter_map(|n| match *n {
+                Node::Var(v) => Some(v),
+                _ => None,
+            })
+            .collect()
     }
 
     /// The value of `id` if it is a constant.
@@ -430,11 +425,11 @@ impl Graph {
 
 #[cfg(test)]
 mod tests {
-    use super::super::testing::eval_node;
+    use super::super::testing::{eval_node, Q, QD};
     use super::*;
 
     fn xyz(g: &mut Graph) -> (Id, Id, Id) {
-        (g.var(Var::Q(0)), g.var(Var::Q(1)), g.var(Var::Qd(0)))
+        (g.var(Q.at(0)), g.var(Q.at(1)), g.var(QD.at(0)))
     }
 
     #[test]
@@ -449,8 +444,8 @@ mod tests {
         let p1 = g.mul(s1, y);
         let p2 = g.mul(s2, y);
         assert_eq!(p1, p2);
-        assert_eq!(g.var(Var::Q(0)), x);
-        assert_ne!(g.var(Var::Qd(0)), x);
+        assert_eq!(g.var(Q.at(0)), x);
+        assert_ne!(g.var(QD.at(0)), x);
     }
 
     #[test]
@@ -692,9 +687,9 @@ mod tests {
         assert_eq!(g.sum(&[]), g.zero());
         assert_eq!(g.sum(&[x]), x);
         let s = g.sum(&[x, y, z]);
-        let input = |v: Var| match v {
-            Var::Q(0) => 1.25,
-            Var::Q(1) => -3.0,
+        let input = |v: Var| match v.of(Q) {
+            Some(0) => 1.25,
+            Some(1) => -3.0,
             _ => 0.5,
         };
         assert_eq!(eval_node(&g, s, &input), 1.25 - 3.0 + 0.5);

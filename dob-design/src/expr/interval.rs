@@ -1,17 +1,21 @@
-//! Outward-rounded interval arithmetic (issue 3 §1, for the certified bounds of issue 4).
+//! Outward-rounded interval arithmetic, the [`Domain`] of certified enclosures (the bounds of
+//! controller.md §5–§6b over boxes of states).
 //!
 //! Every operation returns an interval that contains the exact real result for every real
 //! point of its operand intervals, and therefore also the f64 result computed at any f64 point
 //! (IEEE rounding is monotone). After each operation the endpoints are moved outward by one ulp
-//! (`+ − × ÷`, which IEEE 754 rounds correctly to nearest), or by [`LIBM_ULPS`] ulps (sin, cos,
-//! sqrt: the platform's libm is not guaranteed to be correctly rounded). A NaN endpoint, which
-//! can only arise from ∞ − ∞ on unbounded operands, becomes the whole line.
+//! (`+ − × ÷` and √, which IEEE 754 rounds correctly to nearest), or by [`LIBM_ULPS`] ulps
+//! (sin, cos). sin and cos come from the `libm` crate (a port of musl's, whose kernels are
+//! documented below 1 ulp of error), the same code on every host, so the widening holds on
+//! every host. A NaN endpoint, which can only arise from ∞ − ∞ on unbounded operands, becomes
+//! the whole line.
 
+use super::eval::Domain;
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-/// Outward widening of sin, cos and sqrt results, in ulps: one for the rounding of the result
-/// plus two for the error of a libm that is faithful but not correctly rounded.
+/// Outward widening of sin and cos results, in ulps: one for the rounding of the result plus
+/// two of margin over libm's documented sub-ulp error.
 pub const LIBM_ULPS: u32 = 3;
 
 /// A closed interval `[lo, hi]` of the extended reals, `lo ≤ hi`, never NaN.
@@ -95,7 +99,7 @@ impl Interval {
         if self.hi < 0.0 {
             return Interval::ENTIRE;
         }
-        let r = Interval::outward(self.lo.max(0.0).sqrt(), self.hi.sqrt(), LIBM_ULPS);
+        let r = Interval::outward(self.lo.max(0.0).sqrt(), self.hi.sqrt(), 1);
         Interval {
             lo: r.lo.max(0.0),
             hi: r.hi,
@@ -105,12 +109,12 @@ impl Interval {
     /// sin x: the hull of the endpoint values, extended to ±1 when the interval contains a
     /// maximum or minimum; [−1, 1] for widths of a full period or more.
     pub fn sin(self) -> Interval {
-        self.trig(f64::sin, FRAC_PI_2, -FRAC_PI_2)
+        self.trig(libm::sin, FRAC_PI_2, -FRAC_PI_2)
     }
 
     /// cos x, like [`Interval::sin`].
     pub fn cos(self) -> Interval {
-        self.trig(f64::cos, 0.0, PI)
+        self.trig(libm::cos, 0.0, PI)
     }
 
     /// Range of a 2π-periodic `f` with maxima (value 1) at `peak + 2kπ`, minima (value −1) at
@@ -146,6 +150,21 @@ impl Interval {
                 r.hi.min(1.0)
             },
         }
+    }
+}
+
+impl Domain for Interval {
+    fn constant(c: f64) -> Interval {
+        Interval::point(c)
+    }
+    fn sqrt(self) -> Interval {
+        Interval::sqrt(self)
+    }
+    fn sin(self) -> Interval {
+        Interval::sin(self)
+    }
+    fn cos(self) -> Interval {
+        Interval::cos(self)
     }
 }
 

@@ -1,18 +1,28 @@
-//! The expression graph of dob's closed-form dynamics (issue 3 §1): a hash-consed DAG with
-//! local simplification at construction, symbolic differentiation, and one lowered form
-//! (the [`Tape`]) consumed by every backend.
+//! The expression graph of dob's closed forms: a hash-consed DAG with local simplification
+//! at construction and symbolic differentiation ([`Graph`]), over open families of inputs
+//! ([`Symbol`], [`Var`]), and one lowered form ([`Ir`]) read by every backend: the evaluator
+//! generic over a value [`Domain`] (f64, [`Interval`], centred forms), the compiled f64
+//! [`Program`], the operation counts, the printers and the Rust emitter.
 
 mod count;
 mod diff;
+mod eval;
 mod graph;
 mod interval;
+mod ir;
+mod lower;
+mod ops;
 mod print;
 mod program;
-mod tape;
 #[cfg(test)]
 mod testing;
+mod var;
 
 pub use count::OpCount;
-pub use graph::{Graph, Id, Node, Var};
+pub use eval::Domain;
+pub use graph::{Graph, Id, Node};
 pub use interval::{Interval, LIBM_ULPS};
-pub use tape::{Op, Operand, Tape};
+pub use ir::{Block, Ir, Label, Output, Shape};
+pub use ops::{Op, Operand};
+pub use program::Program;
+pub use var::{Symbol, SymbolInfo, Var};

@@ -1,18 +1,19 @@
-//! Plain-text and LaTeX printing of a tape, like a paper's appendix (issue 3 §4).
+//! Plain-text and LaTeX printing of the lowered form, like a paper's appendix.
 //!
 //! Temporaries used more than once, and every sin/cos call, become named intermediates, printed
 //! first in evaluation order; temporaries used once are inlined with minimal parentheses; then
-//! each output is printed by its name. sin/cos of a joint angle q_i are named `s_i`/`c_i`, the
-//! others `t_1, t_2, …`. Joint indices are shown 1-based. Constants print as the shortest
-//! string that round-trips (`{}` of f64).
+//! each output entry is printed by its label. sin/cos of a member q_i of an angle symbol are
+//! named `s_i`/`c_i`, the others `t_1, t_2, …`. Indices are shown 1-based. Constants print as
+//! the shortest string that round-trips (`{}` of f64).
 //!
-//! Output names are the caller's: printed verbatim in text; in LaTeX a name `base[i][j]…`
-//! renders as `base_{i,j}` and a base `head_sub` as `head_{sub,…}`, with Greek letter names
-//! (`tau`, …) as symbols and longer words upright, e.g. `M[1][2]` → `M_{1,2}` and
-//! `tau_ref[3]` → `\tau_{\mathrm{ref},3}`.
+//! Names come from the [`Symbol`]s: an input prints as `{text}{i}` (`qd3`) in text and
+//! `{latex}_{{subscript}{i}}` (`\dot q_{r,3}`) in LaTeX; an output entry as `M[1][2]` and
+//! `M_{1,2}`, `tau_ref[3]` and `\tau_{\mathrm{ref},3}`, and a derivative block's entries as
+//! `dM/dq3[1][2]` and `\partial_{q_{3}} M_{1,2}`.
 
-use super::graph::Var;
-use super::tape::{Op, Operand, Tape};
+use super::ir::{Ir, Label};
+use super::ops::{Op, Operand};
+use super::var::{Symbol, Var};
 
 /// Binding strength of a rendered expression, weakest first.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
@@ -82,7 +83,8 @@ trait Syntax {
     fn temp(&self, n: usize) -> String;
     /// Name of sin q_j (`sine`) or cos q_j, `j` 1-based.
     fn trig_name(&self, sine: bool, j: usize) -> String;
-    fn output(&self, name: &str) -> String;
+    /// Name of entry (`row`, `col`) (0-based; `col` is `None` in a vector) of a block.
+    fn output(&self, label: Label, row: usize, col: Option<usize>) -> String;
     fn parens(&self, s: &str) -> String;
     fn mul(&self, a: &str, b: &str) -> String;
     /// The quotient and its precedence (a fraction is an atom in LaTeX).
@@ -96,15 +98,7 @@ struct Text;
 
 impl Syntax for Text {
     fn var(&self, v: Var) -> String {
-        let (base, i) = match v {
-            Var::Q(i) => ("q", i),
-            Var::Qd(i) => ("qd", i),
-            Var::Qdr(i) => ("qdr", i),
-            Var::Qddr(i) => ("qddr", i),
-            Var::Tau(i) => ("tau", i),
-            Var::TauHat(i) => ("tauhat", i),
-        };
-        format!("{base}{}", i + 1)
+        v.to_string()
     }
     fn temp(&self, n: usize) -> String {
         format!("t{n}")
@@ -112,8 +106,16 @@ impl Syntax for Text {
     fn trig_name(&self, sine: bool, j: usize) -> String {
         format!("{}{j}", if sine { 's' } else { 'c' })
     }
-    fn output(&self, name: &str) -> String {
-        name.to_string()
+    fn output(&self, label: Label, row: usize, col: Option<usize>) -> String {
+        let stem = match label.wrt {
+            Some(v) => format!("d{}/d{v}", label.symbol.text()),
+            None => label.symbol.text().to_string(),
+        };
+        let indices: String = std::iter::once(row)
+            .chain(col)
+            .map(|i| format!("[{}]", i + 1))
+            .collect();
+        format!("{stem}{indices}")
     }
     fn parens(&self, s: &str) -> String {
         format!("({s})")
@@ -142,34 +144,20 @@ impl Syntax for Text {
 
 struct Latex;
 
-/// Greek letter names rendered as LaTeX symbols in output names.
-const GREEK: [&str; 14] = [
-    "alpha", "beta", "gamma", "delta", "epsilon", "theta", "lambda", "mu", "nu", "rho", "sigma",
-    "tau", "phi", "omega",
-];
-
-/// A word of an output name: a Greek symbol, a single letter, or upright text.
-fn latex_word(w: &str) -> String {
-    if GREEK.contains(&w) {
-        format!("\\{w}")
-    } else if w.chars().count() <= 1 || w.chars().all(|c| c.is_ascii_digit()) {
-        w.to_string()
-    } else {
-        format!("\\mathrm{{{w}}}")
-    }
+/// `stem_{subscript i}` for a symbol's LaTeX stem and subscript prefix.
+fn latex_indexed(symbol: Symbol, indices: &[usize]) -> String {
+    let list: Vec<String> = indices.iter().map(|i| (i + 1).to_string()).collect();
+    format!(
+        "{}_{{{}{}}}",
+        symbol.latex(),
+        symbol.latex_subscript(),
+        list.join(",")
+    )
 }
 
 impl Syntax for Latex {
     fn var(&self, v: Var) -> String {
-        let (base, sub, i) = match v {
-            Var::Q(i) => ("q", "", i),
-            Var::Qd(i) => ("\\dot q", "", i),
-            Var::Qdr(i) => ("\\dot q", "r,", i),
-            Var::Qddr(i) => ("\\ddot q", "r,", i),
-            Var::Tau(i) => ("\\tau", "", i),
-            Var::TauHat(i) => ("\\hat\\tau", "d,", i),
-        };
-        format!("{base}_{{{sub}{}}}", i + 1)
+        latex_indexed(v.symbol(), &[v.index()])
     }
     fn temp(&self, n: usize) -> String {
         format!("t_{{{n}}}")
@@ -177,21 +165,12 @@ impl Syntax for Latex {
     fn trig_name(&self, sine: bool, j: usize) -> String {
         format!("{}_{{{j}}}", if sine { 's' } else { 'c' })
     }
-    fn output(&self, name: &str) -> String {
-        let (base, rest) = name.split_at(name.find('[').unwrap_or(name.len()));
-        let indices = rest
-            .split(['[', ']'])
-            .filter(|s| !s.is_empty())
-            .map(latex_word);
-        let (head, sub) = match base.split_once('_') {
-            Some((h, s)) => (h, Some(latex_word(s))),
-            None => (base, None),
-        };
-        let subscripts: Vec<String> = sub.into_iter().chain(indices).collect();
-        if subscripts.is_empty() {
-            latex_word(head)
-        } else {
-            format!("{}_{{{}}}", latex_word(head), subscripts.join(","))
+    fn output(&self, label: Label, row: usize, col: Option<usize>) -> String {
+        let indices: Vec<usize> = std::iter::once(row).chain(col).collect();
+        let entry = latex_indexed(label.symbol, &indices);
+        match label.wrt {
+            Some(v) => format!("\\partial_{{{}}} {entry}", self.var(v)),
+            None => entry,
         }
     }
     fn parens(&self, s: &str) -> String {
@@ -242,9 +221,9 @@ fn minus(a: &str, b: &Expr, syntax: &dyn Syntax) -> String {
     format!("{a} - {}", b.wrap(Prec::Sum, syntax))
 }
 
-/// Renders a tape's operations in order, keeping the rendering of each temporary.
+/// Renders the operations in order, keeping the rendering of each temporary.
 struct Printer<'a> {
-    tape: &'a Tape,
+    ir: &'a Ir,
     syntax: &'a dyn Syntax,
     /// Name of each named temporary.
     names: Vec<Option<String>>,
@@ -259,7 +238,7 @@ impl Printer<'_> {
                 Expr::negative(format!("-{}", -c), Expr::new(format!("{}", -c), Prec::Atom))
             }
             Operand::Const(c) => Expr::new(format!("{c}"), Prec::Atom),
-            Operand::Input(i) => Expr::new(self.syntax.var(self.tape.inputs()[i]), Prec::Atom),
+            Operand::Input(i) => Expr::new(self.syntax.var(self.ir.inputs()[i]), Prec::Atom),
             Operand::Temp(k) => match &self.names[k] {
                 Some(name) => Expr::new(name.clone(), Prec::Atom),
                 None => self.inline[k]
@@ -315,11 +294,11 @@ impl Printer<'_> {
         }
     }
 
-    fn print(tape: &Tape, syntax: &dyn Syntax) -> String {
-        let ops = tape.ops();
+    fn print(ir: &Ir, syntax: &dyn Syntax) -> String {
+        let ops = ir.ops();
         let mut uses = vec![0usize; ops.len()];
         let operands = ops.iter().flat_map(|op| op.operands());
-        for o in operands.chain(tape.results().iter().copied()) {
+        for o in operands.chain(ir.results().iter().copied()) {
             if let Operand::Temp(k) = o {
                 uses[k] += 1;
             }
@@ -331,10 +310,10 @@ impl Printer<'_> {
             .map(|(op, &n)| {
                 match *op {
                     Op::Sin(Operand::Input(i)) | Op::Cos(Operand::Input(i)) => {
-                        match tape.inputs()[i] {
-                            Var::Q(j) => Some(syntax.trig_name(matches!(op, Op::Sin(_)), j + 1)),
-                            _ => None,
-                        }
+                        let v = ir.inputs()[i];
+                        v.symbol()
+                            .is_angle()
+                            .then(|| syntax.trig_name(matches!(op, Op::Sin(_)), v.index() + 1))
                     }
                     _ => None,
                 }
@@ -347,7 +326,7 @@ impl Printer<'_> {
             })
             .collect();
         let mut p = Printer {
-            tape,
+            ir,
             syntax,
             names,
             inline: vec![None; ops.len()],
@@ -360,15 +339,22 @@ impl Printer<'_> {
                 None => p.inline[k] = Some(e),
             }
         }
-        for (name, &r) in tape.outputs().iter().zip(tape.results()) {
-            let e = p.render(r);
-            lines.push(syntax.line(&syntax.output(name), &e.text));
+        for block in ir.blocks() {
+            let entries = block
+                .shape
+                .indices()
+                .into_iter()
+                .zip(block.values(ir.results()));
+            for ((row, col), &r) in entries {
+                let e = p.render(r);
+                lines.push(syntax.line(&syntax.output(block.label, row, col), &e.text));
+            }
         }
         syntax.document(lines)
     }
 }
 
-impl Tape {
+impl Ir {
     /// Plain text, one assignment per line (see the module documentation).
     pub fn to_text(&self) -> String {
         Printer::print(self, &Text)
@@ -383,10 +369,29 @@ impl Tape {
 #[cfg(test)]
 mod tests {
     use super::super::graph::{Graph, Id};
-    use super::super::testing::{point, recipe, VARS};
+    use super::super::ir::{Output, Shape};
+    use super::super::testing::{point, recipe, vars, Q, QD, Y};
+    use super::super::var::SymbolInfo;
     use super::*;
     use proptest::prelude::*;
     use std::collections::HashMap;
+
+    /// A symbol that is not an angle, for outputs and other inputs of the tests.
+    macro_rules! symbol {
+        ($text:expr, $latex:expr, $sub:expr) => {
+            Symbol::new(&SymbolInfo {
+                text: $text,
+                latex: $latex,
+                latex_subscript: $sub,
+                angle: false,
+            })
+        };
+    }
+
+    const M: Symbol = symbol!("M", "M", "");
+    const C: Symbol = symbol!("C", "C", "");
+    const G: Symbol = symbol!("G", "G", "");
+    const TAU_REF: Symbol = symbol!("tau_ref", "\\tau", "\\mathrm{ref},");
 
     /// A small recursive-descent evaluator of the text notation, independent of the printer:
     /// `+ - * /` with the usual precedence, unary minus, parentheses, `sin cos sqrt`, names.
@@ -486,9 +491,17 @@ mod tests {
         env
     }
 
-    fn tape_of(g: &Graph, outs: &[(&str, Id)]) -> Tape {
-        let named: Vec<(String, Id)> = outs.iter().map(|&(n, id)| (n.to_string(), id)).collect();
-        Tape::new(g, &named)
+    /// One single-entry vector block per (symbol, node), e.g. `M[1]`.
+    fn ir_of(g: &Graph, outs: &[(Label, Shape, Vec<Id>)]) -> Ir {
+        let outputs: Vec<Output> = outs
+            .iter()
+            .map(|(label, shape, nodes)| Output {
+                label: *label,
+                shape: *shape,
+                nodes: nodes.clone(),
+            })
+            .collect();
+        Ir::lower(g, &outputs)
     }
 
     proptest! {
@@ -500,13 +513,14 @@ mod tests {
             x in prop::array::uniform3(-2.0..2.0f64),
         ) {
             let mut g = Graph::new();
-            let outs: Vec<(String, Id)> = rs.iter().enumerate().map(|(i, r)| (format!("y{i}"), r.build(&mut g))).collect();
-            let tape = Tape::new(&g, &outs);
-            let text = tape.to_text();
-            let env = VARS.iter().zip(x).map(|(&v, x)| (Text.var(v), x)).collect();
+            let nodes: Vec<Id> = rs.iter().map(|r| r.build(&mut g)).collect();
+            let ir = ir_of(&g, &[(Label::of(Y), Shape::Vector(nodes.len()), nodes.clone())]);
+            let text = ir.to_text();
+            let env = vars().iter().zip(x).map(|(&v, x)| (Text.var(v), x)).collect();
             let env = run_text(&text, env);
-            for ((name, _), want) in outs.iter().zip(tape.eval(&point(x))) {
-                let got = env[name];
+            for (i, want) in ir.eval_with(point(x)).into_iter().enumerate() {
+                let name = Text.output(Label::of(Y), i, None);
+                let got = env[&name];
                 prop_assert!((got - want).abs() <= 1e-9 * (1.0 + want.abs()) || (got.is_nan() && want.is_nan()),
                     "{name}: {got} vs {want} in\n{text}");
             }
@@ -515,9 +529,9 @@ mod tests {
     }
 
     /// A two-link arm's mass matrix entries, the shape of controller.md §9.
-    fn two_link(g: &mut Graph) -> Vec<(&'static str, Id)> {
-        let q2 = g.var(Var::Q(1));
-        let qd1 = g.var(Var::Qd(0));
+    fn two_link(g: &mut Graph) -> Ir {
+        let q2 = g.var(Q.at(1));
+        let qd1 = g.var(QD.at(0));
         let c2 = g.cos(q2);
         let s2 = g.sin(q2);
         let p1 = g.constant(3.5);
@@ -538,19 +552,26 @@ mod tests {
         let quot = g.div(c12, num);
         let sum = g.add(qd1, s2);
         let g1 = g.mul(sum, c2);
-        vec![
-            ("M[1][1]", m11),
-            ("M[1][2]", m12),
-            ("C[1][2]", c12),
-            ("tau_ref[1]", quot),
-            ("G[1]", g1),
-        ]
+        let zero = g.zero();
+        ir_of(
+            g,
+            &[
+                (Label::of(M), Shape::Symmetric(2), vec![m11, m12, zero]),
+                (
+                    Label::of(C),
+                    Shape::Matrix { rows: 1, cols: 2 },
+                    vec![zero, c12],
+                ),
+                (Label::of(TAU_REF), Shape::Vector(1), vec![quot]),
+                (Label::of(G), Shape::Vector(1), vec![g1]),
+            ],
+        )
     }
 
     #[test]
     fn text_of_a_two_link_arm() {
         let mut g = Graph::new();
-        let outs = two_link(&mut g);
+        let ir = two_link(&mut g);
         let want = "\
 c2 = cos(q2)
 s2 = sin(q2)
@@ -558,18 +579,20 @@ t1 = 3.5 + 0.5*c2
 t2 = 0.25 + 0.25*c2
 t3 = qd1*s2
 M[1][1] = t1
-M[1][2] = t2
+M[2][1] = t2
+M[2][2] = 0
+C[1][1] = 0
 C[1][2] = -0.25*t3
 tau_ref[1] = -0.25*t3/(t1 - t2)
 G[1] = c2*(qd1 + s2)
 ";
-        assert_eq!(tape_of(&g, &outs).to_text(), want);
+        assert_eq!(ir.to_text(), want);
     }
 
     #[test]
     fn latex_of_a_two_link_arm() {
         let mut g = Graph::new();
-        let outs = two_link(&mut g);
+        let ir = two_link(&mut g);
         let want = "\
 \\begin{aligned}
 c_{2} &= \\cos q_{2} \\\\
@@ -578,39 +601,50 @@ t_{1} &= 3.5 + 0.5 c_{2} \\\\
 t_{2} &= 0.25 + 0.25 c_{2} \\\\
 t_{3} &= \\dot q_{1} s_{2} \\\\
 M_{1,1} &= t_{1} \\\\
-M_{1,2} &= t_{2} \\\\
+M_{2,1} &= t_{2} \\\\
+M_{2,2} &= 0 \\\\
+C_{1,1} &= 0 \\\\
 C_{1,2} &= -0.25 t_{3} \\\\
 \\tau_{\\mathrm{ref},1} &= -0.25 \\frac{t_{3}}{t_{1} - t_{2}} \\\\
 G_{1} &= c_{2} \\left(\\dot q_{1} + s_{2}\\right)
 \\end{aligned}
 ";
-        assert_eq!(tape_of(&g, &outs).to_latex(), want);
+        assert_eq!(ir.to_latex(), want);
     }
 
     #[test]
     fn latex_names_and_inputs() {
         let l = Latex;
-        assert_eq!(l.output("M[1][2]"), "M_{1,2}");
-        assert_eq!(l.output("G[3]"), "G_{3}");
-        assert_eq!(l.output("tau_ref[3]"), "\\tau_{\\mathrm{ref},3}");
-        assert_eq!(l.output("accel"), "\\mathrm{accel}");
-        assert_eq!(l.var(Var::Qdr(0)), "\\dot q_{r,1}");
-        assert_eq!(l.var(Var::Qddr(1)), "\\ddot q_{r,2}");
-        assert_eq!(l.var(Var::TauHat(2)), "\\hat\\tau_{d,3}");
-        assert_eq!(Text.var(Var::TauHat(2)), "tauhat3");
+        assert_eq!(l.output(Label::of(M), 0, Some(1)), "M_{1,2}");
+        assert_eq!(l.output(Label::of(G), 2, None), "G_{3}");
+        assert_eq!(
+            l.output(Label::of(TAU_REF), 2, None),
+            "\\tau_{\\mathrm{ref},3}"
+        );
+        let dm = Label::derivative(M, Q.at(2));
+        assert_eq!(l.output(dm, 0, Some(1)), "\\partial_{q_{3}} M_{1,2}");
+        assert_eq!(Text.output(dm, 0, Some(1)), "dM/dq3[1][2]");
+        let qdr = symbol!("qdr", "\\dot q", "r,");
+        let tau_hat = symbol!("tauhat", "\\hat\\tau", "d,");
+        assert_eq!(l.var(qdr.at(0)), "\\dot q_{r,1}");
+        assert_eq!(l.var(tau_hat.at(2)), "\\hat\\tau_{d,3}");
+        assert_eq!(Text.var(tau_hat.at(2)), "tauhat3");
     }
 
     #[test]
     fn subtraction_of_negative_terms_reads_naturally() {
         let mut g = Graph::new();
-        let (a, b) = (g.var(Var::Q(0)), g.var(Var::Q(1)));
+        let (a, b) = (g.var(Q.at(0)), g.var(Q.at(1)));
         let m3 = g.constant(-3.0);
         let t = g.mul(m3, b);
         let f = g.add(a, t);
         let h = g.add(a, m3);
         let nb = g.neg(b);
         let k = g.sub(a, nb);
-        let tape = tape_of(&g, &[("f", f), ("h", h), ("k", k)]);
-        assert_eq!(tape.to_text(), "f = q1 - 3*q2\nh = -3 + q1\nk = q1 + q2\n");
+        let ir = ir_of(&g, &[(Label::of(Y), Shape::Vector(3), vec![f, h, k])]);
+        assert_eq!(
+            ir.to_text(),
+            "y[1] = q1 - 3*q2\ny[2] = -3 + q1\ny[3] = q1 + q2\n"
+        );
     }
 }

@@ -1,8 +1,11 @@
-//! The f64 fast path of a [`Tape`](super::Tape): every value lives in one buffer laid out as
-//! [constants | inputs | temporaries], and each instruction names its operands by slot, so
-//! evaluation is one tight loop with a single dispatch per operation.
+//! The compiled f64 fast path of an [`Ir`], built only when asked for: every value lives in
+//! one buffer laid out as [constants | inputs | temporaries], and each instruction names its
+//! operands by slot, so evaluation is one tight loop with a single dispatch per operation. It
+//! computes bit for bit what `Ir::eval::<f64>` computes (the same operations, libm's sin and
+//! cos).
 
-use super::tape::{Op, Operand};
+use super::ir::Ir;
+use super::ops::{Op, Operand};
 use std::collections::HashMap;
 
 #[derive(Clone, Copy, Debug)]
@@ -25,8 +28,9 @@ struct Instr {
     b: u32,
 }
 
+/// An [`Ir`] compiled for fast repeated f64 evaluation.
 #[derive(Clone, Debug)]
-pub(crate) struct Program {
+pub struct Program {
     constants: Vec<f64>,
     inputs: usize,
     instrs: Vec<Instr>,
@@ -34,7 +38,9 @@ pub(crate) struct Program {
 }
 
 impl Program {
-    pub(crate) fn new(inputs: usize, ops: &[Op], results: &[Operand]) -> Program {
+    /// Compiles `ir`.
+    pub fn new(ir: &Ir) -> Program {
+        let (inputs, ops, results) = (ir.inputs().len(), ir.ops(), ir.results());
         let mut constants = Vec::new();
         let mut constant_slot: HashMap<u64, u32> = HashMap::new();
         let mut operand_slots: Vec<Vec<Operand>> = Vec::new();
@@ -84,10 +90,14 @@ impl Program {
         }
     }
 
-    /// `buffer` is resized to the number of slots; no allocation once it has that size.
-    pub(crate) fn run(&self, input: &[f64], buffer: &mut Vec<f64>, out: &mut [f64]) {
-        assert_eq!(input.len(), self.inputs, "one value per tape input");
-        assert_eq!(out.len(), self.results.len(), "one slot per tape output");
+    /// Evaluates: `input[i]` is the value of `Ir::inputs()[i]`, `out` gets one value per
+    /// result. `buffer` is resized to the number of slots; no allocation once it has that size.
+    ///
+    /// # Panics
+    /// If `input` or `out` has the wrong length (a bug of the caller).
+    pub fn run(&self, input: &[f64], buffer: &mut Vec<f64>, out: &mut [f64]) {
+        assert_eq!(input.len(), self.inputs, "one value per input");
+        assert_eq!(out.len(), self.results.len(), "one slot per output");
         let nc = self.constants.len();
         let base = nc + self.inputs;
         buffer.resize(base + self.instrs.len(), 0.0);
@@ -103,8 +113,8 @@ impl Program {
                 Kind::Div => x / y,
                 Kind::Neg => -x,
                 Kind::Sqrt => x.sqrt(),
-                Kind::Sin => x.sin(),
-                Kind::Cos => x.cos(),
+                Kind::Sin => libm::sin(x),
+                Kind::Cos => libm::cos(x),
             };
         }
         for (o, &r) in out.iter_mut().zip(&self.results) {

@@ -1,16 +1,54 @@
 //! Test helpers shared by the expression modules: direct recursive evaluation of the graph
 //! (independent of the tape) and random expression trees for property tests.
 
-use super::graph::{Graph, Id, Node, Var};
+use super::graph::{Graph, Id, Node};
+use super::ir::{Ir, Label, Output, Shape};
+use super::var::{Symbol, SymbolInfo, Var};
 use proptest::prelude::*;
+
+/// Joint positions of the tests (an angle: printers name sin q_i and cos q_i `s_i`, `c_i`).
+pub(crate) const Q: Symbol = Symbol::new(&SymbolInfo {
+    text: "q",
+    latex: "q",
+    latex_subscript: "",
+    angle: true,
+});
+
+/// Joint velocities of the tests.
+pub(crate) const QD: Symbol = Symbol::new(&SymbolInfo {
+    text: "qd",
+    latex: "\\dot q",
+    latex_subscript: "",
+    angle: false,
+});
+
+/// The output quantity of the tests.
+pub(crate) const Y: Symbol = Symbol::new(&SymbolInfo {
+    text: "y",
+    latex: "y",
+    latex_subscript: "",
+    angle: false,
+});
+
+/// `outs` lowered as the one vector block `y`.
+pub(crate) fn vector_ir(g: &Graph, outs: &[Id]) -> Ir {
+    Ir::lower(
+        g,
+        &[Output {
+            label: Label::of(Y),
+            shape: Shape::Vector(outs.len()),
+            nodes: outs.to_vec(),
+        }],
+    )
+}
 
 /// Direct recursive evaluation of a node, independent of the tape.
 pub(crate) fn eval_node(g: &Graph, id: Id, input: &dyn Fn(Var) -> f64) -> f64 {
     match *g.node(id) {
         Node::Const(bits) => f64::from_bits(bits),
         Node::Var(v) => input(v),
-        Node::Sin(x) => eval_node(g, x, input).sin(),
-        Node::Cos(x) => eval_node(g, x, input).cos(),
+        Node::Sin(x) => libm::sin(eval_node(g, x, input)),
+        Node::Cos(x) => libm::cos(eval_node(g, x, input)),
         Node::Add(a, b) => eval_node(g, a, input) + eval_node(g, b, input),
         Node::Mul(a, b) => eval_node(g, a, input) * eval_node(g, b, input),
         Node::Neg(a) => -eval_node(g, a, input),
@@ -37,7 +75,9 @@ pub(crate) enum Recipe {
     Sqrt(Box<Recipe>),
 }
 
-pub(crate) const VARS: [Var; 3] = [Var::Q(0), Var::Q(1), Var::Qd(0)];
+pub(crate) fn vars() -> [Var; 3] {
+    [Q.at(0), Q.at(1), QD.at(0)]
+}
 
 /// Random expression trees of depth up to 6.
 pub(crate) fn recipe() -> impl Strategy<Value = Recipe> {
@@ -64,7 +104,7 @@ impl Recipe {
     /// The expression in `g`.
     pub(crate) fn build(&self, g: &mut Graph) -> Id {
         match self {
-            Recipe::Var(i) => g.var(VARS[*i]),
+            Recipe::Var(i) => g.var(vars()[*i]),
             Recipe::Const(c) => g.constant(*c),
             Recipe::Sin(a) => {
                 let a = a.build(g);
@@ -103,7 +143,7 @@ impl Recipe {
     }
 }
 
-/// The input assignment giving `VARS[i]` the value `x[i]` (and every other input 0).
+/// The input assignment giving `vars()[i]` the value `x[i]` (and every other input 0).
 pub(crate) fn point(x: [f64; 3]) -> impl Fn(Var) -> f64 {
-    move |v| VARS.iter().position(|&w| w == v).map_or(0.0, |i| x[i])
+    move |v| vars().iter().position(|&w| w == v).map_or(0.0, |i| x[i])
 }
