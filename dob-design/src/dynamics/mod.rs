@@ -218,6 +218,25 @@ impl ClosedForm {
         }
     }
 
+    /// M⁻¹ (both triangles, the same nodes), by the LᵀDL factorisation of M that â uses, with
+    /// the columns of the identity as right-hand sides: the closed form behind the bounds of
+    /// d/dt M⁻¹ (controller.md §5). Added to [`ClosedForm::graph`].
+    pub fn mass_inverse(&mut self) -> Vec<Vec<Id>> {
+        let n = self.dof;
+        let columns: Vec<Vec<Id>> = (0..n)
+            .map(|j| {
+                let unit: Vec<Id> = (0..n)
+                    .map(|i| if i == j { self.graph.one() } else { self.graph.zero() })
+                    .collect();
+                accel::solve(&mut self.graph, &self.mass, &unit)
+            })
+            .collect();
+        // Symmetric in exact arithmetic; the lower triangle is taken from column j ≤ i.
+        (0..n)
+            .map(|i| (0..n).map(|j| columns[i.min(j)][i.max(j)]).collect())
+            .collect()
+    }
+
     /// â by `method`, or `None` when the method does not apply to the robot
     /// ([`AccelMethod::ArticulatedBody`] with mimic bodies). Both forms live in
     /// [`ClosedForm::graph`], so they can be lowered and compared side by side.

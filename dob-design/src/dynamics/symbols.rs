@@ -58,6 +58,14 @@ pub const MASS: Symbol = Symbol::new(&SymbolInfo {
     angle: false,
 });
 
+/// M(q)⁻¹.
+pub const MASS_INVERSE: Symbol = Symbol::new(&SymbolInfo {
+    text: "Minv",
+    latex: "M^{-1}",
+    latex_subscript: "",
+    angle: false,
+});
+
 /// C(q, q̇).
 pub const CORIOLIS: Symbol = Symbol::new(&SymbolInfo {
     text: "C",

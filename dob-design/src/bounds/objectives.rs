@@ -1,0 +1,286 @@
+//! The quantities the certificate bounds over R (controller.md §5, §6b), as branch-and-bound
+//! [`Objective`]s over boxes of joint positions.
+//!
+//! * [`MassEigen`]: λmin(M) (for Mm) or λmax(M) (for MM).
+//! * [`VelocityNorm`]: the largest spectral norm over the velocity box of a matrix linear in
+//!   q̇ — C (for CM), Ṁ, d/dt M⁻¹ (for δ), or the congruence T Ṁ T of the weighted observer
+//!   condition of §6b. A norm of a matrix linear in q̇ is convex and even in q̇, so for fixed q
+//!   its maximum over the velocity box is attained at one of the box's vertices, taken up to
+//!   sign (2^(n−1) of them). For robots with more joints than [`MAX_VERTEX_JOINTS`] the
+//!   vertices are too many; the bound then uses the magnitudes instead,
+//!   ‖Σ_k A_k q̇_k‖₂ ≤ ‖Σ_k |A_k| v_k‖₂ (entrywise absolute values; the spectral norm is
+//!   monotone on non-negative matrices), sound but looser.
+//!
+//! Each box is evaluated in [`Centred`] forms; the combinations at a vertex are done in that
+//! domain (exact linear operations), and only the result becomes an interval matrix for the
+//! rigorous eigenvalue and norm bounds of [`super::interval_matrix`]. The sampled value of a
+//! box is the same quantity at the box centre, in f64, at the vertex that maximises it there.
+
+use super::centred::{Centred, Offsets};
+use super::forms::{BoundForms, Form, QBox};
+use super::interval_matrix::{
+    lambda_max_upper, lambda_min_lower, spectral_norm_upper, IntervalMatrix,
+    SymmetricIntervalMatrix,
+};
+use super::search::{BoxBound, Objective};
+use crate::expr::{Domain, Interval};
+use nalgebra::DMatrix;
+
+/// Vertices of the velocity box are enumerated up to this many joints (2^(n−1) = 256).
+pub const MAX_VERTEX_JOINTS: usize = 9;
+
+/// Calls `$f::<D>($args)` with the smallest supported lane count `D` ≥ `$n` (16 at most:
+/// boxes with more varying joints keep the rest as plain intervals).
+macro_rules! with_lanes {
+    ($n:expr, $f:ident($($args:expr),*)) => {
+        match $n {
+            0..=2 => $f::<2>($($args),*),
+            3..=4 => $f::<4>($($args),*),
+            5..=6 => $f::<6>($($args),*),
+            7..=8 => $f::<8>($($args),*),
+            9..=12 => $f::<12>($($args),*),
+            _ => $f::<16>($($args),*),
+        }
+    };
+}
+
+/// Whether an eigenvalue objective bounds the smallest or the largest eigenvalue.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Extreme {
+    Smallest,
+    Largest,
+}
+
+/// λmin(M(q)) or λmax(M(q)) over boxes.
+pub struct MassEigen<'a> {
+    pub forms: &'a BoundForms,
+    pub extreme: Extreme,
+}
+
+/// The matrices linear in q̇ that [`VelocityNorm`] bounds.
+#[derive(Clone, Debug, PartialEq)]
+pub enum RateMatrix {
+    /// The Christoffel C(q, q̇) of controller.md §1.
+    Coriolis,
+    /// Ṁ(q, q̇) = Σ_k ∂M/∂q_k q̇_k.
+    MassRate,
+    /// d/dt M⁻¹ = Σ_k ∂M⁻¹/∂q_k q̇_k.
+    InverseRate,
+    /// T Ṁ(q, q̇) T for a constant symmetric T (the weighted observer condition of §6b).
+    WeightedMassRate(DMatrix<f64>),
+}
+
+/// max over the velocity box of ‖A(q, q̇)‖₂ for a [`RateMatrix`] A, over boxes of q.
+pub struct VelocityNorm<'a> {
+    pub forms: &'a BoundForms,
+    pub matrix: RateMatrix,
+    /// The velocity bound v_i of every joint (|q̇_i| ≤ v_i).
+    pub qd_max: Vec<f64>,
+}
+
+impl Objective for MassEigen<'_> {
+    fn bound(&self, b: &QBox) -> BoxBound {
+        with_lanes!(self.forms.joints().len(), mass_eigen(self, b))
+    }
+}
+
+fn mass_eigen<const D: usize>(o: &MassEigen, b: &QBox) -> BoxBound {
+    let n = o.forms.dof();
+    let offsets: Offsets<D> = o.forms.offsets(b);
+    let m = &o.forms.eval::<D>(Form::Mass, b, &offsets)[0];
+    let enclosure = SymmetricIntervalMatrix::from_lower_fn(n, |i, j| m[lower(i, j)].range);
+    let centre = symmetric(n, &o.forms.at(Form::Mass, &b.centre())[0]);
+    let eigenvalues = centre.symmetric_eigenvalues();
+    match o.extreme {
+        Extreme::Smallest => BoxBound {
+            certified: lambda_min_lower(&enclosure),
+            sampled: eigenvalues.min(),
+        },
+        Extreme::Largest => BoxBound {
+            certified: lambda_max_upper(&enclosure),
+            sampled: eigenvalues.max(),
+        },
+    }
+}
+
+impl Objective for VelocityNorm<'_> {
+    fn bound(&self, b: &QBox) -> BoxBound {
+        with_lanes!(self.forms.joints().len(), velocity_norm(self, b))
+    }
+}
+
+/// The velocity vectors at which a norm is evaluated: the vertices of the box up to sign
+/// (the first joint's velocity is kept positive), over the joints the matrix depends on.
+fn vertices(qd_max: &[f64], joints: &[usize]) -> Vec<Vec<f64>> {
+    let k = joints.len();
+    (0..1usize << k.saturating_sub(1))
+        .map(|bits| {
+            let mut v = vec![0.0; qd_max.len()];
+            for (i, &j) in joints.iter().enumerate() {
+                let negative = i > 0 && (bits >> (i - 1)) & 1 == 1;
+                v[j] = if negative { -qd_max[j] } else { qd_max[j] };
+            }
+            v
+        })
+        .collect()
+}
+
+impl VelocityNorm<'_> {
+    /// The joints whose velocity the matrix depends on: all of them for C (its columns involve
+    /// ∂M/∂q_j contracted with every q̇), those M depends on for the others.
+    fn velocity_joints(&self) -> Vec<usize> {
+        match self.matrix {
+            RateMatrix::Coriolis => (0..self.forms.dof()).collect(),
+            _ => self.forms.joints().to_vec(),
+        }
+    }
+
+    /// Which lowered form the matrix is built from.
+    fn form(&self) -> Form {
+        match self.matrix {
+            RateMatrix::InverseRate => Form::InverseSlopes,
+            _ => Form::MassSlopes,
+        }
+    }
+}
+
+/// The matrix of `o` at velocity `v`, from the per-joint slope blocks of its form, in any
+/// domain: Ṁ-like matrices Σ_k v_k S_k (lower triangles), or C = ½(Ṁ + A − Aᵀ) with
+/// A_ij = Σ_k v_k ∂M_ik/∂q_j (so C_ij = Σ_k ½(∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i) v_k, §1).
+/// Returned as a full n×n matrix, row-major.
+fn rate_matrix<T: Domain>(o: &VelocityNorm, slopes: &[Vec<T>], v: &[f64]) -> Vec<T> {
+    let n = o.forms.dof();
+    let joints = o.forms.joints();
+    let zero = T::constant(0.0);
+    let scaled = |k: usize, e: usize| T::constant(v[joints[k]]) * slopes[k][e];
+    let rate: Vec<T> = (0..n * (n + 1) / 2)
+        .map(|e| (0..joints.len()).fold(zero, |acc, k| acc + scaled(k, e)))
+        .collect();
+    let full = |i: usize, j: usize| rate[lower(i, j)];
+    match o.matrix {
+        RateMatrix::Coriolis => {
+            // A_ij = Σ_k v_k ∂_j M_ik: column j of A is (∂M/∂q_j)·v, zero for joints M does
+            // not depend on.
+            let column = |i: usize, j: usize| -> T {
+                match joints.iter().position(|&jj| jj == j) {
+                    Some(l) => (0..n).fold(zero, |acc, k| {
+                        acc + T::constant(v[k]) * slopes[l][lower(i, k)]
+                    }),
+                    None => zero,
+                }
+            };
+            let a: Vec<T> = (0..n * n).map(|e| column(e / n, e % n)).collect();
+            let half = T::constant(0.5);
+            (0..n * n)
+                .map(|e| {
+                    let (i, j) = (e / n, e % n);
+                    half * (full(i, j) + a[i * n + j] - a[j * n + i])
+                })
+                .collect()
+        }
+        _ => (0..n * n).map(|e| full(e / n, e % n)).collect(),
+    }
+}
+
+fn velocity_norm<const D: usize>(o: &VelocityNorm, b: &QBox) -> BoxBound {
+    let n = o.forms.dof();
+    let joints = o.velocity_joints();
+    let offsets: Offsets<D> = o.forms.offsets(b);
+    let slopes = o.forms.eval::<D>(o.form(), b, &offsets);
+    let centre_slopes = o.forms.at(o.form(), &b.centre());
+    let point_norm = |v: &[f64]| spectral_norm(&weighted(o, n, &rate_matrix(o, &centre_slopes, v)));
+    if joints.len() > MAX_VERTEX_JOINTS {
+        let magnitude = magnitude_bound(o, n, &slopes, &joints);
+        let sampled = vertices(&o.qd_max, &joints[..MAX_VERTEX_JOINTS])
+            .iter()
+            .map(|v| point_norm(v))
+            .fold(0.0, f64::max);
+        return BoxBound {
+            certified: magnitude,
+            sampled,
+        };
+    }
+    let mut certified = 0.0f64;
+    let mut sampled = 0.0f64;
+    for v in vertices(&o.qd_max, &joints) {
+        let a: Vec<Centred<'_, D>> = rate_matrix(o, &slopes, &v);
+        certified = certified.max(interval_norm(o, n, &a));
+        sampled = sampled.max(point_norm(&v));
+    }
+    BoxBound { certified, sampled }
+}
+
+/// ‖A‖₂ of the centred matrix (row-major), through the rigorous interval bounds; symmetric
+/// matrices by their extreme eigenvalues, C by the general norm bound.
+fn interval_norm<const D: usize>(o: &VelocityNorm, n: usize, a: &[Centred<'_, D>]) -> f64 {
+    match &o.matrix {
+        RateMatrix::Coriolis => {
+            spectral_norm_upper(&IntervalMatrix::from_fn(n, n, |i, j| a[i * n + j].range))
+        }
+        other => {
+            let s = SymmetricIntervalMatrix::from_lower_fn(n, |i, j| a[i * n + j].range);
+            let s = match other {
+                RateMatrix::WeightedMassRate(t) => s.congruence(t),
+                _ => s,
+            };
+            symmetric_norm(&s)
+        }
+    }
+}
+
+/// ‖S‖₂ = max(|λmin|, |λmax|) of a symmetric interval matrix, rigorously.
+fn symmetric_norm(s: &SymmetricIntervalMatrix) -> f64 {
+    (-lambda_min_lower(s)).max(lambda_max_upper(s))
+}
+
+/// The magnitude bound ‖Σ_k |A_k| v_k‖₂ (module documentation), with A_k the coefficient of
+/// q̇_k: for C, A_k = ½(S_k + B_k − B_kᵀ) with S_k = ∂M/∂q_k and (B_k)_ij = ∂M_ik/∂q_j.
+fn magnitude_bound<const D: usize>(
+    o: &VelocityNorm,
+    n: usize,
+    slopes: &[Vec<Centred<'_, D>>],
+    joints: &[usize],
+) -> f64 {
+    let mut sum = vec![0.0f64; n * n];
+    for &k in joints {
+        let mut unit = vec![0.0; n];
+        unit[k] = 1.0;
+        let coefficient: Vec<Centred<'_, D>> = rate_matrix(o, slopes, &unit);
+        for (s, c) in sum.iter_mut().zip(&coefficient) {
+            let mag = c.range.lo.abs().max(c.range.hi.abs());
+            *s = (Interval::point(*s) + Interval::point(mag) * Interval::point(o.qd_max[k])).hi;
+        }
+    }
+    let interval = |i: usize, j: usize| Interval::new(-sum[i * n + j], sum[i * n + j]);
+    match &o.matrix {
+        RateMatrix::WeightedMassRate(t) => {
+            symmetric_norm(&SymmetricIntervalMatrix::from_lower_fn(n, interval).congruence(t))
+        }
+        _ => spectral_norm_upper(&IntervalMatrix::from_fn(n, n, interval)),
+    }
+}
+
+/// The point matrix (row-major), congruent by T for the weighted condition.
+fn weighted(o: &VelocityNorm, n: usize, a: &[f64]) -> DMatrix<f64> {
+    let m = DMatrix::from_row_slice(n, n, a);
+    match &o.matrix {
+        RateMatrix::WeightedMassRate(t) => t.transpose() * m * t,
+        _ => m,
+    }
+}
+
+/// The spectral norm of a point matrix (floating point: a sampled value).
+fn spectral_norm(a: &DMatrix<f64>) -> f64 {
+    a.clone().singular_values().max()
+}
+
+/// Position of entry (i, j) in a lower triangle stored row by row.
+fn lower(i: usize, j: usize) -> usize {
+    let (a, b) = if j <= i { (i, j) } else { (j, i) };
+    a * (a + 1) / 2 + b
+}
+
+/// The symmetric matrix of a lower triangle.
+fn symmetric(n: usize, lower_values: &[f64]) -> DMatrix<f64> {
+    DMatrix::from_fn(n, n, |i, j| lower_values[lower(i, j)])
+}
