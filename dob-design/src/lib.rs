@@ -31,6 +31,7 @@
 
 pub mod dynamics;
 pub mod expr;
+pub mod gains;
 pub mod rbd;
 pub mod robot;
 pub mod spatial;
