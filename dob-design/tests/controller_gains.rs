@@ -1,0 +1,154 @@
+//! Validation of the controller's gains: every bad [`GainValues`] gives its [`GainsError`].
+
+use dob_design::controller::{
+    GainMatrix, GainScalar, GainValues, Gains, GainsError, Structure, SYMMETRY_TOLERANCE,
+};
+use nalgebra::DMatrix;
+
+/// Valid 2×2 gains; K1 and L are full (not diagonal) so symmetry is actually exercised.
+fn values() -> GainValues {
+    GainValues {
+        lambda: DMatrix::from_row_slice(2, 2, &[5.0, 0.0, 0.0, 4.0]),
+        k1: DMatrix::from_row_slice(2, 2, &[20.0, 3.0, 3.0, 10.0]),
+        l: DMatrix::from_row_slice(2, 2, &[30.0, -2.0, -2.0, 15.0]),
+        k2: DMatrix::from_row_slice(2, 2, &[225.0, 0.0, 0.0, 100.0]),
+        gamma: 0.1,
+        alpha: 2.0,
+        epsilon: 1.0,
+        structure: Structure::Weighted,
+    }
+}
+
+#[test]
+fn valid_gains_are_kept_as_given() {
+    let v = values();
+    let gains = Gains::new(v.clone()).expect("valid");
+    assert_eq!(gains.dof(), 2);
+    assert_eq!(gains.lambda(), &v.lambda);
+    assert_eq!(gains.k1(), &v.k1);
+    assert_eq!(gains.l(), &v.l);
+    assert_eq!(gains.k2(), &v.k2);
+    assert_eq!(
+        (gains.gamma(), gains.alpha(), gains.epsilon()),
+        (v.gamma, v.alpha, v.epsilon)
+    );
+    assert_eq!(gains.structure(), Structure::Weighted);
+}
+
+/// An asymmetry below the tolerance is accepted and removed: the stored matrix is symmetric
+/// and is the mean of the entry and its mirror.
+#[test]
+fn nearly_symmetric_gains_are_symmetrised() {
+    let mut v = values();
+    let skew = 0.1 * SYMMETRY_TOLERANCE * v.k1.amax();
+    v.k1[(0, 1)] += skew;
+    let gains = Gains::new(v.clone()).expect("within tolerance");
+    let k1 = gains.k1();
+    assert_eq!(k1, &k1.transpose());
+    assert!((k1[(0, 1)] - (3.0 + skew / 2.0)).abs() <= f64::EPSILON * 3.0);
+}
+
+#[test]
+fn asymmetric_gains_are_refused() {
+    let mut v = values();
+    v.l[(1, 0)] = -1.0;
+    match Gains::new(v) {
+        Err(GainsError::Asymmetric { matrix, asymmetry }) => {
+            assert_eq!(matrix, GainMatrix::L);
+            // |−2 − (−1)| / max|L| = 1/30.
+            assert!((asymmetry - 1.0 / 30.0).abs() < 1e-15);
+        }
+        other => panic!("expected Asymmetric, got {other:?}"),
+    }
+}
+
+/// Symmetric but indefinite (eigenvalues 1 ± 2), and positive semidefinite but singular: both
+/// fail Cholesky.
+#[test]
+fn indefinite_and_singular_gains_are_refused() {
+    let mut v = values();
+    v.k2 = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]);
+    assert_eq!(
+        Gains::new(v),
+        Err(GainsError::NotPositiveDefinite {
+            matrix: GainMatrix::K2
+        })
+    );
+    let mut v = values();
+    v.lambda = DMatrix::from_row_slice(2, 2, &[1.0, 1.0, 1.0, 1.0]);
+    assert_eq!(
+        Gains::new(v),
+        Err(GainsError::NotPositiveDefinite {
+            matrix: GainMatrix::Lambda
+        })
+    );
+}
+
+#[test]
+fn wrong_sizes_are_refused() {
+    let mut v = values();
+    v.k1 = DMatrix::identity(3, 3);
+    assert_eq!(
+        Gains::new(v),
+        Err(GainsError::Size {
+            matrix: GainMatrix::K1,
+            rows: 3,
+            cols: 3,
+            expected: 2
+        })
+    );
+    let mut v = values();
+    v.lambda = DMatrix::zeros(2, 3);
+    assert_eq!(
+        Gains::new(v),
+        Err(GainsError::Size {
+            matrix: GainMatrix::Lambda,
+            rows: 2,
+            cols: 3,
+            expected: 2
+        })
+    );
+}
+
+#[test]
+fn non_finite_matrix_entries_are_refused() {
+    for bad in [f64::NAN, f64::INFINITY] {
+        let mut v = values();
+        v.l[(0, 0)] = bad;
+        assert_eq!(
+            Gains::new(v),
+            Err(GainsError::NonFinite {
+                matrix: GainMatrix::L
+            })
+        );
+    }
+}
+
+/// α ≤ 0, and NaN or infinite γ, α, ε: each names its scalar.
+#[test]
+fn non_positive_or_non_finite_scalars_are_refused() {
+    let cases: [(GainScalar, f64); 7] = [
+        (GainScalar::Alpha, 0.0),
+        (GainScalar::Alpha, -1.0),
+        (GainScalar::Alpha, f64::NAN),
+        (GainScalar::Gamma, f64::NAN),
+        (GainScalar::Gamma, -0.5),
+        (GainScalar::Epsilon, f64::INFINITY),
+        (GainScalar::Epsilon, 0.0),
+    ];
+    for (scalar, bad) in cases {
+        let mut v = values();
+        match scalar {
+            GainScalar::Gamma => v.gamma = bad,
+            GainScalar::Alpha => v.alpha = bad,
+            GainScalar::Epsilon => v.epsilon = bad,
+        }
+        match Gains::new(v) {
+            Err(GainsError::Scalar { scalar: s, value }) => {
+                assert_eq!(s, scalar);
+                assert!(value == bad || (value.is_nan() && bad.is_nan()));
+            }
+            other => panic!("{scalar:?} = {bad}: expected Scalar, got {other:?}"),
+        }
+    }
+}
