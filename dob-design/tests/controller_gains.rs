@@ -1,9 +1,14 @@
-//! Validation of the controller's gains: every bad [`GainValues`] gives its [`GainsError`].
+//! Validation of the controller's inputs: every bad [`GainValues`] gives its [`GainsError`],
+//! bad effort limits their [`EffortError`], and a mismatched controller its [`SetupError`].
 
+mod common;
+
+use common::examples::example;
 use dob_design::controller::{
-    GainMatrix, GainScalar, GainValues, Gains, GainsError, Structure, SYMMETRY_TOLERANCE,
+    Controller, EffortError, EffortLimits, GainMatrix, GainScalar, GainValues, Gains, GainsError,
+    NumericDynamics, Observer, SetupError, Structure, SYMMETRY_TOLERANCE,
 };
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, Vector3};
 
 /// Valid 2×2 gains; K1 and L are full (not diagonal) so symmetry is actually exercised.
 fn values() -> GainValues {
@@ -151,4 +156,51 @@ fn non_positive_or_non_finite_scalars_are_refused() {
             other => panic!("{scalar:?} = {bad}: expected Scalar, got {other:?}"),
         }
     }
+}
+
+#[test]
+fn effort_limits_must_be_positive_and_finite() {
+    assert!(EffortLimits::new(vec![Some(1.0), None, Some(1e6)]).is_ok());
+    for bad in [0.0, -2.0, f64::NAN, f64::INFINITY] {
+        match EffortLimits::new(vec![None, Some(bad)]) {
+            Err(EffortError::NotPositiveFinite { joint: 1, value }) => {
+                assert!(value == bad || (value.is_nan() && bad.is_nan()));
+            }
+            other => panic!("limit {bad}: expected NotPositiveFinite, got {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn controller_setup_checks_sizes_and_period() {
+    let dynamics = || NumericDynamics {
+        robot: example("scara"),
+        gravity: Vector3::new(0.0, 0.0, -9.81),
+    };
+    let gains = Gains::new(values()).expect("valid");
+    let new = |gains: Gains, effort: EffortLimits, h: f64| {
+        Controller::new(dynamics(), gains, Observer::TwoStage, effort, h).map(|_| ())
+    };
+    assert_eq!(
+        new(gains.clone(), EffortLimits::unlimited(4), 1e-3),
+        Err(SetupError::GainsSize { gains: 2, dof: 4 })
+    );
+    let mut v = values();
+    for m in [&mut v.lambda, &mut v.k1, &mut v.l, &mut v.k2] {
+        *m = DMatrix::identity(4, 4);
+    }
+    let gains = Gains::new(v).expect("valid");
+    assert_eq!(
+        new(gains.clone(), EffortLimits::unlimited(3), 1e-3),
+        Err(SetupError::EffortSize { limits: 3, dof: 4 })
+    );
+    assert_eq!(
+        new(gains.clone(), EffortLimits::unlimited(4), 0.0),
+        Err(SetupError::Period { period: 0.0 })
+    );
+    assert!(matches!(
+        new(gains.clone(), EffortLimits::unlimited(4), f64::NAN),
+        Err(SetupError::Period { .. })
+    ));
+    assert_eq!(new(gains, EffortLimits::unlimited(4), 1e-3), Ok(()));
 }
