@@ -2,8 +2,8 @@
 //! two-stage disturbance observer (4)/(4w), (5) of §4 and §6b, sampled at a fixed period h (§7).
 //!
 //! This f64 implementation is the semantics the emitted no_std controller is tested against
-//! step for step, whose discretisation the certificate's sampled-data check analyses, and
-//! which the simulator runs. It is written for any model behind the
+//! step for step, whose discretisation the certificate's sampled-data check analyses
+//! ([`one_step_map`]), and which the simulator runs. It is written for any model behind the
 //! [`Dynamics`] trait; [`NumericDynamics`] is the numeric reference over [`crate::rbd`].
 //!
 //! # The discretisation (the contract)
@@ -56,10 +56,16 @@
 //! gravity. A supervisor that sees repeated faults should stop the robot; the controller
 //! counts them and cannot know what is safe. The next finite step runs as if the faulted one
 //! had not happened.
+//!
+//! # Linearisation (§7)
+//!
+//! [`one_step_map`] is the linear map of one period of this loop with frozen M and C, for the
+//! certificate's sampled-data check; [`spectral_radius`] its stability measure.
 
 mod dynamics;
 mod effort;
 mod gains;
+mod linearised;
 mod observer;
 mod step;
 
@@ -68,5 +74,6 @@ pub use effort::{EffortError, EffortLimits};
 pub use gains::{
     GainMatrix, GainScalar, GainValues, Gains, GainsError, Structure, SYMMETRY_TOLERANCE,
 };
+pub use linearised::{one_step_map, spectral_radius, Coefficient, LinearisedError};
 pub use observer::{Observer, ObserverState};
 pub use step::{Controller, ControllerError, Fault, Reference, SetupError, Signal};
