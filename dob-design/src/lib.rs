@@ -29,6 +29,7 @@
 //! ```
 
 pub mod bounds;
+pub mod controller;
 pub mod dynamics;
 pub mod expr;
 pub mod gains;
