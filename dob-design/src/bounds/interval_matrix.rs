@@ -59,7 +59,8 @@
 //! An unbounded entry makes R infinite; the Weyl routes then give −∞ (+∞ for upper bounds) and
 //! Gershgorin whatever it can prove. A NaN endpoint or lo > hi (possible only by writing the
 //! public fields of [`Interval`]) and a NaN point are read as the whole line. No input panics
-//! except shape mismatches between operands, a bug of the caller as in nalgebra.
+//! except shape mismatches between operands and indices outside the matrix, bugs of the
+//! caller as in nalgebra.
 //!
 //! # Cost
 //!

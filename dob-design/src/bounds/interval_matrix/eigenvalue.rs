@@ -15,7 +15,7 @@ use super::SymmetricIntervalMatrix;
 use crate::expr::Interval;
 
 /// Candidates s tried per route before it gives up (−∞): the last is 4¹⁵ ≈ 1e9 first margins,
-/// about 1e-6·‖B‖ for n = 20, below nalgebra's estimate.
+/// about 5e-6·‖B‖_F for n = 20, below nalgebra's estimate.
 const VERIFY_TRIES: usize = 16;
 
 /// Factor by which the distance of the candidate s below nalgebra's estimate grows after a
@@ -119,10 +119,11 @@ fn verified_lower(centre: &DMatrix<f64>, r: f64, weight: impl Fn(usize) -> f64) 
         }
     });
     let estimate_of = shifted.midpoint();
-    let Some(estimate) = smallest_eigenvalue(estimate_of.clone()) else {
+    let frobenius = estimate_of.norm();
+    let Some(estimate) = smallest_eigenvalue(estimate_of) else {
         return f64::NEG_INFINITY;
     };
-    let scale = estimate_of.norm().max(estimate.abs());
+    let scale = frobenius.max(estimate.abs());
     let mut margin = ((n + 1) as f64 * f64::EPSILON * scale).max(f64::MIN_POSITIVE);
     for _ in 0..VERIFY_TRIES {
         let s = estimate - margin;
