@@ -32,5 +32,6 @@
 pub mod dynamics;
 pub mod expr;
 pub mod rbd;
+pub mod region;
 pub mod robot;
 pub mod spatial;
