@@ -29,6 +29,7 @@
 //! assert!((g[0] + 2.0 * 9.81 * 0.5 * 0.3f64.cos()).abs() < 1e-12);
 //! ```
 
+pub mod bounds;
 pub mod dynamics;
 pub mod expr;
 pub mod rbd;
