@@ -19,8 +19,10 @@
 //! 3. Refinement. From each of the best `refinements` samples, a coordinate pattern search
 //!    (module `pattern`) that stays inside the box and re-chooses the best vertex at every point.
 //!
-//! Everything is sequential and seeded: the same inputs give bit-identical estimates.
+//! The dynamics bounds themselves are [`sampled_bounds`]. Everything is
+//! sequential and seeded: the same inputs give bit-identical estimates.
 
+mod dynamics;
 mod pattern;
 mod vertices;
 
@@ -31,6 +33,7 @@ use serde::Serialize;
 use super::sequence::Halton;
 use crate::region::Region;
 
+pub use dynamics::{sampled_bounds, SampledBounds};
 pub use vertices::MAX_VERTICES;
 
 /// Whether the objective is to be minimised or maximised.
