@@ -34,5 +34,6 @@ pub mod dynamics;
 pub mod expr;
 pub mod gains;
 pub mod rbd;
+pub mod region;
 pub mod robot;
 pub mod spatial;

@@ -1,19 +1,34 @@
-//! Bounds of the dynamics over the operating region R (controller.md §5–§6b): certified
-//! enclosures, proven for every state of R, beside sampled estimates.
+//! Bounds of the dynamics over the operating region R (controller.md §5, §6, §6b): Mm ≤ λmin(M),
+//! λmax(M) ≤ MM, ‖C‖₂ ≤ CM, ‖d/dt M⁻¹‖₂ ≤ δ and sup‖Ṁ‖₂, which the certificate conditions
+//! (27a–c) and (6w) consume.
 //!
-//! * [`centred`]: mean-value forms as a value domain of the one evaluator;
-//! * [`forms`]: the closed forms behind the bounds (M, ∂M/∂q, ∂M⁻¹/∂q) and boxes of q;
-//! * [`interval_matrix`]: guaranteed eigenvalue and norm bounds of interval matrices;
-//! * [`objectives`] and [`search`]: the quantities, bounded by branch and bound over boxes;
-//! * [`sampled`]: quasi-random estimates with local refinement, never proofs.
+//! Two kinds, reported side by side (their difference is "the gap"):
+//! * certified enclosures, proven for every state of R, which the certificate uses: the
+//!   closed forms behind the bounds ([`forms`]: M, ∂M/∂q, ∂M⁻¹/∂q) evaluated in mean-value
+//!   forms ([`centred`]) over boxes of joint positions, turned into guaranteed eigenvalue and
+//!   norm bounds ([`interval_matrix`]), and refined by branch and bound ([`objectives`],
+//!   [`search`]);
+//! * [`sampled`]: estimates from quasi-random samples with local refinement. They are values
+//!   attained at points of R, so an estimate of a maximum is a lower bound of it and an
+//!   estimate of a minimum an upper bound: never a proof, and the independent check that a
+//!   certified enclosure contains them.
 
 pub mod centred;
 pub mod forms;
 pub mod interval_matrix;
 pub mod objectives;
+pub mod sampled;
 pub mod search;
+mod sequence;
 
 pub use interval_matrix::{
     is_positive_definite, lambda_max_upper, lambda_min_lower, spectral_norm_upper, IntervalMatrix,
     SymmetricIntervalMatrix, SymmetryError,
 };
+
+/// Whether a bound is of a minimum or of a maximum.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
+pub enum Sense {
+    Min,
+    Max,
+}

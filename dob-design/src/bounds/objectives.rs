@@ -22,7 +22,7 @@ use super::interval_matrix::{
     lambda_max_upper, lambda_min_lower, spectral_norm_upper, IntervalMatrix,
     SymmetricIntervalMatrix,
 };
-use super::search::{BoxBound, Objective};
+use super::search::{BoxBound, BoxObjective};
 use crate::expr::{Domain, Interval};
 use nalgebra::DMatrix;
 
@@ -78,7 +78,7 @@ pub struct VelocityNorm<'a> {
     pub qd_max: Vec<f64>,
 }
 
-impl Objective for MassEigen<'_> {
+impl BoxObjective for MassEigen<'_> {
     fn bound(&self, b: &QBox) -> BoxBound {
         with_lanes!(self.forms.joints().len(), mass_eigen(self, b))
     }
@@ -103,7 +103,7 @@ fn mass_eigen<const D: usize>(o: &MassEigen, b: &QBox) -> BoxBound {
     }
 }
 
-impl Objective for VelocityNorm<'_> {
+impl BoxObjective for VelocityNorm<'_> {
     fn bound(&self, b: &QBox) -> BoxBound {
         with_lanes!(self.forms.joints().len(), velocity_norm(self, b))
     }

@@ -1,7 +1,7 @@
 //! Branch and bound over boxes of joint positions: the certified extremum of a quantity over
 //! the position box of R (controller.md §5–§6b).
 //!
-//! An [`Objective`] gives, for one box, a certified bound of the quantity over the box (an
+//! A [`BoxObjective`] gives, for one box, a certified bound of the quantity over the box (an
 //! upper bound when maximising) and a value it attains at a point of the box (a sampled
 //! value). The search keeps the boxes in a priority queue, worst certified bound first, and
 //! splits the worst one across its widest side (relative to the root box) until
@@ -16,19 +16,13 @@
 //! Only the time budget can make two runs differ; the result says whether it was hit.
 
 use super::forms::QBox;
+pub use super::Sense;
 use rayon::prelude::*;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use std::time::Instant;
 
-/// Whether the search bounds the minimum or the maximum of the objective.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Sense {
-    Min,
-    Max,
-}
-
-/// The result of an [`Objective`] on one box.
+/// The result of a [`BoxObjective`] on one box.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BoxBound {
     /// A certified bound of the objective over the whole box: a lower bound when minimising,
@@ -39,7 +33,7 @@ pub struct BoxBound {
 }
 
 /// A quantity to bound over boxes.
-pub trait Objective: Sync {
+pub trait BoxObjective: Sync {
     /// The bounds of the quantity over `b`.
     fn bound(&self, b: &QBox) -> BoxBound;
 }
@@ -109,7 +103,7 @@ impl Ord for Queued {
 /// Bounds the extremum of `objective` over `root`. `progress` is told the current gap after
 /// each round (for a progress bar).
 pub fn search(
-    objective: &dyn Objective,
+    objective: &dyn BoxObjective,
     root: QBox,
     sense: Sense,
     settings: &SearchSettings,
@@ -225,7 +219,7 @@ mod tests {
     /// as its certified bound: the maximum is 1 at (0.3, −0.2).
     struct Paraboloid;
 
-    impl Objective for Paraboloid {
+    impl BoxObjective for Paraboloid {
         fn bound(&self, b: &QBox) -> BoxBound {
             let sq = |i: usize, c: f64| {
                 let s = b.side(i) - Interval::point(c);
@@ -275,7 +269,7 @@ mod tests {
     /// Minimising −f finds −1 from below: the same search with the sense reversed.
     struct Negated;
 
-    impl Objective for Negated {
+    impl BoxObjective for Negated {
         fn bound(&self, b: &QBox) -> BoxBound {
             let p = Paraboloid.bound(b);
             BoxBound {
