@@ -62,7 +62,10 @@ impl<'b, const D: usize> Centred<'b, D> {
     pub fn lane(lane: usize, x: Interval, c: f64, offsets: &'b Offsets<D>) -> Centred<'b, D> {
         assert!(x.contains(c), "centre {c} outside {x:?}");
         let d = offsets[lane];
-        assert!(d.lo <= x.lo - c && x.hi - c <= d.hi, "offset {d:?} misses {x:?} − {c}");
+        assert!(
+            d.lo <= x.lo - c && x.hi - c <= d.hi,
+            "offset {d:?} misses {x:?} − {c}"
+        );
         let mut slopes = [ZERO; D];
         slopes[lane] = Interval::point(1.0);
         Centred {
@@ -70,6 +73,38 @@ impl<'b, const D: usize> Centred<'b, D> {
             slopes,
             range: x,
             offsets: Some(offsets),
+        }
+    }
+
+    /// `c·self` for a point `c`: cheaper than a product with a constant value.
+    pub fn scaled(self, c: f64) -> Centred<'b, D> {
+        let k = Interval::point(c);
+        Centred {
+            centre: self.centre * k,
+            slopes: self.slopes.map(|s| s * k),
+            range: self.range * k,
+            offsets: self.offsets,
+        }
+        .tightened()
+    }
+
+    /// The mean-value terms slope_l·(X_l − c_l) of each lane (zero without a box).
+    pub fn lane_terms(&self) -> [Interval; D] {
+        match self.offsets {
+            Some(offsets) => std::array::from_fn(|l| self.slopes[l] * offsets[l]),
+            None => [ZERO; D],
+        }
+    }
+
+    /// Intersects the slope of lane `l` with another enclosure of the same derivative over the
+    /// box (e.g. a symbolic derivative's), and re-tightens the range.
+    pub fn bound_slope(&mut self, l: usize, other: Interval) {
+        let s = self.slopes[l];
+        let (lo, hi) = (s.lo.max(other.lo), s.hi.min(other.hi));
+        // Both contain the exact derivatives, so they intersect; rounding only widens each.
+        if lo <= hi {
+            self.slopes[l] = Interval { lo, hi };
+            *self = self.tightened();
         }
     }
 

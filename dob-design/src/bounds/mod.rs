@@ -14,12 +14,16 @@
 //!   certified enclosure contains them.
 
 pub mod centred;
+pub mod certified;
+mod eigen;
 pub mod forms;
+pub mod inertia_floor;
 pub mod interval_matrix;
 pub mod objectives;
 pub mod sampled;
 pub mod search;
 mod sequence;
+pub mod taylor;
 
 pub use interval_matrix::{
     is_positive_definite, lambda_max_upper, lambda_min_lower, spectral_norm_upper, IntervalMatrix,

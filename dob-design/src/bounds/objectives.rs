@@ -6,17 +6,24 @@
 //!   q̇ — C (for CM), Ṁ, d/dt M⁻¹ (for δ), or the congruence T Ṁ T of the weighted observer
 //!   condition of §6b. A norm of a matrix linear in q̇ is convex and even in q̇, so for fixed q
 //!   its maximum over the velocity box is attained at one of the box's vertices, taken up to
-//!   sign (2^(n−1) of them). For robots with more joints than [`MAX_VERTEX_JOINTS`] the
-//!   vertices are too many; the bound then uses the magnitudes instead,
+//!   sign (2^(n−1) of them). Beside it, always, the magnitude bound
 //!   ‖Σ_k A_k q̇_k‖₂ ≤ ‖Σ_k |A_k| v_k‖₂ (entrywise absolute values; the spectral norm is
-//!   monotone on non-negative matrices), sound but looser.
+//!   monotone on non-negative matrices), which needs no vertices: it alone is used for robots
+//!   with more joints than [`MAX_VERTEX_JOINTS`], and for the weighted observer condition,
+//!   which the design leaves a wide margin to.
 //!
 //! Each box is evaluated in [`Centred`] forms; the combinations at a vertex are done in that
-//! domain (exact linear operations), and only the result becomes an interval matrix for the
-//! rigorous eigenvalue and norm bounds of [`super::interval_matrix`]. The sampled value of a
-//! box is the same quantity at the box centre, in f64, at the vertex that maximises it there.
+//! domain (exact linear operations). Eigenvalues are bounded by [`extreme_eigenvalue`], which
+//! stays tight for the separated eigenvalues of badly scaled matrices; a norm is the largest
+//! |eigenvalue| of a symmetric matrix, and ‖C‖₂ the largest eigenvalue of the symmetric
+//! [[0, C], [Cᵀ, 0]]. At each vertex a cheap bound (the interval matrix of the entries,
+//! [`super::interval_matrix`]) comes first; the tight bound is computed only for the vertices
+//! whose cheap bound exceeds the best tight bound so far, which leaves the maximum unchanged.
+//! The sampled value of a box is the quantity at the box centre, in f64, at the best vertex.
 
 use super::centred::{Centred, Offsets};
+pub use super::eigen::Extreme;
+use super::eigen::{extreme_eigenvalue, BoxTaylor, EigenBound};
 use super::forms::{BoundForms, Form, QBox};
 use super::interval_matrix::{
     lambda_max_upper, lambda_min_lower, spectral_norm_upper, IntervalMatrix,
@@ -44,17 +51,13 @@ macro_rules! with_lanes {
     };
 }
 
-/// Whether an eigenvalue objective bounds the smallest or the largest eigenvalue.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Extreme {
-    Smallest,
-    Largest,
-}
-
 /// λmin(M(q)) or λmax(M(q)) over boxes.
 pub struct MassEigen<'a> {
     pub forms: &'a BoundForms,
     pub extreme: Extreme,
+    /// A lower bound of λmin valid everywhere ([`super::inertia_floor`]), under every box's
+    /// bound of the smallest eigenvalue (unused for the largest).
+    pub floor: f64,
 }
 
 /// The matrices linear in q̇ that [`VelocityNorm`] bounds.
@@ -84,22 +87,38 @@ impl BoxObjective for MassEigen<'_> {
     }
 }
 
+/// The better of the eigenvalue bounds from second-order Taylor forms (tight on small boxes)
+/// and from centred forms (tight on large ones).
 fn mass_eigen<const D: usize>(o: &MassEigen, b: &QBox) -> BoxBound {
     let n = o.forms.dof();
-    let offsets: Offsets<D> = o.forms.offsets(b);
-    let m = &o.forms.eval::<D>(Form::Mass, b, &offsets)[0];
-    let enclosure = SymmetricIntervalMatrix::from_lower_fn(n, |i, j| m[lower(i, j)].range);
     let centre = symmetric(n, &o.forms.at(Form::Mass, &b.centre())[0]);
-    let eigenvalues = centre.symmetric_eigenvalues();
-    match o.extreme {
-        Extreme::Smallest => BoxBound {
-            certified: lambda_min_lower(&enclosure),
-            sampled: eigenvalues.min(),
-        },
-        Extreme::Largest => BoxBound {
-            certified: lambda_max_upper(&enclosure),
-            sampled: eigenvalues.max(),
-        },
+    let (forms, radius) = o.forms.taylor::<D>(b);
+    let taylor: Vec<BoxTaylor<'_, D>> = (0..n * n)
+        .map(|e| BoxTaylor {
+            form: forms[lower(e / n, e % n)],
+            radius: &radius,
+        })
+        .collect();
+    let by_taylor = extreme_eigenvalue(&taylor, &centre, o.extreme);
+    let offsets: Offsets<D> = o.forms.offsets(b);
+    let lower_entries = &o.forms.eval::<D>(Form::Mass, b, &offsets)[0];
+    let centred: Vec<Centred<'_, D>> = (0..n * n)
+        .map(|e| lower_entries[lower(e / n, e % n)])
+        .collect();
+    let by_centred = extreme_eigenvalue(&centred, &centre, o.extreme);
+    let taylor_wins = match o.extreme {
+        Extreme::Smallest => by_taylor.bound >= by_centred.bound,
+        Extreme::Largest => by_taylor.bound <= by_centred.bound,
+    };
+    let e = if taylor_wins { by_taylor } else { by_centred };
+    let certified = match o.extreme {
+        Extreme::Smallest => e.bound.max(o.floor),
+        Extreme::Largest => e.bound,
+    };
+    BoxBound {
+        certified,
+        sampled: e.at_centre,
+        split: e.split,
     }
 }
 
@@ -189,43 +208,134 @@ fn velocity_norm<const D: usize>(o: &VelocityNorm, b: &QBox) -> BoxBound {
     let slopes = o.forms.eval::<D>(o.form(), b, &offsets);
     let centre_slopes = o.forms.at(o.form(), &b.centre());
     let point_norm = |v: &[f64]| spectral_norm(&weighted(o, n, &rate_matrix(o, &centre_slopes, v)));
-    if joints.len() > MAX_VERTEX_JOINTS {
-        let magnitude = magnitude_bound(o, n, &slopes, &joints);
-        let sampled = vertices(&o.qd_max, &joints[..MAX_VERTEX_JOINTS])
+    let magnitude = magnitude_bound(o, n, &slopes, &joints);
+    let weighted_condition = matches!(o.matrix, RateMatrix::WeightedMassRate(_));
+    if joints.len() > MAX_VERTEX_JOINTS || weighted_condition {
+        let sampled = vertices(&o.qd_max, &joints[..joints.len().min(MAX_VERTEX_JOINTS)])
             .iter()
             .map(|v| point_norm(v))
             .fold(0.0, f64::max);
         return BoxBound {
             certified: magnitude,
             sampled,
+            split: None,
         };
     }
+    // Every vertex with its centred matrix, its cheap bound and its value at the centre.
+    let mut candidates: Vec<(f64, Vec<Centred<'_, D>>, Vec<f64>)> = vertices(&o.qd_max, &joints)
+        .into_iter()
+        .map(|v| {
+            let a = weighted_centred(o, rate_matrix(o, &slopes, &v), n);
+            (interval_norm(o, n, &a), a, v)
+        })
+        .collect();
+    candidates.sort_by(|x, y| y.0.total_cmp(&x.0));
+    let sampled = candidates
+        .iter()
+        .map(|(_, _, v)| point_norm(v))
+        .fold(0.0, f64::max);
     let mut certified = 0.0f64;
-    let mut sampled = 0.0f64;
-    for v in vertices(&o.qd_max, &joints) {
-        let a: Vec<Centred<'_, D>> = rate_matrix(o, &slopes, &v);
-        certified = certified.max(interval_norm(o, n, &a));
-        sampled = sampled.max(point_norm(&v));
+    let mut split = None;
+    for (cheap, a, v) in &candidates {
+        if *cheap <= certified {
+            break;
+        }
+        let centre = weighted(o, n, &rate_matrix(o, &centre_slopes, v));
+        let tight = tight_norm(o, n, a, &centre);
+        if tight.bound.min(*cheap) > certified {
+            certified = tight.bound.min(*cheap);
+            split = tight.split;
+        }
     }
-    BoxBound { certified, sampled }
+    BoxBound {
+        certified: certified.min(magnitude),
+        sampled,
+        split,
+    }
 }
 
-/// ‖A‖₂ of the centred matrix (row-major), through the rigorous interval bounds; symmetric
-/// matrices by their extreme eigenvalues, C by the general norm bound.
+/// The tight bound of ‖A‖₂ for the centred matrix `a` (row-major) whose centre value is
+/// `centre`: the larger of λmax and −λmin for symmetric matrices, λmax([[0, C], [Cᵀ, 0]])
+/// for C.
+fn tight_norm<const D: usize>(
+    o: &VelocityNorm,
+    n: usize,
+    a: &[Centred<'_, D>],
+    centre: &DMatrix<f64>,
+) -> EigenBound {
+    match o.matrix {
+        RateMatrix::Coriolis => {
+            let zero = Centred::constant(Interval::point(0.0));
+            let embedded: Vec<Centred<'_, D>> = (0..4 * n * n)
+                .map(|e| {
+                    let (i, j) = (e / (2 * n), e % (2 * n));
+                    match (i < n, j < n) {
+                        (true, false) => a[i * n + (j - n)],
+                        (false, true) => a[j * n + (i - n)],
+                        _ => zero,
+                    }
+                })
+                .collect();
+            let centre = DMatrix::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
+                (true, false) => centre[(i, j - n)],
+                (false, true) => centre[(j, i - n)],
+                _ => 0.0,
+            });
+            extreme_eigenvalue(&embedded, &centre, Extreme::Largest)
+        }
+        _ => {
+            let top = extreme_eigenvalue(a, centre, Extreme::Largest);
+            let bottom = extreme_eigenvalue(a, centre, Extreme::Smallest);
+            if top.bound >= -bottom.bound {
+                top
+            } else {
+                EigenBound {
+                    bound: -bottom.bound,
+                    ..bottom
+                }
+            }
+        }
+    }
+}
+
+/// ‖A‖₂ of the centred matrix (row-major) from the interval matrix of its entries: the cheap
+/// bound.
 fn interval_norm<const D: usize>(o: &VelocityNorm, n: usize, a: &[Centred<'_, D>]) -> f64 {
     match &o.matrix {
         RateMatrix::Coriolis => {
             spectral_norm_upper(&IntervalMatrix::from_fn(n, n, |i, j| a[i * n + j].range))
         }
-        other => {
-            let s = SymmetricIntervalMatrix::from_lower_fn(n, |i, j| a[i * n + j].range);
-            let s = match other {
-                RateMatrix::WeightedMassRate(t) => s.congruence(t),
-                _ => s,
-            };
-            symmetric_norm(&s)
-        }
+        _ => symmetric_norm(&SymmetricIntervalMatrix::from_lower_fn(n, |i, j| {
+            a[i * n + j].range
+        })),
     }
+}
+
+/// TᵀAT for the weighted condition, in the centred domain (A itself otherwise).
+fn weighted_centred<'b, const D: usize>(
+    o: &VelocityNorm,
+    a: Vec<Centred<'b, D>>,
+    n: usize,
+) -> Vec<Centred<'b, D>> {
+    let RateMatrix::WeightedMassRate(t) = &o.matrix else {
+        return a;
+    };
+    let zero = Centred::constant(Interval::point(0.0));
+    let combine = |terms: &mut dyn Iterator<Item = (f64, Centred<'b, D>)>| {
+        terms.fold(zero, |acc, (c, x)| acc + x.scaled(c))
+    };
+    let at: Vec<Centred<'b, D>> = (0..n * n)
+        .map(|e| {
+            let (i, j) = (e / n, e % n);
+            combine(&mut (0..n).map(|k| (t[(k, j)], a[i * n + k])))
+        })
+        .collect();
+    (0..n * n)
+        .map(|e| {
+            let (i, j) = (e / n, e % n);
+            combine(&mut (0..n).map(|k| (t[(k, i)], at[k * n + j])))
+        })
+        .collect()
 }
 
 /// ‖S‖₂ = max(|λmin|, |λmax|) of a symmetric interval matrix, rigorously.

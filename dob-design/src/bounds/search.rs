@@ -30,6 +30,9 @@ pub struct BoxBound {
     pub certified: f64,
     /// The value at some point of the box (an estimate of the extremum from inside).
     pub sampled: f64,
+    /// The side the objective suggests splitting next (the one that widens its enclosure
+    /// most); `None` lets the search split the widest side.
+    pub split: Option<usize>,
 }
 
 /// A quantity to bound over boxes.
@@ -49,6 +52,13 @@ pub struct SearchSettings {
     pub max_boxes: usize,
     /// Wall-clock limit.
     pub deadline: Option<Instant>,
+    /// A value known to be attained somewhere in the root box (a sampled estimate), which the
+    /// best sampled value starts from.
+    pub seed: Option<f64>,
+    /// A threshold to decide rather than a value to bound: stop as soon as the certified
+    /// bound is on the good side of it (below it when maximising, above when minimising) or
+    /// a sampled value is on the bad side (the threshold is then refuted).
+    pub decide: Option<f64>,
 }
 
 /// The outcome of a search.
@@ -61,7 +71,8 @@ pub struct SearchResult {
     pub sampled: f64,
     /// Boxes evaluated.
     pub boxes: usize,
-    /// Whether the gap reached the tolerance; otherwise the budget ran out first.
+    /// Whether the gap reached the tolerance (or, when deciding a threshold, whether the
+    /// threshold was proven); otherwise the budget ran out first.
     pub converged: bool,
     /// Whether the time limit stopped it (the only source of run-to-run differences).
     pub timed_out: bool,
@@ -121,7 +132,9 @@ pub fn search(
     };
     let widths: Vec<f64> = (0..root.dims()).map(|i| root.hi[i] - root.lo[i]).collect();
     let first = objective.bound(&root);
-    let mut sampled = first.sampled;
+    let mut sampled = settings
+        .seed
+        .map_or(first.sampled, |s| better(s, first.sampled));
     let mut heap = BinaryHeap::new();
     let mut seq = 0u64;
     heap.push(Queued {
@@ -147,6 +160,16 @@ pub fn search(
             result.converged = true;
             break;
         }
+        if let Some(t) = settings.decide {
+            let (proven, refuted) = match sense {
+                Sense::Max => (result.certified <= t, sampled > t),
+                Sense::Min => (result.certified >= t, sampled < t),
+            };
+            if proven || refuted {
+                result.converged = proven;
+                break;
+            }
+        }
         if result.boxes >= settings.max_boxes {
             break;
         }
@@ -168,7 +191,12 @@ pub fn search(
         let children: Vec<QBox> = parents
             .iter()
             .flat_map(|p| {
-                let (a, b) = p.boxed.split(widest(&p.boxed, &widths));
+                let side = p
+                    .bounds
+                    .split
+                    .filter(|&i| halvable(&p.boxed, i))
+                    .unwrap_or_else(|| widest(&p.boxed, &widths));
+                let (a, b) = p.boxed.split(side);
                 [a, b]
             })
             .collect();
@@ -191,17 +219,20 @@ pub fn search(
 
 /// Whether some side of the box can still be halved in floating point.
 fn splittable(b: &QBox) -> bool {
-    (0..b.dims()).any(|i| {
-        let mid = b.lo[i] + (b.hi[i] - b.lo[i]) / 2.0;
-        b.lo[i] < mid && mid < b.hi[i]
-    })
+    (0..b.dims()).any(|i| halvable(b, i))
+}
+
+/// Whether side `i` can still be halved in floating point.
+fn halvable(b: &QBox, i: usize) -> bool {
+    let mid = b.lo[i] + (b.hi[i] - b.lo[i]) / 2.0;
+    b.lo[i] < mid && mid < b.hi[i]
 }
 
 /// The side to split: the widest relative to the root box's side (sides of width zero in the
-/// root never split).
+/// root, or too narrow to halve, never split).
 fn widest(b: &QBox, root_widths: &[f64]) -> usize {
     (0..b.dims())
-        .filter(|&i| root_widths[i] > 0.0)
+        .filter(|&i| root_widths[i] > 0.0 && halvable(b, i))
         .max_by(|&i, &j| {
             let wi = (b.hi[i] - b.lo[i]) / root_widths[i];
             let wj = (b.hi[j] - b.lo[j]) / root_widths[j];
@@ -235,6 +266,7 @@ mod tests {
             BoxBound {
                 certified: 1.0 - sq(0, 0.3) - sq(1, -0.2),
                 sampled: f(centre[0], centre[1]),
+                split: None,
             }
         }
     }
@@ -245,13 +277,21 @@ mod tests {
             absolute: 0.0,
             max_boxes,
             deadline: None,
+            seed: None,
+            decide: None,
         }
     }
 
     #[test]
     fn converges_to_the_maximum_from_above_and_below() {
         let root = QBox::new(vec![-1.0, -1.0], vec![2.0, 1.0]);
-        let r = search(&Paraboloid, root, Sense::Max, &settings(1e-6, 100_000), &|_| {});
+        let r = search(
+            &Paraboloid,
+            root,
+            Sense::Max,
+            &settings(1e-6, 100_000),
+            &|_| {},
+        );
         assert!(r.converged);
         assert!(r.certified >= 1.0 && r.sampled <= 1.0, "{r:?}");
         assert!(r.certified - r.sampled <= 1e-6, "{r:?}");
@@ -275,6 +315,7 @@ mod tests {
             BoxBound {
                 certified: -p.certified,
                 sampled: -p.sampled,
+                split: p.split,
             }
         }
     }
@@ -282,9 +323,20 @@ mod tests {
     #[test]
     fn minimises_too_and_is_deterministic() {
         let root = QBox::new(vec![-1.0, -1.0], vec![2.0, 1.0]);
-        let run = || search(&Negated, root.clone(), Sense::Min, &settings(1e-5, 10_000), &|_| {});
+        let run = || {
+            search(
+                &Negated,
+                root.clone(),
+                Sense::Min,
+                &settings(1e-5, 10_000),
+                &|_| {},
+            )
+        };
         let (a, b) = (run(), run());
         assert_eq!(a, b);
-        assert!(a.converged && a.certified <= -1.0 && a.sampled >= -1.0, "{a:?}");
+        assert!(
+            a.converged && a.certified <= -1.0 && a.sampled >= -1.0,
+            "{a:?}"
+        );
     }
 }

@@ -226,7 +226,13 @@ impl ClosedForm {
         let columns: Vec<Vec<Id>> = (0..n)
             .map(|j| {
                 let unit: Vec<Id> = (0..n)
-                    .map(|i| if i == j { self.graph.one() } else { self.graph.zero() })
+                    .map(|i| {
+                        if i == j {
+                            self.graph.one()
+                        } else {
+                            self.graph.zero()
+                        }
+                    })
                     .collect();
                 accel::solve(&mut self.graph, &self.mass, &unit)
             })

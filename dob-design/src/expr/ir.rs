@@ -13,25 +13,58 @@ use super::ops::{Op, Operand};
 use super::var::{Symbol, Var};
 use nalgebra::{DMatrix, DVector, Scalar};
 
-/// What a block of outputs holds: a quantity, or its partial derivative with respect to one
-/// input (`∂M/∂q_3` is `Label { symbol: M, wrt: Some(q_3) }`).
+/// What a block of outputs holds: a quantity, or one of its partial derivatives
+/// (`∂M/∂q_3` is `Label { symbol: M, wrt: Derivative::First(q_3) }`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub struct Label {
     pub symbol: Symbol,
-    pub wrt: Option<Var>,
+    pub wrt: Derivative,
+}
+
+/// Which partial derivative of a quantity a block holds.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Derivative {
+    /// The quantity itself.
+    None,
+    /// ∂/∂v.
+    First(Var),
+    /// ∂²/∂u∂v.
+    Second(Var, Var),
+}
+
+impl Derivative {
+    /// The inputs differentiated by, in order.
+    pub fn inputs(self) -> Vec<Var> {
+        match self {
+            Derivative::None => vec![],
+            Derivative::First(v) => vec![v],
+            Derivative::Second(u, v) => vec![u, v],
+        }
+    }
 }
 
 impl Label {
     /// The quantity itself.
     pub fn of(symbol: Symbol) -> Label {
-        Label { symbol, wrt: None }
+        Label {
+            symbol,
+            wrt: Derivative::None,
+        }
     }
 
     /// Its partial derivative with respect to `v`.
     pub fn derivative(symbol: Symbol, v: Var) -> Label {
         Label {
             symbol,
-            wrt: Some(v),
+            wrt: Derivative::First(v),
+        }
+    }
+
+    /// Its second partial derivative with respect to `u` and `v`.
+    pub fn second_derivative(symbol: Symbol, u: Var, v: Var) -> Label {
+        Label {
+            symbol,
+            wrt: Derivative::Second(u, v),
         }
     }
 }

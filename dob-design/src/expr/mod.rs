@@ -22,7 +22,7 @@ pub use count::OpCount;
 pub use eval::Domain;
 pub use graph::{Graph, Id, Node};
 pub use interval::{Interval, LIBM_ULPS};
-pub use ir::{Block, Ir, Label, Output, Shape};
+pub use ir::{Block, Derivative, Ir, Label, Output, Shape};
 pub use ops::{Op, Operand};
 pub use program::Program;
 pub use var::{Symbol, SymbolInfo, Var};

@@ -107,9 +107,14 @@ impl Syntax for Text {
         format!("{}{j}", if sine { 's' } else { 'c' })
     }
     fn output(&self, label: Label, row: usize, col: Option<usize>) -> String {
-        let stem = match label.wrt {
-            Some(v) => format!("d{}/d{v}", label.symbol.text()),
-            None => label.symbol.text().to_string(),
+        let by = label.wrt.inputs();
+        let stem = match by.len() {
+            0 => label.symbol.text().to_string(),
+            1 => format!("d{}/d{}", label.symbol.text(), by[0]),
+            k => {
+                let vars: String = by.iter().map(|v| format!("d{v}")).collect();
+                format!("d{k}{}/{vars}", label.symbol.text())
+            }
         };
         let indices: String = std::iter::once(row)
             .chain(col)
@@ -168,9 +173,16 @@ impl Syntax for Latex {
     fn output(&self, label: Label, row: usize, col: Option<usize>) -> String {
         let indices: Vec<usize> = std::iter::once(row).chain(col).collect();
         let entry = latex_indexed(label.symbol, &indices);
-        match label.wrt {
-            Some(v) => format!("\\partial_{{{}}} {entry}", self.var(v)),
-            None => entry,
+        let by: Vec<String> = label
+            .wrt
+            .inputs()
+            .into_iter()
+            .map(|v| self.var(v))
+            .collect();
+        match by.len() {
+            0 => entry,
+            1 => format!("\\partial_{{{}}} {entry}", by[0]),
+            k => format!("\\partial^{k}_{{{}}} {entry}", by.join(" ")),
         }
     }
     fn parens(&self, s: &str) -> String {
@@ -624,6 +636,12 @@ G_{1} &= c_{2} \\left(\\dot q_{1} + s_{2}\\right)
         let dm = Label::derivative(M, Q.at(2));
         assert_eq!(l.output(dm, 0, Some(1)), "\\partial_{q_{3}} M_{1,2}");
         assert_eq!(Text.output(dm, 0, Some(1)), "dM/dq3[1][2]");
+        let d2m = Label::second_derivative(M, Q.at(1), Q.at(2));
+        assert_eq!(Text.output(d2m, 1, Some(0)), "d2M/dq2dq3[2][1]");
+        assert_eq!(
+            l.output(d2m, 1, Some(0)),
+            "\\partial^2_{q_{2} q_{3}} M_{2,1}"
+        );
         let qdr = symbol!("qdr", "\\dot q", "r,");
         let tau_hat = symbol!("tauhat", "\\hat\\tau", "d,");
         assert_eq!(l.var(qdr.at(0)), "\\dot q_{r,1}");

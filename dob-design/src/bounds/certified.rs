@@ -1,0 +1,233 @@
+//! The five bounds of controller.md §5 over R, certified by branch and bound and reported
+//! beside their sampled estimates.
+//!
+//! Each bound runs its own [`search`] to a relative tolerance; all of them share one time
+//! budget, handed out in equal shares of what is left. A bound whose search stopped on the
+//! budget is still sound (the worst bound over a cover of R), only further from its sampled
+//! value; the [`Bound`] says so.
+//!
+//! The sampled value of each bound is the better of the estimate of [`super::sampled`]
+//! (quasi-random samples of the numeric reference dynamics, locally refined) and the values
+//! the search met at box centres (the closed forms).
+
+use super::forms::{BoundForms, QBox};
+use super::inertia_floor::inertia_floor;
+use super::objectives::{Extreme, MassEigen, RateMatrix, VelocityNorm};
+use super::sampled::SampledBounds;
+use super::search::{search, BoxObjective, SearchResult, SearchSettings};
+use super::Sense;
+use crate::region::Region;
+use crate::robot::{Coord, Robot};
+use std::time::{Duration, Instant};
+
+/// A certified bound beside its sampled estimate.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct Bound {
+    pub sense: Sense,
+    /// Sound for every state of R: a lower bound of a minimum, an upper bound of a maximum.
+    pub certified: f64,
+    /// Attained at a sampled state: an upper bound of a minimum, a lower bound of a maximum.
+    pub sampled: f64,
+    /// Boxes the branch and bound evaluated.
+    pub boxes: usize,
+    /// Whether the relative gap reached the tolerance before the budget ran out.
+    pub converged: bool,
+    /// Whether the time budget stopped the search (results may then differ from run to run).
+    pub timed_out: bool,
+}
+
+impl Bound {
+    /// The relative gap |certified − sampled| / |sampled| (0 when both are 0).
+    pub fn gap(&self) -> f64 {
+        let d = (self.certified - self.sampled).abs();
+        if d == 0.0 {
+            0.0
+        } else {
+            d / self.sampled.abs()
+        }
+    }
+}
+
+/// The bounds of controller.md §5 over R.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct RegionBounds {
+    /// Mm ≤ λmin(M(q)).
+    pub m_eig_min: Bound,
+    /// MM ≥ λmax(M(q)).
+    pub m_eig_max: Bound,
+    /// CM ≥ ‖C(q, q̇)‖₂.
+    pub c_norm_max: Bound,
+    /// ≥ ‖Ṁ(q, q̇)‖₂.
+    pub mdot_norm_max: Bound,
+    /// δ ≥ ‖d/dt M⁻¹‖₂.
+    pub minv_dot_norm_max: Bound,
+}
+
+/// How far the searches go.
+#[derive(Clone, Copy, Debug)]
+pub struct BoundSettings {
+    /// Relative gap at which a search stops.
+    pub tolerance: f64,
+    /// Boxes per search at most.
+    pub max_boxes: usize,
+    /// Time for all five searches together.
+    pub budget: Duration,
+}
+
+impl Default for BoundSettings {
+    /// 1 % gap, 200 000 boxes per bound, 60 s in all.
+    fn default() -> BoundSettings {
+        BoundSettings {
+            tolerance: 0.01,
+            max_boxes: 200_000,
+            budget: Duration::from_secs(60),
+        }
+    }
+}
+
+/// Which bound a search is working on, for progress reports.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BoundName {
+    MEigMin,
+    MEigMax,
+    CNormMax,
+    MdotNormMax,
+    MinvDotNormMax,
+}
+
+impl BoundName {
+    /// The key of the design record (`bounds` object).
+    pub fn key(self) -> &'static str {
+        match self {
+            BoundName::MEigMin => "M_eig_min",
+            BoundName::MEigMax => "M_eig_max",
+            BoundName::CNormMax => "C_norm_max",
+            BoundName::MdotNormMax => "Mdot_norm_max",
+            BoundName::MinvDotNormMax => "Minv_dot_norm_max",
+        }
+    }
+}
+
+/// The floor of λmin(M) of [`super::inertia_floor`] for the robot on `region`: each
+/// prismatic body's stroke is the largest |x| of its coordinate over the region.
+pub fn mass_floor(robot: &Robot, region: &Region) -> f64 {
+    let sides = region.q_box();
+    let reach = |b: usize| {
+        let extent = |i: usize| sides[i].lo.abs().max(sides[i].hi.abs());
+        match robot.bodies[b].coord {
+            Coord::Independent(i) => extent(i),
+            Coord::Mimic {
+                master,
+                multiplier,
+                offset,
+            } => multiplier.abs() * extent(master) + offset.abs(),
+        }
+    };
+    inertia_floor(robot, &reach)
+}
+
+/// The root box of the searches: the position box of R over the joints M depends on.
+pub fn root_box(forms: &BoundForms, region: &Region) -> QBox {
+    let sides = region.q_box();
+    let (lo, hi) = forms
+        .joints()
+        .iter()
+        .map(|&j| (sides[j].lo, sides[j].hi))
+        .unzip();
+    QBox::new(lo, hi)
+}
+
+/// The five bounds over `region`. `floor` is a lower bound of λmin(M) valid everywhere
+/// ([`super::inertia_floor`]). `progress(name, partial)` is called as each search goes.
+pub fn certified_bounds(
+    forms: &BoundForms,
+    floor: f64,
+    region: &Region,
+    sampled: &SampledBounds,
+    settings: &BoundSettings,
+    progress: &dyn Fn(BoundName, &SearchResult),
+) -> RegionBounds {
+    let qd_max: Vec<f64> = region.joints().iter().map(|j| j.qd_max()).collect();
+    let norm = |matrix| VelocityNorm {
+        forms,
+        matrix,
+        qd_max: qd_max.clone(),
+    };
+    let jobs: [(BoundName, Box<dyn BoxObjective + '_>, Sense, f64); 5] = [
+        (
+            BoundName::MEigMin,
+            Box::new(MassEigen {
+                forms,
+                extreme: Extreme::Smallest,
+                floor,
+            }),
+            Sense::Min,
+            sampled.m_eig_min.value,
+        ),
+        (
+            BoundName::MEigMax,
+            Box::new(MassEigen {
+                forms,
+                extreme: Extreme::Largest,
+                floor,
+            }),
+            Sense::Max,
+            sampled.m_eig_max.value,
+        ),
+        (
+            BoundName::CNormMax,
+            Box::new(norm(RateMatrix::Coriolis)),
+            Sense::Max,
+            sampled.c_norm_max.value,
+        ),
+        (
+            BoundName::MdotNormMax,
+            Box::new(norm(RateMatrix::MassRate)),
+            Sense::Max,
+            sampled.mdot_norm_max.value,
+        ),
+        (
+            BoundName::MinvDotNormMax,
+            Box::new(norm(RateMatrix::InverseRate)),
+            Sense::Max,
+            sampled.minv_dot_norm_max.value,
+        ),
+    ];
+    let start = Instant::now();
+    let count = jobs.len() as u32;
+    let mut results = Vec::with_capacity(jobs.len());
+    for (k, (name, objective, sense, estimate)) in jobs.into_iter().enumerate() {
+        let left = settings.budget.saturating_sub(start.elapsed());
+        let share = left / (count - k as u32);
+        let search_settings = SearchSettings {
+            tolerance: settings.tolerance,
+            absolute: 0.0,
+            max_boxes: settings.max_boxes,
+            deadline: Some(Instant::now() + share),
+            seed: Some(estimate),
+            decide: None,
+        };
+        let r = search(
+            objective.as_ref(),
+            root_box(forms, region),
+            sense,
+            &search_settings,
+            &|partial| progress(name, partial),
+        );
+        results.push(Bound {
+            sense,
+            certified: r.certified,
+            sampled: r.sampled,
+            boxes: r.boxes,
+            converged: r.converged,
+            timed_out: r.timed_out,
+        });
+    }
+    RegionBounds {
+        m_eig_min: results[0],
+        m_eig_max: results[1],
+        c_norm_max: results[2],
+        mdot_norm_max: results[3],
+        minv_dot_norm_max: results[4],
+    }
+}
