@@ -29,7 +29,9 @@
 //! ```
 
 pub mod bounds;
+pub mod certificate;
 pub mod controller;
+pub mod design;
 pub mod dynamics;
 pub mod expr;
 pub mod gains;

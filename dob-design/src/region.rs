@@ -239,6 +239,23 @@ impl Region {
         }
     }
 
+    /// `count` deterministic, evenly spread positions of the position box (a shifted Halton
+    /// sequence), for the sampled constraints of the synthesis and the sampled checks of §7.
+    pub fn sample_positions(&self, count: usize, seed: u64) -> Vec<Vec<f64>> {
+        let sides = self.q_box();
+        let halton = crate::bounds::sequence::Halton::new(self.dof(), seed);
+        (0..count as u64)
+            .map(|k| {
+                halton
+                    .point(k)
+                    .iter()
+                    .zip(&sides)
+                    .map(|(u, side)| (side.lo + u * (side.hi - side.lo)).clamp(side.lo, side.hi))
+                    .collect()
+            })
+            .collect()
+    }
+
     /// Whether (q, q̇) lies in the position and velocity boxes (slices of length n).
     pub fn contains(&self, q: &[f64], qd: &[f64]) -> bool {
         q.len() == self.dof()

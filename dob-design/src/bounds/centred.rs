@@ -254,7 +254,7 @@ mod tests {
     /// f(x, y) = x·y − sin(x)·(y + 1) / (2 + x·y) + √(1 + x²), written with the domain ops:
     /// x and y occur several times with derivative contributions of opposite signs, so plain
     /// interval evaluation suffers the dependency problem to first order.
-    fn f<T: Domain>(x: T, y: T) -> T {
+    fn f<T: Domain + Copy>(x: T, y: T) -> T {
         let two = T::constant(2.0);
         let one = T::constant(1.0);
         x * y - x.sin() * (y + one) / (two + x * y) + (one + x * x).sqrt()

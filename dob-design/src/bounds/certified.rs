@@ -195,7 +195,7 @@ pub fn certified_bounds(
     ];
     let start = Instant::now();
     let count = jobs.len() as u32;
-    let mut results = Vec::with_capacity(jobs.len());
+    let mut results: Vec<Bound> = Vec::with_capacity(jobs.len());
     for (k, (name, objective, sense, estimate)) in jobs.into_iter().enumerate() {
         let left = settings.budget.saturating_sub(start.elapsed());
         let share = left / (count - k as u32);

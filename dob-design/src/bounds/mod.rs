@@ -22,7 +22,7 @@ pub mod interval_matrix;
 pub mod objectives;
 pub mod sampled;
 pub mod search;
-mod sequence;
+pub(crate) mod sequence;
 pub mod taylor;
 
 pub use interval_matrix::{

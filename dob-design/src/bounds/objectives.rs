@@ -167,7 +167,7 @@ impl VelocityNorm<'_> {
 /// domain: Ṁ-like matrices Σ_k v_k S_k (lower triangles), or C = ½(Ṁ + A − Aᵀ) with
 /// A_ij = Σ_k v_k ∂M_ik/∂q_j (so C_ij = Σ_k ½(∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i) v_k, §1).
 /// Returned as a full n×n matrix, row-major.
-fn rate_matrix<T: Domain>(o: &VelocityNorm, slopes: &[Vec<T>], v: &[f64]) -> Vec<T> {
+fn rate_matrix<T: Domain + Copy>(o: &VelocityNorm, slopes: &[Vec<T>], v: &[f64]) -> Vec<T> {
     let n = o.forms.dof();
     let joints = o.forms.joints();
     let zero = T::constant(0.0);

@@ -62,13 +62,16 @@ pub struct SearchSettings {
 }
 
 /// The outcome of a search.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct SearchResult {
     pub sense: Sense,
     /// The certified extremum: a lower bound of the minimum, or an upper bound of the maximum.
     pub certified: f64,
     /// The best value attained at a sampled point (box centres).
     pub sampled: f64,
+    /// The centre of the box where the best sampled value was met (the root's centre when
+    /// the seed was better).
+    pub at: Vec<f64>,
     /// Boxes evaluated.
     pub boxes: usize,
     /// Whether the gap reached the tolerance (or, when deciding a threshold, whether the
@@ -132,6 +135,7 @@ pub fn search(
     };
     let widths: Vec<f64> = (0..root.dims()).map(|i| root.hi[i] - root.lo[i]).collect();
     let first = objective.bound(&root);
+    let mut at = root.centre();
     let mut sampled = settings
         .seed
         .map_or(first.sampled, |s| better(s, first.sampled));
@@ -147,6 +151,7 @@ pub fn search(
         sense,
         certified: first.certified,
         sampled,
+        at: at.clone(),
         boxes: 1,
         converged: false,
         timed_out: false,
@@ -155,6 +160,7 @@ pub fn search(
         let worst = heap.peek().expect("the queue always covers the root box");
         result.certified = worst.bounds.certified;
         result.sampled = sampled;
+        result.at.clone_from(&at);
         let gap = (result.certified - sampled).abs();
         if gap <= settings.tolerance * sampled.abs() || gap <= settings.absolute {
             result.converged = true;
@@ -202,7 +208,10 @@ pub fn search(
             .collect();
         let bounds: Vec<BoxBound> = children.par_iter().map(|b| objective.bound(b)).collect();
         for (child, b) in children.into_iter().zip(bounds) {
-            sampled = better(sampled, b.sampled);
+            if better(sampled, b.sampled) != sampled {
+                sampled = b.sampled;
+                at = child.centre();
+            }
             seq += 1;
             heap.push(Queued {
                 key: key(&b),
@@ -334,6 +343,11 @@ mod tests {
         };
         let (a, b) = (run(), run());
         assert_eq!(a, b);
+        assert!(
+            (a.at[0] - 0.3).abs() < 0.01 && (a.at[1] + 0.2).abs() < 0.01,
+            "{:?}",
+            a.at
+        );
         assert!(
             a.converged && a.certified <= -1.0 && a.sampled >= -1.0,
             "{a:?}"

@@ -14,9 +14,10 @@ use super::ops::{Op, Operand};
 use super::var::Var;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
-/// A set of values the lowered form can be evaluated in.
+/// A set of values the lowered form can be evaluated in. Values are cloned as they are read
+/// (cheap for the `Copy` domains; a domain with heap data, such as Taylor models, pays for it).
 pub trait Domain:
-    Copy
+    Clone
     + Add<Output = Self>
     + Sub<Output = Self>
     + Mul<Output = Self>
@@ -62,8 +63,8 @@ impl Ir {
         temps.reserve(self.ops.len());
         let get = |o: Operand, temps: &[D]| match o {
             Operand::Const(c) => D::constant(c),
-            Operand::Input(i) => inputs[i],
-            Operand::Temp(k) => temps[k],
+            Operand::Input(i) => inputs[i].clone(),
+            Operand::Temp(k) => temps[k].clone(),
         };
         for op in &self.ops {
             let v = match *op {

@@ -1,7 +1,101 @@
-//! The gain synthesis (controller.md §6 and §6b): for fixed scalars ε, γ, α the design
-//! conditions are linear matrix inequalities in the gains Λ, K1, L, so the gains are chosen by
-//! semidefinite programs. [`form`] says how a gain matrix is parametrised by an SDP's
-//! variables, [`sdp`] states and solves the SDPs (Clarabel's PSD cones).
+//! The gain synthesis (controller.md §5, §6, §6b): gains Λ, K1, L, K2, γ, α, ε for a robot on
+//! a region R at a controller rate, chosen so that the structure's conditions hold with the
+//! certified bounds, and then checked by the independent [`crate::certificate`].
+//!
+//! * [`form`]: how a gain matrix is parametrised by an SDP's variables;
+//! * [`sdp`]: semidefinite programs on Clarabel's PSD cones;
+//! * [`pencil`]: the program of the weighted gains (rates against the inertia);
+//! * [`weighted`] and [`paper`]: the two structures' syntheses;
+//! * [`requirements`]: what each structure needs on a robot, for the report.
+//!
+//! # Objective
+//! Only ratios of ε, γ, α matter (V can be scaled), so α = 1: the controller then uses L, K2
+//! and γ directly, and ε is analysis only. Every loop is made as fast as the sample rate
+//! allows, which maximises the guaranteed decay rate of V₀ ([`crate::certificate`]) for gains
+//! bounded by the rate: the velocity loop's and the observer's rates against the inertia
+//! (the generalised eigenvalues of K1 and αL against M(q)) are at most ω = `speed`/h, the
+//! position loop's λmin(Λ) = `position_speed`/h. The weighted SDPs maximise the smallest of
+//! those rates over the sampled states; γ and ε are then chosen to keep r0 as large as the
+//! bounds allow (see each structure).
 
 pub mod form;
+pub mod paper;
+pub mod pencil;
+pub mod requirements;
 pub mod sdp;
+pub mod weighted;
+
+use crate::certificate::ConditionName;
+use form::GainForm;
+
+/// What the synthesis is asked for.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SynthesisSettings {
+    /// Scalar, diagonal or full K1 and L (the weighted structure; the paper's are scalar).
+    pub gain_form: GainForm,
+    /// The controller rate 1/h, Hz.
+    pub rate_hz: f64,
+    /// h·ω: the fastest velocity-loop and observer rate per sample period.
+    pub speed: f64,
+    /// h·λ: the position loop's rate per sample period.
+    pub position_speed: f64,
+    /// Sampled positions for the LMIs.
+    pub samples: usize,
+}
+
+impl Default for SynthesisSettings {
+    /// Diagonal gains at 1 kHz, h·ω = 0.25, h·λ = 0.02, 48 sampled positions.
+    fn default() -> SynthesisSettings {
+        SynthesisSettings {
+            gain_form: GainForm::Diagonal,
+            rate_hz: 1000.0,
+            speed: 0.25,
+            position_speed: 0.02,
+            samples: 48,
+        }
+    }
+}
+
+impl SynthesisSettings {
+    /// ω = speed/h, s⁻¹.
+    pub fn omega(&self) -> f64 {
+        self.speed * self.rate_hz
+    }
+}
+
+/// Why no gains of a structure can satisfy its conditions on the region at the rate: which
+/// condition, and what would make it feasible.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Infeasible {
+    pub condition: ConditionName,
+    /// The smallest gain the condition needs, in the gain's unit.
+    pub needed: f64,
+    /// The largest gain the rate allows.
+    pub allowed: f64,
+    /// The rate at which the needed gain would be allowed, Hz.
+    pub rate_needed_hz: f64,
+    /// The factor on every velocity limit that would make it feasible at this rate (< 1).
+    pub velocity_scale: f64,
+    /// Whether the other structure (the weighted one, for the paper's) is the way out.
+    pub try_weighted: bool,
+}
+
+impl std::fmt::Display for Infeasible {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} cannot hold: it needs a gain of at least {:.4} but the rate allows at most {:.4}; \
+             it would hold at a rate of about {:.0} Hz (--rate) or with velocity limits {:.3} \
+             times lower (--qd-max)",
+            self.condition.statement(),
+            self.needed,
+            self.allowed,
+            self.rate_needed_hz,
+            self.velocity_scale
+        )?;
+        if self.try_weighted {
+            write!(f, ", or with --structure weighted")?;
+        }
+        Ok(())
+    }
+}

@@ -69,7 +69,7 @@ pub const TOLERANCE: f64 = 1e-8;
 const CLARABEL_VERSION: &str = "0.11.1";
 
 /// Which solver solved the SDPs, for the design record.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
 pub struct SolverInfo {
     pub name: &'static str,
     pub version: &'static str,

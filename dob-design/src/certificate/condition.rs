@@ -1,0 +1,131 @@
+//! One condition of a certificate: what is compared with what, how it was established, and
+//! whether it holds.
+
+use serde::Serialize;
+use std::fmt;
+
+/// The conditions a certificate can check (controller.md §5, §6b, §7).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ConditionName {
+    /// (27a): Λm > ½.
+    PositionGain,
+    /// (27b): K1m/MM > ε/(2γ) + CM/Mm, with K1 = k1·I.
+    VelocityGain,
+    /// (27c): α Lm / MM² > δ/2.
+    ObserverGain,
+    /// The paper's certificate needs a scalar K1 (§5).
+    ScalarVelocityGain,
+    /// (6w), first part: [[εΛ, −ε/2·I], [−ε/2·I, γK1]] ≻ 0.
+    TrackingBlock,
+    /// (6w), second part: αL + ½Ṁ(q, q̇) ≻ 0 on R.
+    ObserverLmi,
+    /// r0 > 0: some start is proven to keep the state in R (§5).
+    RegionOfAttraction,
+    /// §7: every mode of the controller stays within half a sample period, h·ω ≤ ½.
+    GainPeriod,
+    /// §7: the linearised one-step map has spectral radius below 1.
+    SampledDataStability,
+}
+
+impl ConditionName {
+    /// The identifier of the design record.
+    pub fn key(self) -> &'static str {
+        match self {
+            ConditionName::PositionGain => "position_gain_27a",
+            ConditionName::VelocityGain => "velocity_gain_27b",
+            ConditionName::ObserverGain => "observer_gain_27c",
+            ConditionName::ScalarVelocityGain => "scalar_K1",
+            ConditionName::TrackingBlock => "tracking_block_6w",
+            ConditionName::ObserverLmi => "observer_lmi_6w",
+            ConditionName::RegionOfAttraction => "region_of_attraction",
+            ConditionName::GainPeriod => "gain_period_products",
+            ConditionName::SampledDataStability => "sampled_data_stability",
+        }
+    }
+
+    /// What the condition says, in words and symbols.
+    pub fn statement(self) -> &'static str {
+        match self {
+            ConditionName::PositionGain => "(27a) λmin(Λ) > 1/2",
+            ConditionName::VelocityGain => "(27b) k1/MM > ε/(2γ) + CM/Mm",
+            ConditionName::ObserverGain => "(27c) α λmin(L)/MM² > δ/2",
+            ConditionName::ScalarVelocityGain => "(27b) needs K1 = k1·I",
+            ConditionName::TrackingBlock => "(6w) [[εΛ, −ε/2 I], [−ε/2 I, γK1]] ≻ 0",
+            ConditionName::ObserverLmi => "(6w) αL + ½Ṁ(q, q̇) ≻ 0 on R",
+            ConditionName::RegionOfAttraction => "r0 > 0",
+            ConditionName::GainPeriod => "h·(fastest mode) ≤ 1/2",
+            ConditionName::SampledDataStability => "ρ(one-step map) < 1",
+        }
+    }
+}
+
+impl fmt::Display for ConditionName {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.key())
+    }
+}
+
+/// How a condition's value was obtained.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Evidence {
+    /// From certified bounds and exact (outward-rounded) arithmetic: holds on all of R.
+    Certified,
+    /// From sampled states only: an estimate. It can refute a certificate, never prove one.
+    Sampled,
+}
+
+/// Which side of the threshold the value must be on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum Relation {
+    #[serde(rename = ">")]
+    Above,
+    #[serde(rename = "<")]
+    Below,
+}
+
+/// One checked condition.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Condition {
+    pub name: ConditionName,
+    pub value: f64,
+    pub threshold: f64,
+    pub relation: Relation,
+    /// The slack: (value − threshold)/|threshold| for `Above` (the other way for `Below`),
+    /// and value − threshold when the threshold is 0. Positive when the condition holds.
+    pub margin: f64,
+    pub holds: bool,
+    pub evidence: Evidence,
+}
+
+impl Condition {
+    /// The condition `value relation threshold`, with its margin.
+    pub fn new(
+        name: ConditionName,
+        value: f64,
+        relation: Relation,
+        threshold: f64,
+        evidence: Evidence,
+    ) -> Condition {
+        let slack = match relation {
+            Relation::Above => value - threshold,
+            Relation::Below => threshold - value,
+        };
+        let margin = if threshold == 0.0 {
+            slack
+        } else {
+            slack / threshold.abs()
+        };
+        let holds = slack > 0.0 && value.is_finite();
+        Condition {
+            name,
+            value,
+            threshold,
+            relation,
+            margin,
+            holds,
+            evidence,
+        }
+    }
+}

@@ -1,0 +1,156 @@
+//! The inertia-weighted certificate, controller.md §6b: (6w) with the skew property.
+//!
+//! For τ̈d = 0 and w = M⁻¹τ̃d, V̇ = −[z1; z2]ᵀP[z1; z2] − α wᵀ(αL + ½Ṁ(q, q̇))w with
+//! P = [[εΛ, −ε/2·I], [−ε/2·I, γK1]]. Two conditions:
+//!
+//! * **Tracking block**: λmin(P) > 0, a constant matrix, bounded rigorously.
+//! * **Observer LMI**: αL + ½Ṁ(q, q̇) ≻ 0 on R. With T ≈ (αL)^{-1/2} (any symmetric T works,
+//!   floating point is fine), W = T(αL)T ⪰ (1 − η)I rigorously, and ν ≥ ½‖TṀ(q, q̇)T‖₂ on R
+//!   from the branch and bound of [`crate::bounds::objectives::VelocityNorm`]:
+//!   αL = T⁻¹WT⁻¹ ⪰ (1 − η)T⁻² and ½Ṁ ⪰ −νT⁻², so αL + ½Ṁ ⪰ ((1 − η) − ν)T⁻² ≻ 0 whenever
+//!   the value (1 − η) − ν is positive. Scaling L by s scales ν by 1/s: the condition's
+//!   boundary is at s = ν/(1 − η).
+//!
+//! Decay: with p = λmin(P) and ℓ = ((1 − η) − ν)·λmin(T⁻²) ≤ λmin(αL + ½Ṁ),
+//! −V̇ ≥ p(‖z1‖² + ‖z2‖²) + αℓ‖w‖² and V₀ ≤ ½ε‖z1‖² + ½γMM‖z2‖² + ½αMM‖w‖², so
+//! ρ = min(p/ε, p/(γMM), ℓ/MM).
+
+use super::attraction::eigen_range;
+use super::condition::{Condition, ConditionName, Evidence, Relation};
+use super::{Conditions, Inputs};
+use crate::bounds::certified::root_box;
+use crate::bounds::interval_matrix::{lambda_min_lower, SymmetricIntervalMatrix};
+use crate::bounds::objectives::{RateMatrix, VelocityNorm};
+use crate::bounds::search::{search, SearchSettings};
+use crate::bounds::Sense;
+use crate::expr::Interval;
+use nalgebra::DMatrix;
+use std::time::Instant;
+
+/// The weighted structure's [`Conditions`].
+pub struct Weighted;
+
+/// λmin(P) of the tracking block, rigorously (lower bound).
+pub fn tracking_block_lower(inputs: &Inputs) -> f64 {
+    let g = inputs.gains;
+    let n = g.dof();
+    let p = Interval::point;
+    let (eps, gamma) = (p(g.epsilon()), p(g.gamma()));
+    let block = SymmetricIntervalMatrix::from_lower_fn(2 * n, |i, j| match (i < n, j < n) {
+        (true, true) => eps * p(g.lambda()[(i, j)]),
+        (false, false) => gamma * p(g.k1()[(i - n, j - n)]),
+        _ if i - n == j => -(eps * p(0.5)),
+        _ => p(0.0),
+    });
+    lambda_min_lower(&block)
+}
+
+/// T ≈ (αL)^{-1/2} by the symmetric eigendecomposition of αL (floating point: any T is sound).
+pub fn observer_scaling(inputs: &Inputs) -> DMatrix<f64> {
+    let al = inputs.gains.l() * inputs.gains.alpha();
+    let e = al.symmetric_eigen();
+    let d = DMatrix::from_diagonal(&e.eigenvalues.map(|x| 1.0 / x.sqrt()));
+    let t = &e.eigenvectors * d * e.eigenvectors.transpose();
+    (&t + t.transpose()) * 0.5
+}
+
+/// The observer condition's parts: 1 − η, ν certified on R, its sampled value and where
+/// that was met (in the coordinates of the bound forms' joints).
+pub struct ObserverTerms {
+    pub one_minus_eta: f64,
+    pub nu: f64,
+    pub nu_sampled: f64,
+    pub at: Vec<f64>,
+}
+
+/// The search of ν over R (module documentation).
+pub fn observer_terms(inputs: &Inputs) -> ObserverTerms {
+    let g = inputs.gains;
+    let n = g.dof();
+    let t = observer_scaling(inputs);
+    let p = Interval::point;
+    let al = SymmetricIntervalMatrix::from_lower_fn(n, |i, j| p(g.alpha()) * p(g.l()[(i, j)]));
+    let one_minus_eta = lambda_min_lower(&al.congruence(&t));
+    let qd_max: Vec<f64> = inputs.region.joints().iter().map(|j| j.qd_max()).collect();
+    let objective = VelocityNorm {
+        forms: inputs.forms,
+        matrix: RateMatrix::WeightedMassRate(t.clone()),
+        qd_max,
+    };
+    let settings = SearchSettings {
+        tolerance: 0.05,
+        absolute: 0.0,
+        max_boxes: inputs.settings.max_boxes,
+        deadline: Some(Instant::now() + inputs.settings.budget),
+        seed: None,
+        // ‖TṀT‖ ≤ 2ν: stop once ν is proven below 95 % of 1 − η, or refuted above it.
+        decide: Some(2.0 * one_minus_eta * 0.95),
+    };
+    let r = search(
+        &objective,
+        root_box(inputs.forms, inputs.region),
+        Sense::Max,
+        &settings,
+        &|_| {},
+    );
+    ObserverTerms {
+        one_minus_eta,
+        nu: (p(r.certified) * p(0.5)).hi,
+        nu_sampled: 0.5 * r.sampled,
+        at: r.at,
+    }
+}
+
+impl Conditions for Weighted {
+    fn conditions(&self, inputs: &Inputs) -> Vec<Condition> {
+        let o = observer_terms(inputs);
+        let lmi = (Interval::point(o.one_minus_eta) - Interval::point(o.nu)).lo;
+        vec![
+            Condition::new(
+                ConditionName::TrackingBlock,
+                tracking_block_lower(inputs),
+                Relation::Above,
+                0.0,
+                Evidence::Certified,
+            ),
+            Condition::new(
+                ConditionName::ObserverLmi,
+                lmi,
+                Relation::Above,
+                0.0,
+                Evidence::Certified,
+            ),
+        ]
+    }
+
+    fn decay_rate(&self, inputs: &Inputs, conditions: &[Condition]) -> f64 {
+        let find = |name| conditions.iter().find(|c| c.name == name);
+        let (Some(block), Some(lmi)) = (
+            find(ConditionName::TrackingBlock),
+            find(ConditionName::ObserverLmi),
+        ) else {
+            return 0.0;
+        };
+        if !(block.holds && lmi.holds) {
+            return 0.0;
+        }
+        let g = inputs.gains;
+        let p = Interval::point;
+        // λmin(T⁻²) = 1/λmax(T)², T symmetric positive definite.
+        let o_scale = {
+            let (_, t_max) = eigen_range(&observer_scaling(inputs));
+            (p(1.0) / (p(t_max) * p(t_max))).lo
+        };
+        let ell = (p(lmi.value) * p(o_scale)).lo;
+        let m_max = p(inputs.bounds.m_eig_max.certified);
+        [
+            p(block.value) / p(g.epsilon()),
+            p(block.value) / (p(g.gamma()) * m_max),
+            p(ell) / m_max,
+        ]
+        .iter()
+        .map(|x| x.lo)
+        .fold(f64::INFINITY, f64::min)
+        .max(0.0)
+    }
+}

@@ -1,0 +1,219 @@
+//! The design: URDF → region R → certified bounds → gains → certificate, and the record that
+//! carries it (architecture.md: the pipeline's last step before code generation).
+//!
+//! [`design`] synthesises gains for a structure and certifies them; [`certify`] checks gains
+//! that a user brings, recomputing everything from the gains alone. Both share [`Analysis`]:
+//! the closed forms, the sampled and certified bounds of R and the sampled states of §7.
+
+mod effort;
+pub mod record;
+mod report;
+
+pub use effort::needed_torque;
+pub use record::DesignRecord;
+pub use report::report;
+
+use crate::bounds::certified::{
+    certified_bounds, mass_floor, BoundName, BoundSettings, RegionBounds,
+};
+use crate::bounds::forms::BoundForms;
+use crate::bounds::sampled::{sampled_bounds, SamplingSettings};
+use crate::bounds::search::SearchResult;
+use crate::certificate::{self, Certificate, CertificateSettings, Inputs, SampledState};
+use crate::controller::{Gains, Structure};
+use crate::dynamics::ClosedForm;
+use crate::gains::paper::{self, PaperError};
+use crate::gains::requirements::{requirements, Requirements};
+use crate::gains::weighted::{self, WeightedError, WeightedInfo};
+use crate::gains::{Infeasible, SynthesisSettings};
+use crate::region::{Region, RegionError, RegionSettings};
+use crate::robot::Robot;
+use nalgebra::Vector3;
+use std::time::Duration;
+
+/// Everything a design is asked for.
+#[derive(Clone, Debug)]
+pub struct DesignSettings {
+    pub structure: Structure,
+    pub synthesis: SynthesisSettings,
+    pub region: RegionSettings,
+    pub gravity: Vector3<f64>,
+    /// Time for the certified bounds and the certificate's search of R, together.
+    pub budget: Duration,
+    /// Sampled positions of the §7 checks and of the effort estimate.
+    pub check_samples: usize,
+}
+
+impl Default for DesignSettings {
+    /// Weighted, 1 kHz, diagonal gains, URDF limits, 60 s, 24 check positions.
+    fn default() -> DesignSettings {
+        DesignSettings {
+            structure: Structure::Weighted,
+            synthesis: SynthesisSettings::default(),
+            region: RegionSettings::default(),
+            gravity: Vector3::new(0.0, 0.0, -9.81),
+            budget: Duration::from_secs(60),
+            check_samples: 24,
+        }
+    }
+}
+
+/// What the work is doing, for a progress display.
+#[derive(Clone, Debug)]
+pub enum Progress<'a> {
+    /// A step of the pipeline begins.
+    Step(&'static str),
+    /// A certified bound's search goes on.
+    Bound(BoundName, &'a SearchResult),
+}
+
+/// Why no design came out.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum DesignError {
+    /// The region cannot be formed (a bad limit or flag): a user error.
+    #[error("{0}")]
+    Region(#[from] RegionError),
+    /// The structure's conditions cannot hold: not an error, a result (exit status 1).
+    #[error("{0}")]
+    Infeasible(Infeasible),
+    /// The solver or the gains failed (a numerical failure).
+    #[error("{0}")]
+    Synthesis(String),
+}
+
+impl From<WeightedError> for DesignError {
+    fn from(e: WeightedError) -> DesignError {
+        match e {
+            WeightedError::Infeasible(i) => DesignError::Infeasible(i),
+            other => DesignError::Synthesis(other.to_string()),
+        }
+    }
+}
+
+impl From<PaperError> for DesignError {
+    fn from(e: PaperError) -> DesignError {
+        match e {
+            PaperError::Infeasible(i) => DesignError::Infeasible(i),
+            other => DesignError::Synthesis(other.to_string()),
+        }
+    }
+}
+
+/// The robot on its region with everything the gains do not change.
+pub struct Analysis {
+    pub region: Region,
+    pub forms: BoundForms,
+    pub bounds: RegionBounds,
+    pub states: Vec<SampledState>,
+    pub requirements: Requirements,
+}
+
+/// Share of the budget for the certified bounds; the rest is the certificate's search.
+const BOUND_SHARE: f64 = 0.7;
+
+impl Analysis {
+    /// Forms R and bounds the dynamics on it.
+    pub fn new(
+        robot: &Robot,
+        region: Region,
+        gravity: &Vector3<f64>,
+        budget: Duration,
+        check_samples: usize,
+        progress: &dyn Fn(Progress),
+    ) -> Analysis {
+        progress(Progress::Step("closed forms"));
+        let mut closed = ClosedForm::derive(robot, gravity);
+        let forms = BoundForms::new(&mut closed);
+        progress(Progress::Step("sampled estimates"));
+        let sampled = sampled_bounds(robot, &region, &SamplingSettings::default());
+        progress(Progress::Step("certified bounds"));
+        let settings = BoundSettings {
+            budget: budget.mul_f64(BOUND_SHARE),
+            ..BoundSettings::default()
+        };
+        let floor = mass_floor(robot, &region);
+        let bounds = certified_bounds(&forms, floor, &region, &sampled, &settings, &|n, r| {
+            progress(Progress::Bound(n, r))
+        });
+        let states = SampledState::sample(robot, &region, check_samples);
+        Analysis {
+            requirements: requirements(&bounds),
+            region,
+            forms,
+            bounds,
+            states,
+        }
+    }
+
+    /// The certificate of `gains` at `rate_hz` on this analysis.
+    pub fn certify(&self, gains: &Gains, rate_hz: f64, budget: Duration) -> Certificate {
+        let settings = CertificateSettings {
+            budget: budget.mul_f64(1.0 - BOUND_SHARE),
+            ..CertificateSettings::default()
+        };
+        let inputs = Inputs {
+            gains,
+            bounds: &self.bounds,
+            forms: &self.forms,
+            region: &self.region,
+            settings: &settings,
+        };
+        certificate::certify(&inputs, rate_hz, &self.states)
+    }
+}
+
+/// A finished design.
+pub struct Design {
+    pub gains: Gains,
+    pub certificate: Certificate,
+    pub analysis: Analysis,
+    /// Weighted designs only.
+    pub weighted: Option<WeightedInfo>,
+}
+
+/// Designs gains for `robot` (module documentation).
+pub fn design(
+    robot: &Robot,
+    settings: &DesignSettings,
+    progress: &dyn Fn(Progress),
+) -> Result<Design, DesignError> {
+    let region = Region::new(robot, &settings.region)?;
+    let analysis = Analysis::new(
+        robot,
+        region,
+        &settings.gravity,
+        settings.budget,
+        settings.check_samples,
+        progress,
+    );
+    progress(Progress::Step("gain synthesis"));
+    let certificate_settings = CertificateSettings {
+        budget: settings.budget.mul_f64(1.0 - BOUND_SHARE),
+        ..CertificateSettings::default()
+    };
+    let (gains, weighted) = match settings.structure {
+        Structure::Weighted => {
+            let (g, info) = weighted::synthesize(
+                robot,
+                &analysis.forms,
+                &analysis.region,
+                &analysis.bounds,
+                &settings.synthesis,
+                &certificate_settings,
+            )?;
+            (g, Some(info))
+        }
+        Structure::Paper => (
+            paper::synthesize(robot.dof(), &analysis.bounds, &settings.synthesis)?,
+            None,
+        ),
+    };
+    progress(Progress::Step("certificate"));
+    let certificate = analysis.certify(&gains, settings.synthesis.rate_hz, settings.budget);
+    Ok(Design {
+        gains,
+        certificate,
+        analysis,
+        weighted,
+    })
+}

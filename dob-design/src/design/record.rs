@@ -1,0 +1,356 @@
+//! The design record: the JSON contract of `dob design` (read back by `dob certify`,
+//! `dob generate` and `dob simulate`). Its keys are fixed; new keys may be added, none renamed.
+//!
+//! Matrices are full n×n row lists, even when diagonal; `null` marks a continuous joint's
+//! missing position limits. The same inputs give a byte-identical record: no times, no
+//! host-dependent values (unless the time budget cut a search short, which the bounds say).
+
+use serde::{Deserialize, Serialize};
+
+/// `robot`: which URDF the design is for.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RobotRecord {
+    pub name: String,
+    /// SHA-256 of the URDF file's bytes, lowercase hex.
+    pub sha256: String,
+    /// dob's joint order.
+    pub joints: Vec<String>,
+}
+
+/// `region`: R as the design used it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RegionRecord {
+    pub q_min: Vec<Option<f64>>,
+    pub q_max: Vec<Option<f64>>,
+    pub qd_max: Vec<f64>,
+    pub ref_qd_max: f64,
+    pub ref_qdd_max: f64,
+    /// The fraction of each limited joint's range the reference keeps from its limits.
+    pub ref_q_margin: f64,
+}
+
+/// `gains`, with α = 1 for designs (any positive α for hand-written gains).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[allow(non_snake_case)]
+pub struct GainsRecord {
+    pub Lambda: Vec<Vec<f64>>,
+    pub K1: Vec<Vec<f64>>,
+    pub L: Vec<Vec<f64>>,
+    pub K2: Vec<Vec<f64>>,
+    pub gamma: f64,
+    pub alpha: f64,
+    pub epsilon: f64,
+}
+
+/// One bound beside its estimate.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BoundRecord {
+    pub certified: f64,
+    pub sampled: f64,
+    /// |certified − sampled| / |sampled|.
+    pub gap: f64,
+    pub boxes: usize,
+    pub converged: bool,
+    pub timed_out: bool,
+}
+
+/// `bounds`: the five bounds of controller.md §5 over R.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[allow(non_snake_case)]
+pub struct BoundsRecord {
+    pub M_eig_min: BoundRecord,
+    pub M_eig_max: BoundRecord,
+    pub C_norm_max: BoundRecord,
+    pub Mdot_norm_max: BoundRecord,
+    pub Minv_dot_norm_max: BoundRecord,
+}
+
+/// One condition of the certificate.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ConditionRecord {
+    pub name: String,
+    pub statement: String,
+    pub value: f64,
+    pub threshold: f64,
+    /// `>` or `<`.
+    pub relation: String,
+    pub margin: f64,
+    pub holds: bool,
+    /// `certified` or `sampled`.
+    pub evidence: String,
+}
+
+/// `certificate`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CertificateRecord {
+    pub holds: bool,
+    /// ρ with V̇ ≤ −2ρV₀ (V₀: V without its η̃ term).
+    pub decay_rate: f64,
+    pub r0: f64,
+    pub conditions: Vec<ConditionRecord>,
+    /// Bm, BM with ½Bm‖E‖² ≤ V ≤ ½BM‖E‖².
+    pub lyapunov_range: [f64; 2],
+    /// λ1, λ2, λ3 of (27a–c) (paper structure).
+    pub lambdas: Option<[f64; 3]>,
+    /// In plain words: which starts, errors and disturbances the certificate covers.
+    pub coverage: String,
+}
+
+/// One joint's torque for the reference envelope against its effort limit (sampled).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EffortRecord {
+    pub joint: String,
+    pub needed: f64,
+    pub limit: Option<f64>,
+    pub exceeds: bool,
+}
+
+/// The whole record.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DesignRecord {
+    pub robot: RobotRecord,
+    /// `weighted` or `paper`.
+    pub structure: String,
+    pub rate_hz: f64,
+    /// `scalar`, `diagonal` or `full`.
+    pub gain_form: String,
+    pub gravity: [f64; 3],
+    pub region: RegionRecord,
+    pub gains: GainsRecord,
+    pub bounds: BoundsRecord,
+    pub certificate: CertificateRecord,
+    /// What each structure needs on this robot (controller.md §6b).
+    pub requirements: serde_json::Value,
+    pub effort: Vec<EffortRecord>,
+    /// What the synthesis found (rates of the loops at the samples, cutting planes).
+    pub synthesis: serde_json::Value,
+    pub solver: serde_json::Value,
+    pub versions: serde_json::Value,
+}
+
+use super::{Design, DesignSettings};
+use crate::bounds::certified::Bound;
+use crate::certificate::{Certificate, Evidence, Relation};
+use crate::controller::{GainValues, Gains, GainsError, Structure};
+use crate::gains::form::GainForm;
+use crate::gains::sdp::solver_info;
+use crate::region::{JointRange, Region};
+use crate::robot::Robot;
+use nalgebra::DMatrix;
+use sha2::{Digest, Sha256};
+
+/// SHA-256 of some bytes, lowercase hex.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// A matrix as row lists.
+pub fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
+    m.row_iter().map(|r| r.iter().copied().collect()).collect()
+}
+
+/// Row lists as a matrix (`None` unless square of size n).
+pub fn matrix(rows: &[Vec<f64>], n: usize) -> Option<DMatrix<f64>> {
+    (rows.len() == n && rows.iter().all(|r| r.len() == n))
+        .then(|| DMatrix::from_fn(n, n, |i, j| rows[i][j]))
+}
+
+/// The structure's name in records and on the command line.
+pub fn structure_name(s: Structure) -> &'static str {
+    match s {
+        Structure::Weighted => "weighted",
+        Structure::Paper => "paper",
+    }
+}
+
+/// The gain form's name in records and on the command line.
+pub fn form_name(f: GainForm) -> &'static str {
+    match f {
+        GainForm::Scalar => "scalar",
+        GainForm::Diagonal => "diagonal",
+        GainForm::Full => "full",
+    }
+}
+
+impl RegionRecord {
+    /// The record of R.
+    pub fn new(region: &Region, margin: f64) -> RegionRecord {
+        let limit = |f: fn(f64, f64) -> f64| {
+            region
+                .joints()
+                .iter()
+                .map(|j| match j.range() {
+                    JointRange::Limited { lower, upper } => Some(f(lower, upper)),
+                    JointRange::FullTurn => None,
+                })
+                .collect()
+        };
+        RegionRecord {
+            q_min: limit(|lo, _| lo),
+            q_max: limit(|_, hi| hi),
+            qd_max: region.joints().iter().map(|j| j.qd_max()).collect(),
+            ref_qd_max: region.ref_qd_max(),
+            ref_qdd_max: region.ref_qdd_max(),
+            ref_q_margin: margin,
+        }
+    }
+}
+
+impl GainsRecord {
+    /// The record of validated gains.
+    pub fn new(g: &Gains) -> GainsRecord {
+        GainsRecord {
+            Lambda: rows(g.lambda()),
+            K1: rows(g.k1()),
+            L: rows(g.l()),
+            K2: rows(g.k2()),
+            gamma: g.gamma(),
+            alpha: g.alpha(),
+            epsilon: g.epsilon(),
+        }
+    }
+
+    /// The gains of this record for a robot with `n` joints and the given structure.
+    pub fn gains(&self, n: usize, structure: Structure) -> Result<Gains, GainsError> {
+        let m = |r: &[Vec<f64>]| {
+            matrix(r, n).unwrap_or_else(|| {
+                DMatrix::from_fn(r.len(), r.first().map_or(0, Vec::len), |i, j| r[i][j])
+            })
+        };
+        Gains::new(GainValues {
+            lambda: m(&self.Lambda),
+            k1: m(&self.K1),
+            l: m(&self.L),
+            k2: m(&self.K2),
+            gamma: self.gamma,
+            alpha: self.alpha,
+            epsilon: self.epsilon,
+            structure,
+        })
+    }
+}
+
+impl BoundRecord {
+    fn new(b: &Bound) -> BoundRecord {
+        BoundRecord {
+            certified: b.certified,
+            sampled: b.sampled,
+            gap: b.gap(),
+            boxes: b.boxes,
+            converged: b.converged,
+            timed_out: b.timed_out,
+        }
+    }
+}
+
+impl CertificateRecord {
+    /// The record of a certificate on `region`.
+    pub fn new(c: &Certificate, region: &Region, margin: f64) -> CertificateRecord {
+        CertificateRecord {
+            holds: c.holds,
+            decay_rate: c.decay_rate,
+            r0: c.r0,
+            conditions: c
+                .conditions
+                .iter()
+                .map(|k| ConditionRecord {
+                    name: k.name.key().to_string(),
+                    statement: k.name.statement().to_string(),
+                    value: k.value,
+                    threshold: k.threshold,
+                    relation: match k.relation {
+                        Relation::Above => ">",
+                        Relation::Below => "<",
+                    }
+                    .to_string(),
+                    margin: k.margin,
+                    holds: k.holds,
+                    evidence: match k.evidence {
+                        Evidence::Certified => "certified",
+                        Evidence::Sampled => "sampled",
+                    }
+                    .to_string(),
+                })
+                .collect(),
+            lyapunov_range: [c.lyapunov.lower, c.lyapunov.upper],
+            lambdas: c.lambdas,
+            coverage: coverage(c, region, margin),
+        }
+    }
+}
+
+/// What the certificate covers, in plain words (controller.md §5).
+pub fn coverage(c: &Certificate, region: &Region, margin: f64) -> String {
+    if !c.holds {
+        return "Nothing: the certificate does not hold, so no start is proven to track."
+            .to_string();
+    }
+    format!(
+        "Every start whose tracking error z1, velocity error z2, initial disturbance τd(0) and \
+         initial disturbance rate τ̇d(0) together satisfy ‖[z1; z2; τd(0); τ̇d(0)]‖₂ ≤ {r0:.3e} \
+         (units mixed: rad or m, rad/s or m/s, N·m or N, N·m/s or N/s) keeps the state in R and \
+         its errors bounded by {growth:.3e} times their start, for every reference with \
+         ‖q̇d‖ ≤ {v} and ‖q̈d‖ ≤ {a} that keeps {pct}% of each limited joint's range from its \
+         limits, and for every disturbance with τ̈d = 0 (constant or ramp), which the two-stage \
+         observer then estimates exactly; V₀ decays at least as e^(−2·{rho:.3e}·t). Faster \
+         disturbances leave errors bounded by τ̈d but are not covered by this number.",
+        r0 = c.r0,
+        growth = c.attraction.growth,
+        v = region.ref_qd_max(),
+        a = region.ref_qdd_max(),
+        pct = margin * 100.0,
+        rho = c.decay_rate,
+    )
+}
+
+impl DesignRecord {
+    /// The record of a design of `robot`, whose URDF had the bytes' SHA-256 `sha256`.
+    pub fn new(
+        robot: &Robot,
+        sha256: String,
+        settings: &DesignSettings,
+        design: &Design,
+        effort: Vec<EffortRecord>,
+    ) -> DesignRecord {
+        let a = &design.analysis;
+        let margin = settings.region.position_margin;
+        let b = &a.bounds;
+        DesignRecord {
+            robot: RobotRecord {
+                name: robot.name.clone(),
+                sha256,
+                joints: robot.joints.iter().map(|j| j.name.clone()).collect(),
+            },
+            structure: structure_name(design.gains.structure()).to_string(),
+            rate_hz: settings.synthesis.rate_hz,
+            gain_form: form_name(settings.synthesis.gain_form).to_string(),
+            gravity: [settings.gravity.x, settings.gravity.y, settings.gravity.z],
+            region: RegionRecord::new(&a.region, margin),
+            gains: GainsRecord::new(&design.gains),
+            bounds: BoundsRecord {
+                M_eig_min: BoundRecord::new(&b.m_eig_min),
+                M_eig_max: BoundRecord::new(&b.m_eig_max),
+                C_norm_max: BoundRecord::new(&b.c_norm_max),
+                Mdot_norm_max: BoundRecord::new(&b.mdot_norm_max),
+                Minv_dot_norm_max: BoundRecord::new(&b.minv_dot_norm_max),
+            },
+            certificate: CertificateRecord::new(&design.certificate, &a.region, margin),
+            requirements: serde_json::to_value(a.requirements).unwrap_or_default(),
+            effort,
+            synthesis: serde_json::json!({
+                "speed": settings.synthesis.speed,
+                "position_speed": settings.synthesis.position_speed,
+                "samples": settings.synthesis.samples,
+                "check_samples": settings.check_samples,
+                "weighted": design.weighted,
+            }),
+            solver: serde_json::to_value(solver_info()).unwrap_or_default(),
+            versions: serde_json::json!({
+                "dob_design": env!("CARGO_PKG_VERSION"),
+            }),
+        }
+    }
+}

@@ -1,0 +1,199 @@
+//! The human report of a design record (`dob design --report FILE.md`): the region, the
+//! bounds with their gap, the gains, every condition with its margin, r0 in words, what the
+//! other structure would need, and the effort warnings. Written from the record alone, so it
+//! is as deterministic as the record.
+
+use super::record::DesignRecord;
+use std::fmt::Write;
+
+/// A number for a table: 4 significant digits in scientific notation.
+fn num(x: f64) -> String {
+    if x.is_finite() {
+        format!("{x:.4e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+fn matrix_rows(out: &mut String, name: &str, m: &[Vec<f64>]) {
+    let _ = writeln!(out, "{name} =");
+    for r in m {
+        let cells: Vec<String> = r.iter().map(|x| num(*x)).collect();
+        let _ = writeln!(out, "    [{}]", cells.join(", "));
+    }
+}
+
+/// The report of `record`.
+pub fn report(record: &DesignRecord) -> String {
+    let mut out = String::new();
+    let r = &record.robot;
+    let _ = writeln!(out, "# dob design: {}\n", r.name);
+    let _ = writeln!(
+        out,
+        "Structure **{}** ({} gains) at **{} Hz**, URDF SHA-256 `{}`.\n",
+        record.structure, record.gain_form, record.rate_hz, r.sha256
+    );
+    let verdict = if record.certificate.holds {
+        "**The certificate holds.**"
+    } else {
+        "**The certificate does not hold.**"
+    };
+    let _ = writeln!(out, "{verdict}\n\n{}\n", record.certificate.coverage);
+
+    let _ = writeln!(out, "## Region R\n");
+    let _ = writeln!(out, "| joint | q min | q max | q̇ max |\n|---|---|---|---|");
+    for (i, j) in r.joints.iter().enumerate() {
+        let show = |v: Option<f64>| v.map_or("full turn".to_string(), num);
+        let _ = writeln!(
+            out,
+            "| {j} | {} | {} | {} |",
+            show(record.region.q_min[i]),
+            show(record.region.q_max[i]),
+            num(record.region.qd_max[i])
+        );
+    }
+    let _ = writeln!(
+        out,
+        "\nReference envelope: ‖q̇d‖ ≤ {}, ‖q̈d‖ ≤ {}, {}% of each limited range from the limits.\n",
+        num(record.region.ref_qd_max),
+        num(record.region.ref_qdd_max),
+        record.region.ref_q_margin * 100.0
+    );
+
+    let _ = writeln!(out, "## Bounds over R\n");
+    let _ = writeln!(
+        out,
+        "Certified bounds hold at every state of R; sampled values are attained at sampled \
+         states (estimates). The gap is |certified − sampled| / sampled.\n"
+    );
+    let _ = writeln!(
+        out,
+        "| bound | certified | sampled | gap | boxes | converged |\n|---|---|---|---|---|---|"
+    );
+    let b = &record.bounds;
+    for (name, x) in [
+        ("Mm = min λmin(M)", &b.M_eig_min),
+        ("MM = max λmax(M)", &b.M_eig_max),
+        ("CM = max ‖C‖₂", &b.C_norm_max),
+        ("max ‖Ṁ‖₂", &b.Mdot_norm_max),
+        ("δ = max ‖d/dt M⁻¹‖₂", &b.Minv_dot_norm_max),
+    ] {
+        let _ = writeln!(
+            out,
+            "| {name} | {} | {} | {:.1}% | {} | {} |",
+            num(x.certified),
+            num(x.sampled),
+            x.gap * 100.0,
+            x.boxes,
+            if x.converged {
+                "yes"
+            } else if x.timed_out {
+                "no (time budget)"
+            } else {
+                "no (box budget)"
+            }
+        );
+    }
+
+    let _ = writeln!(out, "\n## Gains\n\n```text");
+    let g = &record.gains;
+    matrix_rows(&mut out, "Λ", &g.Lambda);
+    matrix_rows(&mut out, "K1", &g.K1);
+    matrix_rows(&mut out, "L", &g.L);
+    matrix_rows(&mut out, "K2", &g.K2);
+    let _ = writeln!(
+        out,
+        "γ = {}, α = {}, ε = {} (ε is analysis only)\n```\n",
+        num(g.gamma),
+        num(g.alpha),
+        num(g.epsilon)
+    );
+
+    let _ = writeln!(out, "## Conditions\n");
+    let _ = writeln!(
+        out,
+        "| condition | value | relation | threshold | margin | evidence | result |\n|---|---|---|---|---|---|---|"
+    );
+    for c in &record.certificate.conditions {
+        let _ = writeln!(
+            out,
+            "| {} | {} | {} | {} | {:.3} | {} | {} |",
+            c.statement,
+            num(c.value),
+            c.relation,
+            num(c.threshold),
+            c.margin,
+            c.evidence,
+            if c.holds { "PASS" } else { "FAIL" }
+        );
+    }
+    let _ = writeln!(
+        out,
+        "\nDecay rate ρ = {} s⁻¹ (V̇ ≤ −2ρV₀, V₀ the part of V in z1, z2, τ̃d); r0 = {}.\n",
+        num(record.certificate.decay_rate),
+        num(record.certificate.r0)
+    );
+    if let Some([l1, l2, l3]) = record.certificate.lambdas {
+        let _ = writeln!(
+            out,
+            "λ1 = {}, λ2 = {}, λ3 = {}.\n",
+            num(l1),
+            num(l2),
+            num(l3)
+        );
+    }
+
+    let _ = writeln!(out, "## What each structure needs on this robot\n");
+    let req = &record.requirements;
+    let need = |k: &str| {
+        let s = req[k]["sampled"].as_f64().unwrap_or(f64::NAN);
+        let c = req[k]["certified"].as_f64().unwrap_or(f64::NAN);
+        format!("{} (sampled), {} (certified)", num(s), num(c))
+    };
+    let _ = writeln!(
+        out,
+        "* paper (27b): k1 > {}; its velocity loop then runs at {} s⁻¹;",
+        need("paper_k1"),
+        need("paper_velocity_rate")
+    );
+    let _ = writeln!(
+        out,
+        "* paper (27c): αLm > {}; its observer then runs at {} s⁻¹;",
+        need("paper_alpha_l"),
+        need("paper_observer_rate")
+    );
+    let _ = writeln!(
+        out,
+        "* weighted (6w), scalar L: αLm > {}; its observer then runs at {} s⁻¹.",
+        need("weighted_alpha_l"),
+        need("weighted_observer_rate")
+    );
+    let _ = writeln!(
+        out,
+        "\nAt {} Hz a loop faster than about {} s⁻¹ is not stable when sampled (controller.md §7).\n",
+        record.rate_hz,
+        num(record.rate_hz)
+    );
+
+    let over: Vec<_> = record.effort.iter().filter(|e| e.exceeds).collect();
+    let _ = writeln!(out, "## Effort\n");
+    if over.is_empty() {
+        let _ = writeln!(
+            out,
+            "The reference envelope needs no more than the URDF's effort limits (sampled estimate)."
+        );
+    } else {
+        for e in over {
+            let limit = e.limit.unwrap_or(f64::INFINITY);
+            let _ = writeln!(
+                out,
+                "* joint `{}`: the reference envelope needs up to {} but its limit is {} ({:.0}% over; sampled estimate).",
+                e.joint,
+                num(e.needed),
+                num(limit),
+                (e.needed / limit - 1.0) * 100.0
+            );
+        }
+    }
+    out
+}

@@ -1,0 +1,255 @@
+//! The inertia-weighted synthesis (controller.md §6b), with α = 1.
+//!
+//! 1. **K1** by the [`pencil`] program: rates M(q)⁻¹K1 in [ρ1, ω] at the sampled positions.
+//! 2. **L** by the pencil program with the observer LMI of (6w): L + ½Ṁ(q, q̇) ⪰ ρ_o M(q) and
+//!    L ⪯ ωM(q), imposed at the sampled positions and, per position, at the two velocity-box
+//!    vertices where ½Ṁ is most negative in the inertia metric (Ṁ is linear in q̇, so the worst
+//!    q̇ for fixed q is a vertex). ρ_o ≤ 0 means the observer needs more than the rate allows:
+//!    infeasible. Then the LMI is verified on all of R by the certificate's branch and bound;
+//!    a refuting state becomes a new constraint and L is solved again (cutting planes).
+//! 3. **Λ** = λI with λ = position_speed/h.
+//! 4. **K2** = ¼ L D⁻¹ L with D = diag(max over the samples of M_ii): stage 2 critically damped
+//!    on each joint's heaviest inertia (overdamped elsewhere), the fastest stage-2 rates
+//!    below the observer's.
+//! 5. **γ** (the coupling −γ M z2 of (4w)) and **ε**: V's weights are ε, γMm…γMM, α/MM…α/Mm,
+//!    α/λmax(K2)…α/λmin(K2), and r0 grows with the ratio of the smallest to the largest.
+//!    γ = Bm'/Mm and ε ∈ [Bm', BM'], with Bm' = min(1/MM, 1/λmax K2) and
+//!    BM' = max(1/Mm, 1/λmin K2) the weights γ and ε do not set, keep that ratio at its best;
+//!    ε is then the point of a log grid on [Bm', BM'] with the largest tracking decay
+//!    min(p/ε, p/(γMM)), p = λmin of the tracking block.
+
+use super::pencil::{self, Lower, PencilError};
+use super::{Infeasible, SynthesisSettings};
+use crate::bounds::certified::RegionBounds;
+use crate::bounds::forms::BoundForms;
+use crate::certificate::{eigen_range, CertificateSettings, ConditionName, Inputs};
+use crate::controller::{GainValues, Gains, GainsError, Structure};
+use crate::rbd;
+use crate::region::Region;
+use crate::robot::Robot;
+use nalgebra::DMatrix;
+
+/// What the weighted synthesis found besides the gains.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct WeightedInfo {
+    /// ρ1: the slowest velocity-loop rate at the samples, s⁻¹.
+    pub velocity_rate: f64,
+    /// ρ_o: the slowest observer rate of (6w) at the samples, s⁻¹.
+    pub observer_rate: f64,
+    /// Constraints added by the cutting planes.
+    pub cuts: usize,
+    /// LMIs of the last observer program.
+    pub observer_lmis: usize,
+}
+
+/// Why the weighted synthesis failed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum WeightedError {
+    #[error("{0}")]
+    Infeasible(Infeasible),
+    #[error("the semidefinite program failed: {0}")]
+    Solver(#[from] PencilError),
+    #[error("the synthesised gains are invalid: {0}")]
+    Gains(#[from] GainsError),
+}
+
+/// The velocity vertices searched for the worst ½Ṁ: all 2^n corners for n ≤ 8 (2^n ≤ 256),
+/// otherwise 256 corners picked by a fixed pseudo-random sequence.
+fn corners(qd_max: &[f64]) -> Vec<Vec<f64>> {
+    let n = qd_max.len();
+    let count = if n <= 8 { 1usize << n } else { 256 };
+    let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
+    (0..count)
+        .map(|k| {
+            let bits = if n <= 8 {
+                k as u64
+            } else {
+                state = state
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                state >> 11
+            };
+            (0..n)
+                .map(|i| {
+                    if (bits >> (i % 53)) & 1 == 1 {
+                        qd_max[i]
+                    } else {
+                        -qd_max[i]
+                    }
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The two corners at q whose ½Ṁ is most negative in the inertia metric, as lower
+/// constraints of the observer program.
+fn worst_corners(robot: &Robot, q: &[f64], qd_max: &[f64]) -> Vec<Lower> {
+    let m = rbd::mass_matrix(robot, q);
+    let dm = rbd::mass_matrix_derivatives(robot, q);
+    let Some(chol) = m.clone().cholesky() else {
+        return Vec::new();
+    };
+    let l_inv = chol
+        .l()
+        .try_inverse()
+        .unwrap_or_else(|| DMatrix::identity(m.nrows(), m.nrows()));
+    let mut scored: Vec<(f64, DMatrix<f64>)> = corners(qd_max)
+        .into_iter()
+        .map(|v| {
+            let half = dm
+                .iter()
+                .zip(&v)
+                .fold(DMatrix::zeros(m.nrows(), m.ncols()), |acc, (d, x)| {
+                    acc + d * (0.5 * x)
+                });
+            let relative = pencil::sym(&(&l_inv * &half * l_inv.transpose()));
+            (relative.symmetric_eigenvalues().min(), half)
+        })
+        .collect();
+    scored.sort_by(|a, b| a.0.total_cmp(&b.0));
+    scored
+        .into_iter()
+        .take(2)
+        .map(|(_, f)| Lower { f, g: m.clone() })
+        .collect()
+}
+
+/// A position of the whole robot from a point of the bound forms' coordinates (the joints M
+/// depends on), the others at the middle of their range.
+fn full_position(forms: &BoundForms, region: &Region, at: &[f64]) -> Vec<f64> {
+    let mut q: Vec<f64> = region
+        .q_box()
+        .iter()
+        .map(|s| s.lo + (s.hi - s.lo) / 2.0)
+        .collect();
+    for (&j, &x) in forms.joints().iter().zip(at) {
+        q[j] = x;
+    }
+    q
+}
+
+/// Weighted gains for `robot` on `region` (module documentation). `bounds` are the certified
+/// bounds of R; `certificate` bounds the verification of the observer LMI.
+pub fn synthesize(
+    robot: &Robot,
+    forms: &BoundForms,
+    region: &Region,
+    bounds: &RegionBounds,
+    settings: &SynthesisSettings,
+    certificate: &CertificateSettings,
+) -> Result<(Gains, WeightedInfo), WeightedError> {
+    let n = robot.dof();
+    let omega = settings.omega();
+    let qd_max: Vec<f64> = region.joints().iter().map(|j| j.qd_max()).collect();
+    let positions = region.sample_positions(settings.samples, 0x9a1);
+    let masses: Vec<DMatrix<f64>> = positions
+        .iter()
+        .map(|q| rbd::mass_matrix(robot, q))
+        .collect();
+    let upper: Vec<DMatrix<f64>> = masses.iter().map(|m| m * omega).collect();
+    let k1_lower: Vec<Lower> = masses
+        .iter()
+        .map(|m| Lower {
+            f: DMatrix::zeros(n, n),
+            g: m.clone(),
+        })
+        .collect();
+    let k1 = pencil::solve(settings.gain_form, n, &k1_lower, &upper)?;
+    let mut observer_lower: Vec<Lower> = positions
+        .iter()
+        .flat_map(|q| worst_corners(robot, q, &qd_max))
+        .collect();
+    let lambda = DMatrix::identity(n, n) * (settings.position_speed * settings.rate_hz);
+    let heaviest = DMatrix::from_diagonal(&nalgebra::DVector::from_fn(n, |i, _| {
+        masses.iter().map(|m| m[(i, i)]).fold(0.0, f64::max)
+    }));
+    let heaviest_inv = heaviest
+        .try_inverse()
+        .unwrap_or_else(|| DMatrix::identity(n, n));
+    let mut cuts = 0;
+    loop {
+        let l = pencil::solve(settings.gain_form, n, &observer_lower, &upper)?;
+        if l.rho <= 0.0 {
+            let needed = omega - l.rho;
+            return Err(WeightedError::Infeasible(Infeasible {
+                condition: ConditionName::ObserverLmi,
+                needed,
+                allowed: omega,
+                rate_needed_hz: settings.rate_hz * needed / omega,
+                velocity_scale: omega / needed,
+                try_weighted: false,
+            }));
+        }
+        let k2 = pencil::sym(&(&l.x * &heaviest_inv * &l.x * 0.25));
+        let gains = scalars(&lambda, &k1.x, &l.x, &k2, bounds)?;
+        let inputs = Inputs {
+            gains: &gains,
+            bounds,
+            forms,
+            region,
+            settings: certificate,
+        };
+        let terms = crate::certificate::observer_terms(&inputs);
+        let proven = terms.one_minus_eta - terms.nu > 0.0;
+        let refuted = terms.nu_sampled >= 0.95 * terms.one_minus_eta;
+        if proven || !refuted || cuts >= MAX_CUTS {
+            let info = WeightedInfo {
+                velocity_rate: k1.rho,
+                observer_rate: l.rho,
+                cuts,
+                observer_lmis: observer_lower.len() + upper.len(),
+            };
+            return Ok((gains, info));
+        }
+        let q = full_position(forms, region, &terms.at);
+        observer_lower.extend(worst_corners(robot, &q, &qd_max));
+        cuts += 1;
+    }
+}
+
+/// Rounds of cutting planes at most.
+const MAX_CUTS: usize = 6;
+
+/// The gains with α = 1 and γ, ε chosen as in the module documentation.
+fn scalars(
+    lambda: &DMatrix<f64>,
+    k1: &DMatrix<f64>,
+    l: &DMatrix<f64>,
+    k2: &DMatrix<f64>,
+    bounds: &RegionBounds,
+) -> Result<Gains, GainsError> {
+    let (m_min, m_max) = (bounds.m_eig_min.certified, bounds.m_eig_max.certified);
+    let (k2_min, k2_max) = eigen_range(k2);
+    let low = (1.0 / m_max).min(1.0 / k2_max);
+    let high = (1.0 / m_min).max(1.0 / k2_min);
+    let gamma = low / m_min;
+    let lambda_min = eigen_range(lambda).0;
+    let k1_min = eigen_range(k1).0;
+    // The tracking block's smallest eigenvalue for diagonal-like gains: per joint the 2×2
+    // [[ελ, −ε/2], [−ε/2, γk]], at the extreme eigenvalues of Λ and K1.
+    let block = |eps: f64| {
+        let (a, c, b) = (eps * lambda_min, gamma * k1_min, eps / 2.0);
+        ((a + c) - ((a - c).powi(2) + 4.0 * b * b).sqrt()) / 2.0
+    };
+    let steps = 48;
+    let epsilon = (0..=steps)
+        .map(|k| low * (high / low).powf(k as f64 / steps as f64))
+        .filter(|e| e.is_finite() && *e > 0.0)
+        .map(|e| {
+            let p = block(e);
+            (e, (p / e).min(p / (gamma * m_max)))
+        })
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(low, |(e, _)| e);
+    Gains::new(GainValues {
+        lambda: lambda.clone(),
+        k1: k1.clone(),
+        l: l.clone(),
+        k2: k2.clone(),
+        gamma,
+        alpha: 1.0,
+        epsilon,
+        structure: Structure::Weighted,
+    })
+}
