@@ -18,9 +18,15 @@ pub struct Cli {
 pub enum Command {
     /// Load a robot: summary, closed-form dynamics, evaluation at given states, statistics.
     Model(ModelArgs),
+    /// Synthesise certified gains for a robot on its operating region.
+    Design(DesignArgs),
+    /// Check gains (a design record or a TOML file) on a robot's operating region.
+    Certify(CertifyArgs),
+    /// Emit the controller crate of a design (designing it first when given a URDF).
+    Generate(GenerateArgs),
 }
 
-/// Which joints of the URDF make up the robot (issue 2 §2).
+/// Which joints of the URDF make up the robot.
 #[derive(Args, Clone)]
 pub struct SelectionArgs {
     /// Keep only the chain starting at this link (default: the root link).
@@ -84,4 +90,121 @@ pub struct ModelArgs {
     /// Write the output to this file instead of standard output.
     #[arg(short, long, value_name = "FILE")]
     pub output: Option<PathBuf>,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum StructureArg {
+    /// The inertia-weighted observer of controller.md §6b (the default).
+    Weighted,
+    /// The paper's observer and conditions (27a–c), controller.md §5.
+    Paper,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum GainFormArg {
+    Scalar,
+    Diagonal,
+    Full,
+}
+
+/// The operating region R and the analysis settings, shared by `design` and `certify`.
+#[derive(Args, Clone)]
+pub struct RegionArgs {
+    /// Velocity limits, rad/s or m/s: one value for every joint or one per joint (default:
+    /// the URDF's).
+    #[arg(long, value_name = "V|V1,V2,..")]
+    pub qd_max: Option<String>,
+    /// sup ‖q̇d‖ of the references the certificate covers (default: half the smallest
+    /// velocity limit).
+    #[arg(long, value_name = "V")]
+    pub ref_qd_max: Option<f64>,
+    /// sup ‖q̈d‖ of the references (default: 2 s⁻¹ times --ref-qd-max).
+    #[arg(long, value_name = "A")]
+    pub ref_qdd_max: Option<f64>,
+    /// The fraction of each limited joint's range the references keep from its limits.
+    #[arg(long, value_name = "FRACTION")]
+    pub ref_q_margin: Option<f64>,
+    /// The controller rate, Hz.
+    #[arg(long, value_name = "HZ")]
+    pub rate: Option<f64>,
+    /// Seconds for the certified bounds and the certificate's search.
+    #[arg(long, value_name = "S", default_value_t = 60.0)]
+    pub budget: f64,
+    /// Gravitational acceleration in the base frame, m/s².
+    #[arg(
+        long,
+        value_name = "X,Y,Z",
+        default_value = "0,0,-9.81",
+        allow_hyphen_values = true
+    )]
+    pub gravity: String,
+    #[command(flatten)]
+    pub selection: SelectionArgs,
+}
+
+/// What a design is asked for, shared by `design`, `generate` and `simulate`.
+#[derive(Args, Clone)]
+pub struct DesignFlags {
+    /// The observer structure and its certificate.
+    #[arg(long, value_enum, default_value = "weighted")]
+    pub structure: StructureArg,
+    /// How K1 and L are parametrised (the paper structure's are scalar).
+    #[arg(long, value_enum, default_value = "diagonal")]
+    pub gain_form: GainFormArg,
+    #[command(flatten)]
+    pub region: RegionArgs,
+}
+
+#[derive(Args)]
+pub struct DesignArgs {
+    /// The robot description.
+    pub urdf: PathBuf,
+    #[command(flatten)]
+    pub flags: DesignFlags,
+    /// Also write a human report (Markdown) here.
+    #[arg(long, value_name = "FILE.md")]
+    pub report: Option<PathBuf>,
+    /// Where the design record (JSON) goes.
+    #[arg(short, long, value_name = "DESIGN.json")]
+    pub output: PathBuf,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum CertifyFormat {
+    Text,
+    Json,
+}
+
+#[derive(Args)]
+pub struct CertifyArgs {
+    /// The robot description.
+    pub urdf: PathBuf,
+    /// The gains: a design record (JSON) or a hand-written TOML file (see the README).
+    #[arg(long, value_name = "DESIGN.json|GAINS.toml")]
+    pub gains: PathBuf,
+    #[command(flatten)]
+    pub region: RegionArgs,
+    /// Output format: a table (text) or the `certificate` object of the design record.
+    #[arg(long, value_enum, default_value = "text")]
+    pub format: CertifyFormat,
+}
+
+#[derive(Args)]
+pub struct GenerateArgs {
+    /// A design record, or a robot description to design for first (with the design flags).
+    pub input: PathBuf,
+    #[command(flatten)]
+    pub flags: DesignFlags,
+    /// The crate's directory.
+    #[arg(short, long, value_name = "DIR")]
+    pub output: PathBuf,
+    /// The crate's name (default: `dob-` and the robot's name).
+    #[arg(long, value_name = "NAME")]
+    pub name: Option<String>,
+    /// Replace a non-empty DIR.
+    #[arg(long)]
+    pub force: bool,
+    /// The crate joins an enclosing Cargo workspace (no `[workspace]` table of its own).
+    #[arg(long)]
+    pub member: bool,
 }

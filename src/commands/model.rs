@@ -1,13 +1,14 @@
 //! `dob model`: load a robot and show it, evaluate its dynamics, or print its closed forms.
 
-use crate::args::{DynamicsPath, Format, ModelArgs, SelectionArgs};
+use crate::args::{DynamicsPath, Format, ModelArgs};
 use crate::error::CliError;
 use crate::output::emit;
+use crate::parse::{parse_gravity, parse_selection};
 use crate::states::{read_states, EvalOutput, EvaluatedState, State};
 use dob_design::dynamics::symbols::StateInputs;
 use dob_design::dynamics::{AccelMethod, ClosedForm, Quantity};
 use dob_design::rbd;
-use dob_design::robot::{self, Coord, JointKind, Robot, Selection};
+use dob_design::robot::{self, Coord, JointKind, Robot};
 use nalgebra::{DMatrix, DVector, Vector3};
 use std::fmt::Write;
 use std::time::Instant;
@@ -49,49 +50,6 @@ pub fn run(args: &ModelArgs) -> Result<(), CliError> {
         }
     };
     emit(args.output.as_deref(), &text)
-}
-
-/// `--gravity X,Y,Z`.
-fn parse_gravity(text: &str) -> Result<Vector3<f64>, CliError> {
-    let bad = || {
-        CliError::new(format!(
-            "--gravity '{text}': expected three finite numbers X,Y,Z"
-        ))
-    };
-    let parts: Vec<f64> = text
-        .split(',')
-        .map(|p| p.trim().parse::<f64>().map_err(|_| bad()))
-        .collect::<Result<_, _>>()?;
-    match parts[..] {
-        [x, y, z] if parts.iter().all(|v| v.is_finite()) => Ok(Vector3::new(x, y, z)),
-        _ => Err(bad()),
-    }
-}
-
-/// `--base`, `--tip` and every `--lock JOINT=VALUE`.
-fn parse_selection(args: &SelectionArgs) -> Result<Selection, CliError> {
-    let locks = args
-        .locks
-        .iter()
-        .map(|lock| {
-            let bad = || {
-                CliError::new(format!(
-                    "--lock '{lock}': expected JOINT=VALUE with a finite VALUE in rad or m"
-                ))
-            };
-            let (joint, value) = lock.split_once('=').ok_or_else(bad)?;
-            let value: f64 = value.trim().parse().map_err(|_| bad())?;
-            if joint.is_empty() || !value.is_finite() {
-                return Err(bad());
-            }
-            Ok((joint.to_string(), value))
-        })
-        .collect::<Result<_, _>>()?;
-    Ok(Selection {
-        base: args.base.clone(),
-        tip: args.tip.clone(),
-        locks,
-    })
 }
 
 fn evaluate(

@@ -131,9 +131,24 @@ impl BoundForms {
         let inverse = lower(&closed.mass_inverse());
         let g = &mut closed.graph;
         let all: Vec<Vec<Id>> = (0..n).map(|k| g.derivatives(&mass, Q.at(k))).collect();
-        let joints: Vec<usize> = (0..n)
-            .filter(|&k| all[k].iter().any(|&id| !g.is_zero(id)))
+        // The joints the forms read: those M's closed form mentions (a mention whose
+        // derivative simplifies to zero, as in sin² + cos², still makes an input).
+        let mentioned = Ir::lower(
+            g,
+            &[Output {
+                label: Label::of(MASS),
+                shape: Shape::Symmetric(n),
+                nodes: mass.clone(),
+            }],
+        );
+        let mut joints: Vec<usize> = mentioned
+            .inputs()
+            .iter()
+            .filter_map(|v| v.of(Q))
+            .chain((0..n).filter(|&k| all[k].iter().any(|&id| !g.is_zero(id))))
             .collect();
+        joints.sort_unstable();
+        joints.dedup();
         let block = |label, nodes| Output {
             label,
             shape: Shape::Symmetric(n),

@@ -15,6 +15,21 @@ pub struct RobotRecord {
     pub sha256: String,
     /// dob's joint order.
     pub joints: Vec<String>,
+    /// The URDF's path as the design was given it (where `dob generate` finds the robot).
+    #[serde(default)]
+    pub path: String,
+    /// The `--base/--tip/--lock` selection of the design.
+    #[serde(default)]
+    pub selection: SelectionRecord,
+}
+
+/// Which part of the URDF the design is for.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SelectionRecord {
+    pub base: Option<String>,
+    pub tip: Option<String>,
+    /// `JOINT=VALUE` as given.
+    pub locks: Vec<String>,
 }
 
 /// `region`: R as the design used it.
@@ -323,6 +338,8 @@ impl DesignRecord {
                 name: robot.name.clone(),
                 sha256,
                 joints: robot.joints.iter().map(|j| j.name.clone()).collect(),
+                path: String::new(),
+                selection: SelectionRecord::default(),
             },
             structure: structure_name(design.gains.structure()).to_string(),
             rate_hz: settings.synthesis.rate_hz,

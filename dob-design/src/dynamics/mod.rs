@@ -218,6 +218,14 @@ impl ClosedForm {
         }
     }
 
+    /// M(q)·z2 (the product of the weighted observer (4w), controller.md §6b), with the inputs
+    /// [`symbols::Z2`]; added to [`ClosedForm::graph`].
+    pub fn mass_times_z2(&mut self) -> Vec<Id> {
+        let n = self.dof;
+        let z: Vec<Id> = (0..n).map(|j| self.graph.var(symbols::Z2.at(j))).collect();
+        (0..n).map(|i| self.graph.dot(&self.mass[i], &z)).collect()
+    }
+
     /// M⁻¹ (both triangles, the same nodes), by the LᵀDL factorisation of M that â uses, with
     /// the columns of the identity as right-hand sides: the closed form behind the bounds of
     /// d/dt M⁻¹ (controller.md §5). Added to [`ClosedForm::graph`].

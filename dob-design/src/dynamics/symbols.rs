@@ -50,6 +50,23 @@ pub const TAU_HAT: Symbol = Symbol::new(&SymbolInfo {
     angle: false,
 });
 
+/// The filtered velocity error z2 of controller.md §2, an input of the product M(q)·z2 that the
+/// weighted observer (4w) needs.
+pub const Z2: Symbol = Symbol::new(&SymbolInfo {
+    text: "z2_",
+    latex: "z",
+    latex_subscript: "2,",
+    angle: false,
+});
+
+/// M(q)·z2.
+pub const MASS_Z2: Symbol = Symbol::new(&SymbolInfo {
+    text: "Mz2",
+    latex: "(M z_2)",
+    latex_subscript: "",
+    angle: false,
+});
+
 /// M(q).
 pub const MASS: Symbol = Symbol::new(&SymbolInfo {
     text: "M",

@@ -225,6 +225,24 @@ impl Ir {
         self.blocks.iter().find(|b| b.label == label)
     }
 
+    /// Which operations depend, directly or through earlier temporaries, on an input for
+    /// which `late` is true: one flag per operation. The operations without the flag can run
+    /// before those inputs are known, and none of them reads a flagged one, so the two groups
+    /// in this order are again valid straight-line code (the emitter's phases of a controller
+    /// step: the torque first, the acceleration of the applied torque after).
+    pub fn depends_on(&self, late: impl Fn(Var) -> bool) -> Vec<bool> {
+        let mut flags: Vec<bool> = Vec::with_capacity(self.ops.len());
+        for op in &self.ops {
+            let flagged = op.operands().any(|o| match o {
+                Operand::Input(i) => late(self.inputs[i]),
+                Operand::Temp(k) => flags[k],
+                Operand::Const(_) => false,
+            });
+            flags.push(flagged);
+        }
+        flags
+    }
+
     /// The values of the inputs, in the order of [`Ir::inputs`], from a function of the input.
     pub fn bind<T>(&self, value: impl Fn(Var) -> T) -> Vec<T> {
         self.inputs.iter().map(|&v| value(v)).collect()

@@ -1,0 +1,290 @@
+//! The controller of the emitted crate: the discretisation of `dob_design::controller`
+//! (controller.md §2–§4, §6b, §7) written out for one robot.
+//!
+//! The step is one function: the torque phase of the whole-step closed form (the reference
+//! torque and M·z2, with every sin/cos and rotation computed once), the control law and the
+//! saturation, then the acceleration phase (â of eq. (3) for the applied torque, reusing the
+//! torque phase's subexpressions), then the observer update. The phases are the operations of
+//! one lowered form split by whether they read the applied torque
+//! (`dob_design::expr::Ir::depends_on`).
+
+use super::dynamics::{block_value, state_input};
+use super::straight_line::statements;
+use dob_design::dynamics::symbols::{ACCEL, MASS_Z2, TAU, TAU_HAT, TAU_REF};
+use dob_design::expr::{Ir, Label};
+use proc_macro2::TokenStream;
+use quote::quote;
+
+/// The fixed items: `Structure`, `Reference`, `Gains` with `cast`, and the array helpers.
+pub fn items() -> TokenStream {
+    quote! {
+        /// Which observer coupling ζ̇ carries: −(γ/α)·z2 (the paper's, eq. (4)) or
+        /// −(γ/α)·M(q)·z2 (the inertia-weighted one, eq. (4w)).
+        #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+        pub enum Structure {
+            Paper,
+            Weighted,
+        }
+
+        /// The reference trajectory at one instant: q_d, q̇_d, q̈_d.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct Reference<T> {
+            pub q: [T; DOF],
+            pub qd: [T; DOF],
+            pub qdd: [T; DOF],
+        }
+
+        /// The gains of the control law (2) and of the observer (4)/(4w), (5), and the effort
+        /// limits (±effort per joint; infinity for none). K2 = 0 gives the stage-1 observer.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct Gains<T> {
+            pub lambda: [[T; DOF]; DOF],
+            pub k1: [[T; DOF]; DOF],
+            pub l: [[T; DOF]; DOF],
+            pub k2: [[T; DOF]; DOF],
+            pub gamma: T,
+            pub alpha: T,
+            pub effort: [T; DOF],
+            pub structure: Structure,
+        }
+
+        impl<T: Real> Gains<T> {
+            /// The same gains in another precision.
+            pub fn cast<U: Real>(&self) -> Gains<U> {
+                let m = |a: &[[T; DOF]; DOF]| a.map(|row| row.map(|x| U::from_f64(x.to_f64())));
+                Gains {
+                    lambda: m(&self.lambda),
+                    k1: m(&self.k1),
+                    l: m(&self.l),
+                    k2: m(&self.k2),
+                    gamma: U::from_f64(self.gamma.to_f64()),
+                    alpha: U::from_f64(self.alpha.to_f64()),
+                    effort: self.effort.map(|x| U::from_f64(x.to_f64())),
+                    structure: self.structure,
+                }
+            }
+        }
+
+        /// A·x.
+        fn mat_vec<T: Real>(a: &[[T; DOF]; DOF], x: &[T; DOF]) -> [T; DOF] {
+            let mut out = [T::from_f64(0.0); DOF];
+            for (o, row) in out.iter_mut().zip(a.iter()) {
+                *o = row
+                    .iter()
+                    .zip(x.iter())
+                    .fold(T::from_f64(0.0), |acc, (&r, &v)| acc + r * v);
+            }
+            out
+        }
+
+        /// The entrywise combination f(a_i, b_i).
+        fn zip_with<T: Real>(a: &[T; DOF], b: &[T; DOF], f: impl Fn(T, T) -> T) -> [T; DOF] {
+            let mut out = [T::from_f64(0.0); DOF];
+            for ((o, &x), &y) in out.iter_mut().zip(a.iter()).zip(b.iter()) {
+                *o = f(x, y);
+            }
+            out
+        }
+
+        /// Whether every entry is finite.
+        fn finite<T: Real>(x: &[T; DOF]) -> bool {
+            x.iter().all(|v| v.is_finite())
+        }
+
+        /// What the last step left to correct when the drive reports another torque.
+        #[derive(Clone, Copy, Debug)]
+        struct Last<T> {
+            q: [T; DOF],
+            qd: [T; DOF],
+            tau_hat: [T; DOF],
+            drift: [T; DOF],
+            zeta: [T; DOF],
+            chi: [T; DOF],
+        }
+    }
+}
+
+/// The `Controller` with its step, from the whole-step lowered form `step` (blocks τ_ref,
+/// M·z2 and â) and the acceleration-only form `accel` (for [`Controller::applied_torque`]).
+pub fn controller(step: &Ir, accel: &Ir) -> TokenStream {
+    let late = step.depends_on(|v| v.symbol() == TAU || v.symbol() == TAU_HAT);
+    let torque_phase = statements(step, (0..late.len()).filter(|&k| !late[k]), &state_input);
+    let accel_phase = statements(step, (0..late.len()).filter(|&k| late[k]), &state_input);
+    let block = |symbol| {
+        let b = step
+            .block(Label::of(symbol))
+            .expect("the step computes τ_ref, M·z2 and â");
+        block_value(step, b)
+    };
+    let (tau_ref, mass_z2, a_hat) = (block(TAU_REF), block(MASS_Z2), block(ACCEL));
+    let accel_body = statements(accel, 0..accel.ops().len(), &state_input);
+    let accel_value = block_value(accel, &accel.blocks()[0]);
+    quote! {
+        /// â of eq. (3) for torque `tau` and disturbance estimate `tau_hat`.
+        fn model_acceleration<T: Real>(
+            q: &[T; DOF],
+            qd: &[T; DOF],
+            tau: &[T; DOF],
+            tau_hat: &[T; DOF],
+        ) -> [T; DOF] {
+            #accel_body
+            #accel_value
+        }
+
+        /// The discrete-time controller of controller.md §2–§4 and §6b (see the crate
+        /// documentation for the discretisation, the start, the applied torque and faults).
+        #[derive(Clone, Debug)]
+        pub struct Controller<T> {
+            gains: Gains<T>,
+            /// α·L, formed once.
+            alpha_l: [[T; DOF]; DOF],
+            dt: T,
+            zeta: [T; DOF],
+            chi: [T; DOF],
+            started: bool,
+            tau_hat: [T; DOF],
+            held: [T; DOF],
+            last: Option<Last<T>>,
+            faults: u32,
+        }
+
+        impl<T: Real> Controller<T> {
+            /// A controller with these gains and sampling period `dt` (s); not started: the
+            /// first `step` starts it from its own velocity, as `reset` would.
+            pub fn new(gains: Gains<T>, dt: T) -> Self {
+                let alpha_l = gains.l.map(|row| row.map(|x| gains.alpha * x));
+                let zero = [T::from_f64(0.0); DOF];
+                Controller {
+                    gains,
+                    alpha_l,
+                    dt,
+                    zeta: zero,
+                    chi: zero,
+                    started: false,
+                    tau_hat: zero,
+                    held: zero,
+                    last: None,
+                    faults: 0,
+                }
+            }
+
+            /// The start of §4 at the measured state: ζ = αL q̇, χ = K2 q̇, so that τ̂d = η̂ = 0
+            /// and the next step returns M q̈r + C q̇r + G − K1 z2 (saturated). The start
+            /// depends on q̇ alone; `q` is accepted for symmetry with `step`.
+            pub fn reset(&mut self, _q: &[T; DOF], qd: &[T; DOF]) {
+                if finite(qd) {
+                    self.zeta = mat_vec(&self.alpha_l, qd);
+                    self.chi = mat_vec(&self.gains.k2, qd);
+                    self.started = true;
+                    self.last = None;
+                }
+            }
+
+            /// One sampling step: the torque to apply (saturated to the effort limits), and
+            /// the observer advanced by one period. A non-finite measurement, reference or
+            /// result is a fault: the last returned torque (zero before any) is returned
+            /// again and the observer state is left untouched.
+            pub fn step(&mut self, q: &[T; DOF], qd: &[T; DOF], reference: &Reference<T>) -> [T; DOF] {
+                if !(finite(q) && finite(qd) && finite(&reference.q) && finite(&reference.qd) && finite(&reference.qdd)) {
+                    return self.fault();
+                }
+                let g = &self.gains;
+                let (zeta, chi) = if self.started {
+                    (self.zeta, self.chi)
+                } else {
+                    (mat_vec(&self.alpha_l, qd), mat_vec(&g.k2, qd))
+                };
+                // 1. Errors and reference signals (§2).
+                let z1 = zip_with(q, &reference.q, |a, b| a - b);
+                let velocity_error = zip_with(qd, &reference.qd, |a, b| a - b);
+                let lambda_z1 = mat_vec(&g.lambda, &z1);
+                let z2 = zip_with(&velocity_error, &lambda_z1, |a, b| a + b);
+                let qd_r = zip_with(&reference.qd, &lambda_z1, |a, b| a - b);
+                let qdd_r = zip_with(&reference.qdd, &mat_vec(&g.lambda, &velocity_error), |a, b| a - b);
+                // 2. Estimates (4), (5).
+                let tau_hat = zip_with(&zeta, &mat_vec(&self.alpha_l, qd), |a, b| a - b);
+                let eta_hat = zip_with(&chi, &mat_vec(&g.k2, qd), |a, b| a - b);
+                // 3. The control law (2), then saturation.
+                #torque_phase
+                let tau_ref: [T; DOF] = #tau_ref;
+                let mass_z2: [T; DOF] = #mass_z2;
+                let k1_z2 = mat_vec(&g.k1, &z2);
+                let commanded = zip_with(&zip_with(&tau_ref, &k1_z2, |a, b| a - b), &tau_hat, |a, b| a + b);
+                let tau = zip_with(&commanded, &g.effort, |t, e| {
+                    if t > e { e } else if t < -e { -e } else { t }
+                });
+                // 4. â (3) for the torque actually applied.
+                #accel_phase
+                let a_hat: [T; DOF] = #a_hat;
+                // 5. One forward-Euler period of the observer.
+                let coupling = g.gamma / g.alpha;
+                let weighted = match g.structure {
+                    Structure::Paper => z2,
+                    Structure::Weighted => mass_z2,
+                };
+                let drift = zip_with(&eta_hat, &weighted, |e, w| e - w * coupling);
+                let (next_zeta, next_chi) = self.advance(&zeta, &chi, &drift, &a_hat);
+                if !(finite(&commanded) && finite(&a_hat) && finite(&next_zeta) && finite(&next_chi)) {
+                    return self.fault();
+                }
+                self.last = Some(Last { q: *q, qd: *qd, tau_hat, drift, zeta, chi });
+                self.zeta = next_zeta;
+                self.chi = next_chi;
+                self.started = true;
+                self.tau_hat = tau_hat;
+                self.held = tau;
+                tau
+            }
+
+            /// ζ + h(d + αL â), χ + h K2 â.
+            fn advance(&self, zeta: &[T; DOF], chi: &[T; DOF], drift: &[T; DOF], a_hat: &[T; DOF]) -> ([T; DOF], [T; DOF]) {
+                let dt = self.dt;
+                let rate = zip_with(drift, &mat_vec(&self.alpha_l, a_hat), |a, b| a + b);
+                (
+                    zip_with(zeta, &rate, |z, r| z + r * dt),
+                    zip_with(chi, &mat_vec(&self.gains.k2, a_hat), |c, r| c + r * dt),
+                )
+            }
+
+            /// The fault path: the held torque, nothing else changes but the count.
+            fn fault(&mut self) -> [T; DOF] {
+                self.faults = self.faults.saturating_add(1);
+                self.last = None;
+                self.held
+            }
+
+            /// Tells the controller that the drive applied `tau` instead of the torque its
+            /// last step returned (its own limits, a measured current): the last observer
+            /// update is redone with â (3) at `tau`, exactly as if the step had applied it.
+            /// Returns false, changing nothing, when there is no update to correct (before
+            /// any step, after a reset or a fault) or `tau` is not finite.
+            pub fn applied_torque(&mut self, tau: &[T; DOF]) -> bool {
+                let Some(last) = self.last else {
+                    return false;
+                };
+                if !finite(tau) {
+                    return false;
+                }
+                let a_hat = model_acceleration(&last.q, &last.qd, tau, &last.tau_hat);
+                let (zeta, chi) = self.advance(&last.zeta, &last.chi, &last.drift, &a_hat);
+                if !(finite(&zeta) && finite(&chi)) {
+                    return false;
+                }
+                self.zeta = zeta;
+                self.chi = chi;
+                true
+            }
+
+            /// τ̂d of the last normal step: the disturbance its torque compensated (zero
+            /// before the first).
+            pub fn disturbance_estimate(&self) -> [T; DOF] {
+                self.tau_hat
+            }
+
+            /// Faulted steps so far.
+            pub fn fault_count(&self) -> u32 {
+                self.faults
+            }
+        }
+    }
+}

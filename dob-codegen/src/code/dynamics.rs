@@ -1,0 +1,149 @@
+//! The dynamics functions of the emitted crate: M(q), C(q, q̇), G(q), the reference torque
+//! M q̈r + C q̇r + G (controller.md §3) and the forward dynamics M⁻¹(τ − C q̇ − G), each the
+//! straight-line code of its closed form.
+
+use super::straight_line::{all_statements, operand};
+use dob_design::dynamics::symbols::{Q, QD, QDD_R, QD_R, TAU, TAU_HAT, Z2};
+use dob_design::expr::{Block, Ir, Shape, Symbol, Var};
+use proc_macro2::{Ident, Literal, Span, TokenStream};
+use quote::quote;
+
+/// The array each robot-state input lives in, in the emitted code.
+const ARRAYS: [(Symbol, &str); 7] = [
+    (Q, "q"),
+    (QD, "qd"),
+    (QD_R, "qd_r"),
+    (QDD_R, "qdd_r"),
+    (TAU, "tau"),
+    (TAU_HAT, "tau_hat"),
+    (Z2, "z2"),
+];
+
+/// The name of the array holding the members of `symbol`.
+fn array_of(symbol: Symbol) -> &'static str {
+    ARRAYS
+        .iter()
+        .find(|(s, _)| *s == symbol)
+        .map(|(_, name)| *name)
+        .unwrap_or_else(|| panic!("{} is not an input of the emitted crate", symbol.text()))
+}
+
+/// The Rust expression of a robot-state input: `q[i]`, `qd[i]`, …; τ̂d is `tau_hat[i]` (the
+/// forward dynamics pass zeros).
+pub fn state_input(v: Var) -> TokenStream {
+    let i = Literal::usize_unsuffixed(v.index());
+    let array = Ident::new(array_of(v.symbol()), Span::call_site());
+    quote!(#array[#i])
+}
+
+/// The value of a block as an array expression: `[[..]; n]` for matrices (both triangles of
+/// a symmetric block), `[..]` for vectors.
+pub fn block_value(ir: &Ir, block: &Block) -> TokenStream {
+    let results = block.values(ir.results());
+    let entry = |k: usize| operand(ir, results[k], &state_input);
+    match block.shape {
+        Shape::Vector(n) => {
+            let e = (0..n).map(entry);
+            quote!([#(#e),*])
+        }
+        Shape::Matrix { rows, cols } => {
+            let r = (0..rows).map(|i| {
+                let e = (0..cols).map(|j| entry(i * cols + j));
+                quote!([#(#e),*])
+            });
+            quote!([#(#r),*])
+        }
+        Shape::Symmetric(n) => {
+            let r = (0..n).map(|i| {
+                let e = (0..n).map(|j| entry(block.shape.position(i, j)));
+                quote!([#(#e),*])
+            });
+            quote!([#(#r),*])
+        }
+    }
+}
+
+/// A public function `name(args) -> ret` computing the single block of `ir`.
+pub fn function(
+    doc: &str,
+    name: &str,
+    args: &[&str],
+    returns: TokenStream,
+    ir: &Ir,
+    prelude: TokenStream,
+) -> TokenStream {
+    let name = Ident::new(name, Span::call_site());
+    // An argument the closed form never reads (G of a robot without gravity torques, say)
+    // is named with a leading underscore.
+    let read = |a: &str| ir.inputs().iter().any(|v| array_of(v.symbol()) == a);
+    let params = args.iter().map(|a| {
+        let name = if read(a) {
+            a.to_string()
+        } else {
+            format!("_{a}")
+        };
+        let a = Ident::new(&name, Span::call_site());
+        quote!(#a: &[T; DOF])
+    });
+    let body = all_statements(ir, &state_input);
+    let value = block_value(ir, &ir.blocks()[0]);
+    quote! {
+        #[doc = #doc]
+        pub fn #name<T: Real>(#(#params),*) -> #returns {
+            #prelude
+            #body
+            #value
+        }
+    }
+}
+
+/// The five public dynamics functions.
+pub fn functions(forms: &super::Forms) -> TokenStream {
+    let matrix = quote!([[T; DOF]; DOF]);
+    let vector = quote!([T; DOF]);
+    let none = TokenStream::new();
+    let zero_hat = quote!(let tau_hat = [T::from_f64(0.0); DOF];);
+    let items = [
+        function(
+            " M(q), symmetric positive definite (controller.md §1).",
+            "mass_matrix",
+            &["q"],
+            matrix.clone(),
+            &forms.mass,
+            none.clone(),
+        ),
+        function(
+            " C(q, q̇), the Christoffel factorisation: Ṁ − 2C is skew-symmetric (controller.md §1).",
+            "coriolis_matrix",
+            &["q", "qd"],
+            matrix,
+            &forms.coriolis,
+            none.clone(),
+        ),
+        function(
+            " G(q).",
+            "gravity",
+            &["q"],
+            vector.clone(),
+            &forms.gravity,
+            none.clone(),
+        ),
+        function(
+            " M(q) q̈r + C(q, q̇) q̇r + G(q), the Slotine–Li reference torque (controller.md §3).",
+            "reference_torque",
+            &["q", "qd", "qd_r", "qdd_r"],
+            vector.clone(),
+            &forms.tau_ref,
+            none,
+        ),
+        function(
+            " q̈ = M(q)⁻¹(τ − C(q, q̇) q̇ − G(q)).",
+            "forward_dynamics",
+            &["q", "qd", "tau"],
+            vector,
+            &forms.accel,
+            zero_hat,
+        ),
+    ];
+    quote!(#(#items)*)
+}

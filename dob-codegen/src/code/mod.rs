@@ -1,0 +1,214 @@
+//! The Rust source of the emitted crate, built as token streams (quote), checked by parsing
+//! (syn) and formatted (prettyplease): `src/lib.rs`, the test file and the benchmark.
+
+mod controller;
+mod dynamics;
+mod straight_line;
+mod tests;
+
+pub use tests::{bench_file, test_file};
+
+use crate::spec::CrateSpec;
+use dob_design::dynamics::{ClosedForm, Quantity};
+use dob_design::expr::Ir;
+use proc_macro2::{Literal, TokenStream};
+use quote::quote;
+
+/// The lowered forms the crate is made of.
+pub struct Forms {
+    pub mass: Ir,
+    pub coriolis: Ir,
+    pub gravity: Ir,
+    pub tau_ref: Ir,
+    pub accel: Ir,
+    /// τ_ref, M·z2 and â in one form, sharing their subexpressions.
+    pub step: Ir,
+}
+
+impl Forms {
+    /// Derives the closed forms of the spec's robot.
+    pub fn new(spec: &CrateSpec) -> Forms {
+        let mut closed = ClosedForm::derive(&spec.robot, &spec.gravity);
+        let mass_z2 = closed.mass_times_z2();
+        let mut step_outputs = vec![
+            closed.output(Quantity::TauRef),
+            dob_design::expr::Output {
+                label: dob_design::expr::Label::of(dob_design::dynamics::symbols::MASS_Z2),
+                shape: dob_design::expr::Shape::Vector(closed.dof),
+                nodes: mass_z2,
+            },
+        ];
+        step_outputs.push(closed.output(Quantity::Accel));
+        Forms {
+            mass: closed.ir(&[Quantity::Mass]),
+            coriolis: closed.ir(&[Quantity::Coriolis]),
+            gravity: closed.ir(&[Quantity::Gravity]),
+            tau_ref: closed.ir(&[Quantity::TauRef]),
+            accel: closed.ir(&[Quantity::Accel]),
+            step: Ir::lower(&closed.graph, &step_outputs),
+        }
+    }
+}
+
+/// `[[a, b], [c, d]]` of f64 literals.
+pub fn matrix_literal(m: &[Vec<f64>]) -> TokenStream {
+    let rows = m.iter().map(|r| {
+        let e = r.iter().map(|&x| float(x));
+        quote!([#(#e),*])
+    });
+    quote!([#(#rows),*])
+}
+
+/// An f64 literal (negative ones with a leading minus; infinities as constants).
+pub fn float(x: f64) -> TokenStream {
+    if x.is_infinite() {
+        return if x > 0.0 {
+            quote!(f64::INFINITY)
+        } else {
+            quote!(f64::NEG_INFINITY)
+        };
+    }
+    let lit = Literal::f64_unsuffixed(x.abs());
+    if x.is_sign_negative() && x != 0.0 {
+        quote!(-#lit)
+    } else {
+        quote!(#lit)
+    }
+}
+
+/// Formats a token stream as a Rust file, after checking that it parses.
+pub fn format(tokens: TokenStream) -> Result<String, syn::Error> {
+    let file: syn::File = syn::parse2(tokens)?;
+    Ok(prettyplease::unparse(&file))
+}
+
+/// The `Real` trait and its two implementations.
+fn real() -> TokenStream {
+    quote! {
+        /// The scalar types the controller runs in: f64 and f32, with libm's sin, cos and
+        /// sqrt (the same code on every target, no std needed).
+        pub trait Real:
+            Copy
+            + PartialOrd
+            + core::fmt::Debug
+            + core::ops::Add<Output = Self>
+            + core::ops::Sub<Output = Self>
+            + core::ops::Mul<Output = Self>
+            + core::ops::Div<Output = Self>
+            + core::ops::Neg<Output = Self>
+        {
+            /// The nearest value of this type.
+            fn from_f64(x: f64) -> Self;
+            /// The value as f64 (exact for f32 and f64).
+            fn to_f64(self) -> f64;
+            fn sin(self) -> Self;
+            fn cos(self) -> Self;
+            fn sqrt(self) -> Self;
+            fn is_finite(self) -> bool;
+        }
+
+        impl Real for f64 {
+            fn from_f64(x: f64) -> f64 {
+                x
+            }
+            fn to_f64(self) -> f64 {
+                self
+            }
+            fn sin(self) -> f64 {
+                libm::sin(self)
+            }
+            fn cos(self) -> f64 {
+                libm::cos(self)
+            }
+            fn sqrt(self) -> f64 {
+                libm::sqrt(self)
+            }
+            fn is_finite(self) -> bool {
+                f64::is_finite(self)
+            }
+        }
+
+        impl Real for f32 {
+            fn from_f64(x: f64) -> f32 {
+                x as f32
+            }
+            fn to_f64(self) -> f64 {
+                f64::from(self)
+            }
+            fn sin(self) -> f32 {
+                libm::sinf(self)
+            }
+            fn cos(self) -> f32 {
+                libm::cosf(self)
+            }
+            fn sqrt(self) -> f32 {
+                libm::sqrtf(self)
+            }
+            fn is_finite(self) -> bool {
+                f32::is_finite(self)
+            }
+        }
+    }
+}
+
+/// `src/lib.rs` of the crate.
+pub fn library(spec: &CrateSpec, forms: &Forms) -> Result<String, syn::Error> {
+    let n = spec.robot.dof();
+    let dof = Literal::usize_unsuffixed(n);
+    let names = spec.robot.joints.iter().map(|j| j.name.as_str());
+    let doc = crate::spec::crate_doc(spec);
+    let g = &spec.record.gains;
+    let (lambda, k1, l, k2) = (
+        matrix_literal(&g.Lambda),
+        matrix_literal(&g.K1),
+        matrix_literal(&g.L),
+        matrix_literal(&g.K2),
+    );
+    let (gamma, alpha) = (float(g.gamma), float(g.alpha));
+    let effort = spec
+        .robot
+        .joints
+        .iter()
+        .map(|j| float(j.limits.effort.unwrap_or(f64::INFINITY)));
+    let structure = if spec.record.structure == "paper" {
+        quote!(Structure::Paper)
+    } else {
+        quote!(Structure::Weighted)
+    };
+    let dynamics = dynamics::functions(forms);
+    let items = controller::items();
+    let controller = controller::controller(&forms.step, &forms.accel);
+    let real = real();
+    let tokens = quote! {
+        #![doc = #doc]
+        #![no_std]
+        #![forbid(unsafe_code)]
+
+        /// Number of joints (mimic joints reduced), in dob's joint order.
+        pub const DOF: usize = #dof;
+
+        /// The joints, in order.
+        pub const JOINT_NAMES: [&str; DOF] = [#(#names),*];
+
+        #real
+
+        #dynamics
+
+        #items
+
+        /// The certified gains of the design this crate was generated from.
+        pub const GAINS: Gains<f64> = Gains {
+            lambda: #lambda,
+            k1: #k1,
+            l: #l,
+            k2: #k2,
+            gamma: #gamma,
+            alpha: #alpha,
+            effort: [#(#effort),*],
+            structure: #structure,
+        };
+
+        #controller
+    };
+    format(tokens)
+}

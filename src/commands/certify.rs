@@ -1,0 +1,243 @@
+//! `dob certify`: check gains on a robot's operating region, independently of any synthesis.
+//!
+//! The gains come from a design record (its structure, rate and region are used unless the
+//! command line overrides them) or from a hand-written TOML file:
+//!
+//! ```toml
+//! structure = "weighted"      # or "paper"
+//! rate_hz = 1000.0
+//! gamma = 0.03
+//! alpha = 1.0
+//! epsilon = 0.003
+//! Lambda = 20.0               # a number: that times the identity
+//! K1 = [180.0, 34.4, 85.1, 1.31]   # a list: the diagonal
+//! L = [[180.3, 0, 0, 0], [0, 34.4, 0, 0], [0, 0, 85.7, 0], [0, 0, 0, 1.31]]  # rows: full
+//! K2 = [622.0, 118.0, 306.0, 7.2]
+//! ```
+
+use super::design::load;
+use crate::args::{CertifyArgs, CertifyFormat};
+use crate::error::CliError;
+use crate::output::emit;
+use crate::parse::{budget, check_rate, parse_gravity, region_settings};
+use crate::progress::Display;
+use crate::Outcome;
+use dob_design::controller::{GainValues, Gains, Structure};
+use dob_design::design::record::{sha256_hex, CertificateRecord, DesignRecord};
+use dob_design::design::Analysis;
+use dob_design::region::{Region, RegionSettings, SpeedLimits};
+use nalgebra::DMatrix;
+use serde::Deserialize;
+use std::fmt::Write;
+use std::path::Path;
+
+pub fn run(args: &CertifyArgs) -> Result<Outcome, CliError> {
+    let (robot, bytes) = load(&args.urdf, &args.region.selection)?;
+    let n = robot.dof();
+    let file = read_gains(&args.gains, n)?;
+    if let Some(sha) = &file.sha256 {
+        if *sha != sha256_hex(&bytes) {
+            eprintln!(
+                "warning: {}: the design was made for another URDF (SHA-256 {sha}); certifying its gains on {}",
+                args.gains.display(),
+                args.urdf.display()
+            );
+        }
+    }
+    let rate = check_rate(args.region.rate.unwrap_or(file.rate_hz))?;
+    let settings = region_settings(&args.region, file.region.clone())?;
+    let region = Region::new(&robot, &settings)
+        .map_err(|e| CliError::new(format!("{}: {e}", args.urdf.display())))?;
+    let gravity = parse_gravity(&args.region.gravity)?;
+    let budget = budget(args.region.budget)?;
+    let display = Display::new();
+    let analysis = Analysis::new(&robot, region, &gravity, budget, 24, &|p| display.show(p));
+    display.show(dob_design::design::Progress::Step("certificate"));
+    let certificate = analysis.certify(&file.gains, rate, budget);
+    display.finish();
+    let record = CertificateRecord::new(&certificate, &analysis.region, settings.position_margin);
+    let text = match args.format {
+        CertifyFormat::Json => {
+            let mut t = serde_json::to_string_pretty(&record)
+                .map_err(|e| CliError::new(format!("cannot encode the certificate ({e})")))?;
+            t.push('\n');
+            t
+        }
+        CertifyFormat::Text => table(&record),
+    };
+    emit(None, &text)?;
+    if record.holds {
+        Ok(Outcome::Success)
+    } else {
+        let failed: Vec<&str> = record
+            .conditions
+            .iter()
+            .filter(|c| !c.holds)
+            .map(|c| c.statement.as_str())
+            .collect();
+        Ok(Outcome::Failed(format!(
+            "{}: the certificate does not hold: {}",
+            args.gains.display(),
+            failed.join("; ")
+        )))
+    }
+}
+
+/// The conditions as a table, then r0 and the coverage in words.
+fn table(c: &CertificateRecord) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{:<44} {:>12}   {:>12} {:>10}  {:<9}  result",
+        "condition", "value", "threshold", "margin", "evidence"
+    );
+    for k in &c.conditions {
+        let _ = writeln!(
+            out,
+            "{:<44} {:>12.4e} {} {:>12.4e} {:>10.3}  {:<9}  {}",
+            k.statement,
+            k.value,
+            k.relation,
+            k.threshold,
+            k.margin,
+            k.evidence,
+            if k.holds { "PASS" } else { "FAIL" }
+        );
+    }
+    let _ = writeln!(
+        out,
+        "\nr0 = {:.4e}, decay rate ρ = {:.4e} s⁻¹ (V̇ ≤ −2ρV₀); the certificate {}.\n{}",
+        c.r0,
+        c.decay_rate,
+        if c.holds { "HOLDS" } else { "DOES NOT HOLD" },
+        c.coverage
+    );
+    out
+}
+
+/// What a gains file gives.
+struct GainsFile {
+    gains: Gains,
+    rate_hz: f64,
+    region: RegionSettings,
+    sha256: Option<String>,
+}
+
+/// A matrix of the TOML format: a number, a diagonal or rows.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum MatrixText {
+    Scalar(f64),
+    Diagonal(Vec<f64>),
+    Rows(Vec<Vec<f64>>),
+}
+
+/// The hand-written TOML format (module documentation).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(non_snake_case)]
+struct GainsToml {
+    structure: String,
+    rate_hz: f64,
+    gamma: f64,
+    alpha: f64,
+    epsilon: f64,
+    Lambda: MatrixText,
+    K1: MatrixText,
+    L: MatrixText,
+    K2: MatrixText,
+}
+
+fn structure(file: &Path, name: &str) -> Result<Structure, CliError> {
+    match name {
+        "weighted" => Ok(Structure::Weighted),
+        "paper" => Ok(Structure::Paper),
+        other => Err(CliError::new(format!(
+            "{}: key 'structure': '{other}' is neither 'weighted' nor 'paper'",
+            file.display()
+        ))),
+    }
+}
+
+fn matrix(file: &Path, key: &str, m: MatrixText, n: usize) -> Result<DMatrix<f64>, CliError> {
+    let bad = |what: String| {
+        CliError::new(format!(
+            "{}: key '{key}': {what} for a {n}-joint robot",
+            file.display()
+        ))
+    };
+    match m {
+        MatrixText::Scalar(x) => Ok(DMatrix::identity(n, n) * x),
+        MatrixText::Diagonal(d) if d.len() == n => {
+            Ok(DMatrix::from_diagonal(&nalgebra::DVector::from_vec(d)))
+        }
+        MatrixText::Diagonal(d) => Err(bad(format!("{} diagonal entries", d.len()))),
+        MatrixText::Rows(r) if r.len() == n && r.iter().all(|row| row.len() == n) => {
+            Ok(DMatrix::from_fn(n, n, |i, j| r[i][j]))
+        }
+        MatrixText::Rows(r) => Err(bad(format!(
+            "rows of lengths {:?} instead of {n} rows of {n}",
+            r.iter().map(Vec::len).collect::<Vec<_>>()
+        ))),
+    }
+}
+
+/// Reads a design record (JSON) or a TOML gains file for a robot with `n` joints.
+fn read_gains(path: &Path, n: usize) -> Result<GainsFile, CliError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::new(format!("{}: cannot read ({e})", path.display())))?;
+    let invalid = |e: dob_design::controller::GainsError| {
+        CliError::new(format!("{}: the gains are invalid: {e}", path.display()))
+    };
+    if path.extension().is_some_and(|e| e == "toml") {
+        let t: GainsToml = toml::from_str(&text).map_err(|e| {
+            CliError::new(format!(
+                "{}: {}",
+                path.display(),
+                e.to_string().lines().collect::<Vec<_>>().join(" ")
+            ))
+        })?;
+        let structure = structure(path, &t.structure)?;
+        let gains = Gains::new(GainValues {
+            lambda: matrix(path, "Lambda", t.Lambda, n)?,
+            k1: matrix(path, "K1", t.K1, n)?,
+            l: matrix(path, "L", t.L, n)?,
+            k2: matrix(path, "K2", t.K2, n)?,
+            gamma: t.gamma,
+            alpha: t.alpha,
+            epsilon: t.epsilon,
+            structure,
+        })
+        .map_err(invalid)?;
+        return Ok(GainsFile {
+            gains,
+            rate_hz: t.rate_hz,
+            region: RegionSettings::default(),
+            sha256: None,
+        });
+    }
+    let record: DesignRecord = serde_json::from_str(&text)
+        .map_err(|e| CliError::new(format!("{}: not a design record ({e})", path.display())))?;
+    if record.robot.joints.len() != n {
+        return Err(CliError::new(format!(
+            "{}: the design is for {} joints, the robot has {n}",
+            path.display(),
+            record.robot.joints.len()
+        )));
+    }
+    let gains = record
+        .gains
+        .gains(n, structure(path, &record.structure)?)
+        .map_err(invalid)?;
+    Ok(GainsFile {
+        gains,
+        rate_hz: record.rate_hz,
+        region: RegionSettings {
+            qd_max: SpeedLimits::PerJoint(record.region.qd_max.clone()),
+            ref_qd_max: Some(record.region.ref_qd_max),
+            ref_qdd_max: Some(record.region.ref_qdd_max),
+            position_margin: record.region.ref_q_margin,
+        },
+        sha256: Some(record.robot.sha256),
+    })
+}

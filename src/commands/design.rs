@@ -1,0 +1,179 @@
+//! `dob design`: synthesise certified gains and write the design record (and a report).
+
+use crate::args::{DesignArgs, DesignFlags, GainFormArg, SelectionArgs, StructureArg};
+use crate::error::CliError;
+use crate::output::emit;
+use crate::parse::{budget, check_rate, parse_gravity, parse_selection, region_settings};
+use crate::progress::Display;
+use crate::Outcome;
+use dob_design::controller::Structure;
+use dob_design::design::record::{sha256_hex, DesignRecord, EffortRecord, SelectionRecord};
+use dob_design::design::{design, needed_torque, report, DesignError, DesignSettings};
+use dob_design::gains::form::GainForm;
+use dob_design::gains::SynthesisSettings;
+use dob_design::robot::{self, Robot};
+use std::path::Path;
+
+pub fn run(args: &DesignArgs) -> Result<Outcome, CliError> {
+    let record = match designed(&args.urdf, &args.flags)? {
+        Designed::Record(record) => *record,
+        Designed::Infeasible(why) => return Ok(Outcome::Failed(why)),
+    };
+    let mut text = serde_json::to_string_pretty(&record)
+        .map_err(|e| CliError::new(format!("cannot encode the design record ({e})")))?;
+    text.push('\n');
+    emit(Some(&args.output), &text)?;
+    if let Some(path) = &args.report {
+        emit(Some(path), &report(&record))?;
+    }
+    if record.certificate.holds {
+        Ok(Outcome::Success)
+    } else {
+        Ok(Outcome::Failed(failed(&args.urdf, &record)))
+    }
+}
+
+/// A design that ran: its record, or why no gains exist.
+pub enum Designed {
+    Record(Box<DesignRecord>),
+    Infeasible(String),
+}
+
+/// Runs the design of the flags for the URDF at `urdf` (with a progress display).
+pub fn designed(urdf: &Path, flags: &DesignFlags) -> Result<Designed, CliError> {
+    let (robot, bytes) = load(urdf, &flags.region.selection)?;
+    let settings = settings(flags)?;
+    let display = Display::new();
+    let outcome = design(&robot, &settings, &|p| display.show(p));
+    display.finish();
+    let designed = match outcome {
+        Ok(d) => d,
+        Err(DesignError::Region(e)) => {
+            return Err(CliError::new(format!("{}: {e}", urdf.display())))
+        }
+        Err(DesignError::Infeasible(i)) => {
+            return Ok(Designed::Infeasible(format!(
+                "{}: no gains of the {} structure: {i}",
+                urdf.display(),
+                structure_word(settings.structure)
+            )))
+        }
+        Err(DesignError::Synthesis(e)) => {
+            return Err(CliError::new(format!("{}: {e}", urdf.display())))
+        }
+    };
+    let effort = effort(&robot, &settings, &designed.analysis);
+    for e in effort.iter().filter(|e| e.exceeds) {
+        eprintln!(
+            "warning: joint '{}': the reference envelope needs up to {:.4e} but its effort limit is {:.4e} ({:.0}% over; sampled estimate)",
+            e.joint,
+            e.needed,
+            e.limit.unwrap_or(f64::INFINITY),
+            (e.needed / e.limit.unwrap_or(f64::INFINITY) - 1.0) * 100.0
+        );
+    }
+    let mut record = DesignRecord::new(&robot, sha256_hex(&bytes), &settings, &designed, effort);
+    record.robot.path = urdf.display().to_string();
+    record.robot.selection = selection_record(&flags.region.selection);
+    Ok(Designed::Record(Box::new(record)))
+}
+
+/// The `--base/--tip/--lock` of the command line, as the record keeps them.
+fn selection_record(s: &SelectionArgs) -> SelectionRecord {
+    SelectionRecord {
+        base: s.base.clone(),
+        tip: s.tip.clone(),
+        locks: s.locks.clone(),
+    }
+}
+
+/// The sentence for a design whose certificate does not hold.
+pub fn failed(urdf: &Path, record: &DesignRecord) -> String {
+    let names: Vec<String> = record
+        .certificate
+        .conditions
+        .iter()
+        .filter(|c| !c.holds)
+        .map(|c| {
+            format!(
+                "{} ({} {} {:.4e})",
+                c.statement, c.value, c.relation, c.threshold
+            )
+        })
+        .collect();
+    format!(
+        "{}: the certificate does not hold: {}",
+        urdf.display(),
+        names.join("; ")
+    )
+}
+
+fn structure_word(s: Structure) -> &'static str {
+    match s {
+        Structure::Weighted => "weighted",
+        Structure::Paper => "paper",
+    }
+}
+
+/// Loads the robot and the bytes of its file (for the record's SHA-256).
+pub fn load(
+    path: &Path,
+    selection: &crate::args::SelectionArgs,
+) -> Result<(Robot, Vec<u8>), CliError> {
+    let selection = parse_selection(selection)?;
+    let robot = robot::load_file(path, &selection)?;
+    for warning in &robot.warnings {
+        eprintln!("warning: {warning}");
+    }
+    let bytes = std::fs::read(path)
+        .map_err(|e| CliError::new(format!("{}: cannot read ({e})", path.display())))?;
+    Ok((robot, bytes))
+}
+
+fn settings(args: &DesignFlags) -> Result<DesignSettings, CliError> {
+    let defaults = DesignSettings::default();
+    let structure = match args.structure {
+        StructureArg::Weighted => Structure::Weighted,
+        StructureArg::Paper => Structure::Paper,
+    };
+    let gain_form = match args.gain_form {
+        GainFormArg::Scalar => GainForm::Scalar,
+        GainFormArg::Diagonal => GainForm::Diagonal,
+        GainFormArg::Full => GainForm::Full,
+    };
+    Ok(DesignSettings {
+        structure,
+        synthesis: SynthesisSettings {
+            gain_form,
+            rate_hz: check_rate(args.region.rate.unwrap_or(defaults.synthesis.rate_hz))?,
+            ..defaults.synthesis
+        },
+        region: region_settings(&args.region, defaults.region.clone())?,
+        gravity: parse_gravity(&args.region.gravity)?,
+        budget: budget(args.region.budget)?,
+        ..defaults
+    })
+}
+
+/// The effort estimate per joint against the URDF's limits.
+fn effort(
+    robot: &Robot,
+    settings: &DesignSettings,
+    analysis: &dob_design::design::Analysis,
+) -> Vec<EffortRecord> {
+    let positions = analysis
+        .region
+        .sample_positions(settings.check_samples, 0xeff);
+    let needed = needed_torque(robot, &analysis.region, &settings.gravity, &positions);
+    robot
+        .joints
+        .iter()
+        .zip(needed)
+        .map(|(j, needed)| EffortRecord {
+            joint: j.name.clone(),
+            needed,
+            limit: j.limits.effort,
+            exceeds: j.limits.effort.is_some_and(|l| needed > l),
+        })
+        .collect()
+}
