@@ -13,7 +13,7 @@ mod readme;
 mod spec;
 mod write;
 
-pub use spec::CrateSpec;
+pub use spec::{valid_name, CrateSpec};
 pub use write::{write, WriteError};
 
 use std::collections::BTreeMap;

@@ -22,6 +22,31 @@ pub struct CrateSpec {
 }
 
 impl CrateSpec {
+    /// The spec of a design record for its robot (loaded as the record says: its path and
+    /// selection), named `name` or `dob-` and the robot's name.
+    pub fn from_record(
+        record: DesignRecord,
+        robot: Robot,
+        name: Option<String>,
+        member: bool,
+    ) -> CrateSpec {
+        let urdf_name = std::path::Path::new(&record.robot.path)
+            .file_name()
+            .map_or_else(
+                || record.robot.path.clone(),
+                |n| n.to_string_lossy().into_owned(),
+            );
+        CrateSpec {
+            name: name.unwrap_or_else(|| format!("dob-{}", crate_name(&robot.name))),
+            report: dob_design::design::report(&record),
+            urdf_name,
+            gravity: Vector3::from(record.gravity),
+            record,
+            robot,
+            member,
+        }
+    }
+
     /// The library's name in Rust (`dob_scara`).
     pub fn lib_name(&self) -> String {
         self.name.replace('-', "_")
@@ -69,4 +94,28 @@ pub fn crate_doc(spec: &CrateSpec) -> String {
             "does NOT hold"
         },
     )
+}
+
+/// A robot's name as a crate-name part: lowercase ASCII letters and digits, '-' elsewhere.
+pub fn crate_name(robot: &str) -> String {
+    let s: String = robot
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '-'
+            }
+        })
+        .collect();
+    s.trim_matches('-').to_string()
+}
+
+/// Whether `name` can name a Cargo package: ASCII letters, digits, '-' and '_', starting with
+/// a letter.
+pub fn valid_name(name: &str) -> bool {
+    name.starts_with(|c: char| c.is_ascii_alphabetic())
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
 }

@@ -4,11 +4,10 @@
 use super::design::{designed, failed, load, Designed};
 use crate::args::{GenerateArgs, SelectionArgs};
 use crate::error::CliError;
-use crate::parse::parse_gravity;
 use crate::Outcome;
-use dob_codegen::{generate, write, CrateSpec};
+use dob_codegen::{generate, valid_name, write, CrateSpec};
 use dob_design::design::record::sha256_hex;
-use dob_design::design::{report, DesignRecord};
+use dob_design::design::DesignRecord;
 use std::path::{Path, PathBuf};
 
 pub fn run(args: &GenerateArgs) -> Result<Outcome, CliError> {
@@ -37,30 +36,16 @@ pub fn run(args: &GenerateArgs) -> Result<Outcome, CliError> {
             urdf.display()
         )));
     }
-    let name = args
-        .name
-        .clone()
-        .unwrap_or_else(|| format!("dob-{}", crate_name(&robot.name)));
-    if !valid_name(&name) {
-        return Err(CliError::new(format!(
-            "--name '{name}': a crate name is ASCII letters, digits, '-' and '_', starting with a letter"
-        )));
+    if let Some(name) = &args.name {
+        if !valid_name(name) {
+            return Err(CliError::new(format!(
+                "--name '{name}': a crate name is ASCII letters, digits, '-' and '_', starting with a letter"
+            )));
+        }
     }
-    let spec = CrateSpec {
-        name,
-        report: report(&record),
-        urdf_name: urdf.file_name().map_or_else(
-            || urdf.display().to_string(),
-            |n| n.to_string_lossy().into_owned(),
-        ),
-        gravity: parse_gravity(&format!(
-            "{},{},{}",
-            record.gravity[0], record.gravity[1], record.gravity[2]
-        ))?,
-        record,
-        robot,
-        member: args.member,
-    };
+    let mut record = record;
+    record.robot.path = urdf.display().to_string();
+    let spec = CrateSpec::from_record(record, robot, args.name.clone(), args.member);
     let files = generate(&spec).map_err(|e| CliError::new(e.to_string()))?;
     write(&args.output, &files, args.force).map_err(|e| CliError::new(e.to_string()))?;
     if spec.record.certificate.holds {
@@ -75,26 +60,4 @@ fn read_record(path: &Path) -> Result<DesignRecord, CliError> {
         .map_err(|e| CliError::new(format!("{}: cannot read ({e})", path.display())))?;
     serde_json::from_str(&text)
         .map_err(|e| CliError::new(format!("{}: not a design record ({e})", path.display())))
-}
-
-/// The robot's name as a crate-name part: lowercase ASCII letters and digits, '-' elsewhere.
-fn crate_name(robot: &str) -> String {
-    let s: String = robot
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() {
-                c.to_ascii_lowercase()
-            } else {
-                '-'
-            }
-        })
-        .collect();
-    s.trim_matches('-').to_string()
-}
-
-fn valid_name(name: &str) -> bool {
-    name.starts_with(|c: char| c.is_ascii_alphabetic())
-        && name
-            .chars()
-            .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
 }

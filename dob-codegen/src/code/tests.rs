@@ -272,7 +272,8 @@ pub fn bench_file(spec: &CrateSpec) -> Result<String, syn::Error> {
             let mut controller = Controller::new(GAINS, 1.0 / #rate);
             group.bench_function("f64", |b| b.iter(|| controller.step(black_box(&q), black_box(&qd), black_box(&reference))));
             let gains32 = GAINS.cast::<f32>();
-            let mut controller32 = Controller::new(gains32, 1.0 / #rate as f32);
+            let period: f64 = 1.0 / #rate;
+            let mut controller32 = Controller::new(gains32, period as f32);
             let (q32, qd32) = (q.map(|x| x as f32), qd.map(|x| x as f32));
             let reference32 = Reference { q: reference.q.map(|x| x as f32), qd: reference.qd.map(|x| x as f32), qdd: reference.qdd.map(|x| x as f32) };
             group.bench_function("f32", |b| b.iter(|| controller32.step(black_box(&q32), black_box(&qd32), black_box(&reference32))));

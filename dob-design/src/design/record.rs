@@ -5,7 +5,80 @@
 //! missing position limits. The same inputs give a byte-identical record: no times, no
 //! host-dependent values (unless the time budget cut a search short, which the bounds say).
 
-use serde::{Deserialize, Serialize};
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+/// f64 fields that may be infinite or NaN (an unbounded certified bound, a failed condition):
+/// JSON has no such numbers, so they are written as the strings `"inf"`, `"-inf"` and `"nan"`,
+/// and read back as the same values.
+mod extended {
+    use super::*;
+
+    #[derive(Serialize, Deserialize)]
+    #[serde(untagged)]
+    enum Number {
+        Finite(f64),
+        Text(String),
+    }
+
+    fn to_number(x: f64) -> Number {
+        if x.is_finite() {
+            Number::Finite(x)
+        } else if x.is_nan() {
+            Number::Text("nan".to_string())
+        } else if x > 0.0 {
+            Number::Text("inf".to_string())
+        } else {
+            Number::Text("-inf".to_string())
+        }
+    }
+
+    fn from_number<E: serde::de::Error>(n: Number) -> Result<f64, E> {
+        match n {
+            Number::Finite(x) => Ok(x),
+            Number::Text(t) => match t.as_str() {
+                "inf" => Ok(f64::INFINITY),
+                "-inf" => Ok(f64::NEG_INFINITY),
+                "nan" => Ok(f64::NAN),
+                other => Err(E::custom(format!("'{other}' is not a number"))),
+            },
+        }
+    }
+
+    pub fn serialize<S: Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+        to_number(*x).serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+        from_number(Number::deserialize(d)?)
+    }
+
+    /// The same for arrays of two.
+    pub mod pair {
+        use super::*;
+        pub fn serialize<S: Serializer>(x: &[f64; 2], s: S) -> Result<S::Ok, S::Error> {
+            [to_number(x[0]), to_number(x[1])].serialize(s)
+        }
+        pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
+            let [a, b] = <[Number; 2]>::deserialize(d)?;
+            Ok([from_number(a)?, from_number(b)?])
+        }
+    }
+
+    /// The same for optional arrays of three.
+    pub mod triple {
+        use super::*;
+        pub fn serialize<S: Serializer>(x: &Option<[f64; 3]>, s: S) -> Result<S::Ok, S::Error> {
+            x.map(|[a, b, c]| [to_number(a), to_number(b), to_number(c)])
+                .serialize(s)
+        }
+        pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<[f64; 3]>, D::Error> {
+            match Option::<[Number; 3]>::deserialize(d)? {
+                None => Ok(None),
+                Some([a, b, c]) => Ok(Some([from_number(a)?, from_number(b)?, from_number(c)?])),
+            }
+        }
+    }
+}
 
 /// `robot`: which URDF the design is for.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -60,9 +133,12 @@ pub struct GainsRecord {
 /// One bound beside its estimate.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct BoundRecord {
+    #[serde(with = "extended")]
     pub certified: f64,
+    #[serde(with = "extended")]
     pub sampled: f64,
     /// |certified − sampled| / |sampled|.
+    #[serde(with = "extended")]
     pub gap: f64,
     pub boxes: usize,
     pub converged: bool,
@@ -85,10 +161,13 @@ pub struct BoundsRecord {
 pub struct ConditionRecord {
     pub name: String,
     pub statement: String,
+    #[serde(with = "extended")]
     pub value: f64,
+    #[serde(with = "extended")]
     pub threshold: f64,
     /// `>` or `<`.
     pub relation: String,
+    #[serde(with = "extended")]
     pub margin: f64,
     pub holds: bool,
     /// `certified` or `sampled`.
@@ -100,12 +179,16 @@ pub struct ConditionRecord {
 pub struct CertificateRecord {
     pub holds: bool,
     /// ρ with V̇ ≤ −2ρV₀ (V₀: V without its η̃ term).
+    #[serde(with = "extended")]
     pub decay_rate: f64,
+    #[serde(with = "extended")]
     pub r0: f64,
     pub conditions: Vec<ConditionRecord>,
     /// Bm, BM with ½Bm‖E‖² ≤ V ≤ ½BM‖E‖².
+    #[serde(with = "extended::pair")]
     pub lyapunov_range: [f64; 2],
     /// λ1, λ2, λ3 of (27a–c) (paper structure).
+    #[serde(with = "extended::triple")]
     pub lambdas: Option<[f64; 3]>,
     /// In plain words: which starts, errors and disturbances the certificate covers.
     pub coverage: String,
