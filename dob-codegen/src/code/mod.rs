@@ -179,11 +179,8 @@ pub fn library(spec: &CrateSpec, forms: &Forms) -> Result<String, syn::Error> {
     let items = controller::items();
     let controller = controller::controller(&forms.step, &forms.accel);
     let real = real();
-    let tokens = quote! {
-        #![doc = #doc]
-        #![no_std]
-        #![forbid(unsafe_code)]
-
+    let doc_lines = doc.lines().map(|l| format!(" {l}").trim_end().to_string());
+    let body = quote! {
         /// Number of joints (mimic joints reduced), in dob's joint order.
         pub const DOF: usize = #dof;
 
@@ -210,5 +207,17 @@ pub fn library(spec: &CrateSpec, forms: &Forms) -> Result<String, syn::Error> {
 
         #controller
     };
-    format(tokens)
+    format(quote! {
+        #(#![doc = #doc_lines])*
+        #![no_std]
+        #![forbid(unsafe_code)]
+
+        pub use generated::*;
+
+        #[doc = " The generated code (kept as generated: `rustfmt` leaves it alone)."]
+        #[rustfmt::skip]
+        mod generated {
+            #body
+        }
+    })
 }

@@ -8,8 +8,10 @@
 //!   2⁻²⁴ each through sums of like-signed terms) and 1e-4·κ for the forward dynamics, κ the
 //!   condition number of M at the state (the solve amplifies relative errors by κ);
 //! * the first step after a reset returns M q̈r + C q̇r + G − K1 z2;
-//! * a closed-loop run on its own model: 2 s at the design's rate, RK4 plant with a constant
-//!   disturbance; the tracking error and the estimation error must have fallen by 100×.
+//! * a closed-loop run on its own model (RK4 plant, a constant disturbance) for five time
+//!   constants of the slowest mode of the design's discretised loop (the record's spectral
+//!   radius r at period h gives the rate −ln(r)/h), at most 60 s: the tracking error and the
+//!   estimation error must have fallen by 10× (the slowest mode alone would give e⁵ ≈ 150×).
 
 use super::{float, matrix_literal};
 use crate::spec::CrateSpec;
@@ -101,10 +103,20 @@ pub fn test_file(spec: &CrateSpec) -> Result<String, syn::Error> {
     let k = Literal::usize_unsuffixed(STATES);
     let lib = Ident::new(&spec.lib_name(), Span::call_site());
     let rate = float(spec.record.rate_hz);
-    let tokens = quote! {
-        //! Generated with the crate: its functions against dob's numeric reference dynamics
-        //! (values baked in at generation), its controller's start, and a short closed loop.
-
+    let radius = spec
+        .record
+        .certificate
+        .conditions
+        .iter()
+        .find(|c| c.name == "sampled_data_stability")
+        .map_or(0.99, |c| c.value);
+    let slowest = -radius.ln() * spec.record.rate_hz;
+    let duration = float(if slowest > 0.0 {
+        (5.0 / slowest).min(60.0)
+    } else {
+        60.0
+    });
+    let body = quote! {
         use #lib::*;
 
         const K: usize = #k;
@@ -221,7 +233,7 @@ pub fn test_file(spec: &CrateSpec) -> Result<String, syn::Error> {
             };
             let error = |q: &[f64; DOF]| (0..DOF).map(|i| (q[i] - hold[i]).powi(2)).sum::<f64>().sqrt();
             let start = error(&q);
-            let steps = (2.0 / h) as usize;
+            let steps = (#duration / h) as usize;
             for _ in 0..steps {
                 let tau = controller.step(&q, &qd, &reference);
                 let sub = 4;
@@ -243,12 +255,20 @@ pub fn test_file(spec: &CrateSpec) -> Result<String, syn::Error> {
             let estimate = controller.disturbance_estimate();
             let miss = (0..DOF).map(|i| (estimate[i] - disturbance[i]).powi(2)).sum::<f64>().sqrt();
             let size = disturbance.iter().map(|d| d * d).sum::<f64>().sqrt();
-            assert!(error(&q) <= start / 100.0, "tracking error {:e} from {start:e}", error(&q));
-            assert!(miss <= size / 100.0, "estimate off by {miss:e} of {size:e}");
+            assert!(error(&q) <= start / 10.0, "tracking error {:e} from {start:e}", error(&q));
+            assert!(miss <= size / 10.0, "estimate off by {miss:e} of {size:e}");
             assert_eq!(controller.fault_count(), 0);
         }
     };
-    super::format(tokens)
+    super::format(quote! {
+        #![doc = " Generated with the crate: its functions against dob's numeric reference dynamics"]
+        #![doc = " (values baked in at generation), its controller's start, and a short closed loop."]
+
+        #[rustfmt::skip]
+        mod reference {
+            #body
+        }
+    })
 }
 
 /// `benches/step.rs` of the crate: criterion benchmarks of the step (f64 and f32) and of every
@@ -258,13 +278,11 @@ pub fn bench_file(spec: &CrateSpec) -> Result<String, syn::Error> {
     let rate = float(spec.record.rate_hz);
     let n = spec.robot.dof();
     let q = vector_literal(&vec![0.3; n]);
-    let tokens = quote! {
-        //! The step and the dynamics functions, f64 and f32 (criterion).
-
-        use criterion::{black_box, criterion_group, criterion_main, Criterion};
+    let body = quote! {
+        use criterion::{black_box, Criterion};
         use #lib::*;
 
-        fn bench(c: &mut Criterion) {
+        pub fn bench(c: &mut Criterion) {
             let q: [f64; DOF] = #q;
             let qd = [0.2; DOF];
             let reference = Reference { q: [0.25; DOF], qd: [0.1; DOF], qdd: [0.05; DOF] };
@@ -293,9 +311,18 @@ pub fn bench_file(spec: &CrateSpec) -> Result<String, syn::Error> {
             group.bench_function("forward_dynamics", |b| b.iter(|| forward_dynamics(black_box(&q32), black_box(&qd32), black_box(&qd32))));
             group.finish();
         }
-
-        criterion_group!(benches, bench);
-        criterion_main!(benches);
     };
-    super::format(tokens)
+    super::format(quote! {
+        #![doc = " The step and the dynamics functions, f64 and f32 (criterion)."]
+
+        use criterion::{criterion_group, criterion_main};
+
+        #[rustfmt::skip]
+        mod step {
+            #body
+        }
+
+        criterion_group!(benches, step::bench);
+        criterion_main!(benches);
+    })
 }
