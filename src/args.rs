@@ -112,23 +112,28 @@ pub enum GainFormArg {
 pub struct RegionArgs {
     /// Velocity limits, rad/s or m/s: one value for every joint or one per joint (default:
     /// the URDF's).
-    #[arg(long, value_name = "V|V1,V2,..")]
+    #[arg(long, value_name = "V|V1,V2,..", allow_hyphen_values = true)]
     pub qd_max: Option<String>,
     /// sup ‖q̇d‖ of the references the certificate covers (default: half the smallest
     /// velocity limit).
-    #[arg(long, value_name = "V")]
+    #[arg(long, value_name = "V", allow_hyphen_values = true)]
     pub ref_qd_max: Option<f64>,
     /// sup ‖q̈d‖ of the references (default: 2 s⁻¹ times --ref-qd-max).
-    #[arg(long, value_name = "A")]
+    #[arg(long, value_name = "A", allow_hyphen_values = true)]
     pub ref_qdd_max: Option<f64>,
     /// The fraction of each limited joint's range the references keep from its limits.
-    #[arg(long, value_name = "FRACTION")]
+    #[arg(long, value_name = "FRACTION", allow_hyphen_values = true)]
     pub ref_q_margin: Option<f64>,
     /// The controller rate, Hz.
-    #[arg(long, value_name = "HZ")]
+    #[arg(long, value_name = "HZ", allow_hyphen_values = true)]
     pub rate: Option<f64>,
     /// Seconds for the certified bounds and the certificate's search.
-    #[arg(long, value_name = "S", default_value_t = 60.0)]
+    #[arg(
+        long,
+        value_name = "S",
+        default_value_t = 60.0,
+        allow_hyphen_values = true
+    )]
     pub budget: f64,
     /// Gravitational acceleration in the base frame, m/s².
     #[arg(

@@ -424,9 +424,6 @@ pub enum RegionError {
     },
     #[error("--ref-qdd-max {value} is not a non-negative finite acceleration")]
     InvalidRefAcceleration { value: f64 },
-    #[error(
-        "the reference position margin {value} is not a fraction of each joint's range in \
-         [0, 0.5)"
-    )]
+    #[error("--ref-q-margin {value} is not a fraction of each joint's range in [0, 0.5)")]
     InvalidPositionMargin { value: f64 },
 }

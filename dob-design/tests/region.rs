@@ -347,6 +347,6 @@ fn invalid_position_margin() {
     };
     assert_eq!(
         error(&chain(&[("revolute", LIMITED)]), &settings),
-        "the reference position margin 0.5 is not a fraction of each joint's range in [0, 0.5)"
+        "--ref-q-margin 0.5 is not a fraction of each joint's range in [0, 0.5)"
     );
 }

@@ -7,8 +7,8 @@ use crate::parse::{budget, check_rate, parse_gravity, parse_selection, region_se
 use crate::progress::Display;
 use crate::Outcome;
 use dob_design::controller::Structure;
-use dob_design::design::record::{sha256_hex, DesignRecord, EffortRecord, SelectionRecord};
-use dob_design::design::{design, needed_torque, report, DesignError, DesignSettings};
+use dob_design::design::record::{sha256_hex, DesignRecord, SelectionRecord};
+use dob_design::design::{design, report, DesignError, DesignSettings};
 use dob_design::gains::form::GainForm;
 use dob_design::gains::SynthesisSettings;
 use dob_design::robot::{self, Robot};
@@ -27,10 +27,23 @@ pub fn run(args: &DesignArgs) -> Result<Outcome, CliError> {
         emit(Some(path), &report(&record))?;
     }
     if record.certificate.holds {
+        eprintln!("{}; wrote {}", certified(&record), args.output.display());
         Ok(Outcome::Success)
     } else {
         Ok(Outcome::Failed(failed(&args.urdf, &record)))
     }
+}
+
+/// The one line a design whose certificate holds ends with (standard error).
+pub fn certified(record: &DesignRecord) -> String {
+    format!(
+        "{}: the {} certificate holds at {} Hz (decay rate {:.3e} s⁻¹, r0 = {:.3e})",
+        record.robot.name,
+        record.structure,
+        record.rate_hz,
+        record.certificate.decay_rate,
+        record.certificate.r0
+    )
 }
 
 /// A design that ran: its record, or why no gains exist.
@@ -62,8 +75,8 @@ pub fn designed(urdf: &Path, flags: &DesignFlags) -> Result<Designed, CliError> 
             return Err(CliError::new(format!("{}: {e}", urdf.display())))
         }
     };
-    let effort = effort(&robot, &settings, &designed.analysis);
-    for e in effort.iter().filter(|e| e.exceeds) {
+    let mut record = DesignRecord::new(&robot, sha256_hex(&bytes), &settings, &designed);
+    for e in record.effort.iter().filter(|e| e.exceeds) {
         eprintln!(
             "warning: joint '{}': the reference envelope needs up to {:.4e} but its effort limit is {:.4e} ({:.0}% over; sampled estimate)",
             e.joint,
@@ -72,7 +85,6 @@ pub fn designed(urdf: &Path, flags: &DesignFlags) -> Result<Designed, CliError> 
             (e.needed / e.limit.unwrap_or(f64::INFINITY) - 1.0) * 100.0
         );
     }
-    let mut record = DesignRecord::new(&robot, sha256_hex(&bytes), &settings, &designed, effort);
     record.robot.path = urdf.display().to_string();
     record.robot.selection = selection_record(&flags.region.selection);
     Ok(Designed::Record(Box::new(record)))
@@ -153,27 +165,4 @@ fn settings(args: &DesignFlags) -> Result<DesignSettings, CliError> {
         budget: budget(args.region.budget)?,
         ..defaults
     })
-}
-
-/// The effort estimate per joint against the URDF's limits.
-fn effort(
-    robot: &Robot,
-    settings: &DesignSettings,
-    analysis: &dob_design::design::Analysis,
-) -> Vec<EffortRecord> {
-    let positions = analysis
-        .region
-        .sample_positions(settings.check_samples, 0xeff);
-    let needed = needed_torque(robot, &analysis.region, &settings.gravity, &positions);
-    robot
-        .joints
-        .iter()
-        .zip(needed)
-        .map(|(j, needed)| EffortRecord {
-            joint: j.name.clone(),
-            needed,
-            limit: j.limits.effort,
-            exceeds: j.limits.effort.is_some_and(|l| needed > l),
-        })
-        .collect()
 }

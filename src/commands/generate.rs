@@ -1,7 +1,7 @@
 //! `dob generate`: the controller crate of a design; given a URDF, the design is made first
 //! with the design flags, so one command goes from URDF to certified crate.
 
-use super::design::{designed, failed, load, Designed};
+use super::design::{certified, designed, failed, load, Designed};
 use crate::args::{GenerateArgs, SelectionArgs};
 use crate::error::CliError;
 use crate::Outcome;
@@ -49,6 +49,12 @@ pub fn run(args: &GenerateArgs) -> Result<Outcome, CliError> {
     let files = generate(&spec).map_err(|e| CliError::new(e.to_string()))?;
     write(&args.output, &files, args.force).map_err(|e| CliError::new(e.to_string()))?;
     if spec.record.certificate.holds {
+        eprintln!(
+            "{}; wrote the crate {} to {}",
+            certified(&spec.record),
+            spec.name,
+            args.output.display()
+        );
         Ok(Outcome::Success)
     } else {
         Ok(Outcome::Failed(failed(&urdf, &spec.record)))

@@ -8,10 +8,36 @@
 //! joint i (so the quadratic term's extreme over the velocity ball is V² times its spectral
 //! radius). The maximum over sampled positions is the estimate.
 
+use super::record::EffortRecord;
 use crate::rbd;
 use crate::region::Region;
 use crate::robot::Robot;
 use nalgebra::{DMatrix, Vector3};
+
+/// The seed of the effort estimate's sampled positions (fixed: records are deterministic).
+const EFFORT_SEED: u64 = 0xeff;
+
+/// Each joint's estimate against its URDF effort limit, from `count` sampled positions of
+/// `region`.
+pub fn effort_records(
+    robot: &Robot,
+    region: &Region,
+    gravity: &Vector3<f64>,
+    count: usize,
+) -> Vec<EffortRecord> {
+    let positions = region.sample_positions(count, EFFORT_SEED);
+    robot
+        .joints
+        .iter()
+        .zip(needed_torque(robot, region, gravity, &positions))
+        .map(|(j, needed)| EffortRecord {
+            joint: j.name.clone(),
+            needed,
+            limit: j.limits.effort,
+            exceeds: j.limits.effort.is_some_and(|l| needed > l),
+        })
+        .collect()
+}
 
 /// The estimate of the largest |τ_i| the reference envelope needs, per joint.
 pub fn needed_torque(

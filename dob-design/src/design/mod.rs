@@ -9,7 +9,7 @@ mod effort;
 pub mod record;
 mod report;
 
-pub use effort::needed_torque;
+pub use effort::{effort_records, needed_torque};
 pub use record::DesignRecord;
 pub use report::report;
 

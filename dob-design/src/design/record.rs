@@ -226,6 +226,7 @@ pub struct DesignRecord {
     pub versions: serde_json::Value,
 }
 
+use super::effort::effort_records;
 use super::{Design, DesignSettings};
 use crate::bounds::certified::Bound;
 use crate::certificate::{Certificate, Evidence, Relation};
@@ -411,7 +412,6 @@ impl DesignRecord {
         sha256: String,
         settings: &DesignSettings,
         design: &Design,
-        effort: Vec<EffortRecord>,
     ) -> DesignRecord {
         let a = &design.analysis;
         let margin = settings.region.position_margin;
@@ -439,7 +439,7 @@ impl DesignRecord {
             },
             certificate: CertificateRecord::new(&design.certificate, &a.region, margin),
             requirements: serde_json::to_value(a.requirements).unwrap_or_default(),
-            effort,
+            effort: effort_records(robot, &a.region, &settings.gravity, settings.check_samples),
             synthesis: serde_json::json!({
                 "speed": settings.synthesis.speed,
                 "position_speed": settings.synthesis.position_speed,

@@ -85,8 +85,8 @@ impl std::fmt::Display for Infeasible {
         write!(
             f,
             "{} cannot hold: it needs a gain of at least {:.4} but the rate allows at most {:.4}; \
-             it would hold at a rate of about {:.0} Hz (--rate) or with velocity limits {:.3} \
-             times lower (--qd-max)",
+             it would hold at a rate of about {:.0} Hz (--rate) or with every velocity limit \
+             scaled by {:.3} (--qd-max)",
             self.condition.statement(),
             self.needed,
             self.allowed,
