@@ -1,56 +1,11 @@
 //! `dob model` as a user runs it: the summary, the closed-form listings, `--stats`, `--eval`
 //! on selected chains, and bad input (one sentence on stderr, exit status 2, nothing written).
 
+mod common;
+
+use common::{assert_error, dob, dob_in, root, scratch, stdout};
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn dob_in(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dob"))
-        .current_dir(dir)
-        .args(args)
-        .output()
-        .expect("dob runs")
-}
-
-fn dob(args: &[&str]) -> Output {
-    dob_in(&root(), args)
-}
-
-fn stdout(out: &Output) -> String {
-    assert!(
-        out.status.success(),
-        "dob failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout.clone()).unwrap()
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("dob-cli-{name}-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-/// Asserts exit status 2, nothing on stdout, and stderr exactly `message` plus a newline.
-fn assert_error(out: &Output, message: &str) {
-    assert_eq!(
-        out.status.code(),
-        Some(2),
-        "stderr: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert!(
-        out.stdout.is_empty(),
-        "stdout: {}",
-        String::from_utf8_lossy(&out.stdout)
-    );
-    assert_eq!(String::from_utf8_lossy(&out.stderr), format!("{message}\n"));
-}
+use std::path::Path;
 
 #[test]
 fn every_broken_urdf_gets_its_sentence_exit_2_and_no_output_file() {

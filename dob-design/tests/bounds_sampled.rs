@@ -11,14 +11,13 @@ use std::num::NonZeroUsize;
 
 use common::examples::example;
 use common::textbook::Scara;
-use common::{random_robot, Rng, Robot, RobotOptions};
+use common::{limited_random_robot, Robot};
 use dob_design::bounds::sampled::{
     sample_extremum, sampled_bounds, Estimate, Objective, SampledBounds, SamplingSettings, Sense,
     VelocityCoverage, VelocityShape, MAX_VERTICES,
 };
 use dob_design::rbd;
 use dob_design::region::{Region, RegionSettings, SpeedLimits};
-use dob_design::robot::{Coord, JointKind};
 use nalgebra::{DMatrix, Matrix2};
 
 /// Agreement asked of an estimate with a dense scan of a closed form, relative. The extrema of
@@ -344,35 +343,6 @@ fn scara_ball_estimates_reproduce_the_figures_of_section_6b() {
         })
         .fold(0.0, f64::max);
     assert_estimate("ball CM", &cm, exact);
-}
-
-/// A random robot with limits on every coordinate but the continuous ones (which range over
-/// the full turn), except that a joint driving a mimic body gets limits too (a full turn would
-/// not be a period of it); speeds in [0.5, 3).
-fn limited_random_robot(seed: u64, bodies: usize) -> (Robot, Region) {
-    let mut rng = Rng::new(seed);
-    let options = RobotOptions {
-        bodies,
-        mimic: rng.index(3).min(bodies - 1),
-        tree: rng.chance(0.7),
-    };
-    let mut robot = random_robot(&mut rng, &options);
-    for i in 0..robot.dof() {
-        let drives_mimic = robot
-            .bodies
-            .iter()
-            .any(|b| matches!(b.coord, Coord::Mimic { master, .. } if master == i));
-        let kind = robot.joints[i].kind;
-        let limits = &mut robot.joints[i].limits;
-        limits.position = match kind {
-            JointKind::Prismatic => Some((rng.uniform(-0.5, 0.0), rng.uniform(0.1, 0.5))),
-            JointKind::Revolute { continuous: true } if !drives_mimic => None,
-            JointKind::Revolute { .. } => Some((rng.uniform(-3.0, 0.0), rng.uniform(0.1, 3.0))),
-        };
-        limits.velocity = Some(rng.uniform(0.5, 3.0));
-    }
-    let region = Region::new(&robot, &RegionSettings::default()).unwrap();
-    (robot, region)
 }
 
 /// ‖A‖₂ by the SVD (the library uses eigenvalues).

@@ -9,6 +9,7 @@ pub mod textbook;
 
 use std::f64::consts::PI;
 
+use dob_design::region::{Region, RegionSettings};
 pub use dob_design::robot::Robot;
 use dob_design::robot::{Body, Coord, Inertia, Joint, JointKind, Limits, Pose};
 use nalgebra::{DMatrix, Matrix3, Vector3};
@@ -316,4 +317,33 @@ pub fn explicit_selection(robot: &Robot) -> DMatrix<f64> {
         }
     }
     s
+}
+
+/// A random robot with limits on every coordinate but the continuous ones (which range over
+/// the full turn), except that a joint driving a mimic body gets limits too (a full turn would
+/// not be a period of it); speeds in [0.5, 3).
+pub fn limited_random_robot(seed: u64, bodies: usize) -> (Robot, Region) {
+    let mut rng = Rng::new(seed);
+    let options = RobotOptions {
+        bodies,
+        mimic: rng.index(3).min(bodies - 1),
+        tree: rng.chance(0.7),
+    };
+    let mut robot = random_robot(&mut rng, &options);
+    for i in 0..robot.dof() {
+        let drives_mimic = robot
+            .bodies
+            .iter()
+            .any(|b| matches!(b.coord, Coord::Mimic { master, .. } if master == i));
+        let kind = robot.joints[i].kind;
+        let limits = &mut robot.joints[i].limits;
+        limits.position = match kind {
+            JointKind::Prismatic => Some((rng.uniform(-0.5, 0.0), rng.uniform(0.1, 0.5))),
+            JointKind::Revolute { continuous: true } if !drives_mimic => None,
+            JointKind::Revolute { .. } => Some((rng.uniform(-3.0, 0.0), rng.uniform(0.1, 3.0))),
+        };
+        limits.velocity = Some(rng.uniform(0.5, 3.0));
+    }
+    let region = Region::new(&robot, &RegionSettings::default()).unwrap();
+    (robot, region)
 }

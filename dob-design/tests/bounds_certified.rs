@@ -1,0 +1,230 @@
+//! The certified bounds of controller.md §5 over R, for containment and for tightness.
+//!
+//! Containment: on random robots nobody has seen, every bound holds at random states of R,
+//! with M, C, Ṁ and d/dt M⁻¹ recomputed from the numeric reference (`rbd`), which shares no
+//! code with the closed forms the bounds are computed from. Tightness: on the 2-link arm and
+//! the SCARA, whose M depends on q2 only, the bounds are within the searches' 1 % tolerance
+//! of dense scans of that coordinate.
+
+mod common;
+
+use common::examples::example;
+use common::{limited_random_robot, Rng};
+use dob_design::bounds::certified::RegionBounds;
+use dob_design::bounds::Sense;
+use dob_design::design::Analysis;
+use dob_design::rbd;
+use dob_design::region::{Region, RegionSettings, SpeedLimits};
+use dob_design::robot::Robot;
+use nalgebra::{DMatrix, Vector3};
+use std::time::Duration;
+
+fn gravity() -> Vector3<f64> {
+    Vector3::new(0.0, 0.0, -9.81)
+}
+
+fn bounds(robot: &Robot, region: Region, budget: Duration) -> RegionBounds {
+    Analysis::new(robot, region, &gravity(), budget, 4, &|_| {}).bounds
+}
+
+fn norm2(a: &DMatrix<f64>) -> f64 {
+    a.clone().singular_values().max()
+}
+
+/// Ṁ(q, q̇) = Σᵢ ∂M/∂qᵢ q̇ᵢ from the numeric reference.
+fn mass_rate(robot: &Robot, q: &[f64], qd: &[f64]) -> DMatrix<f64> {
+    let n = robot.dof();
+    rbd::mass_matrix_derivatives(robot, q)
+        .iter()
+        .zip(qd)
+        .fold(DMatrix::zeros(n, n), |acc, (d, v)| acc + d * *v)
+}
+
+/// The five quantities the bounds bound, at one state.
+struct Values {
+    m_min: f64,
+    m_max: f64,
+    c: f64,
+    mdot: f64,
+    minv_dot: f64,
+}
+
+fn values_at(robot: &Robot, q: &[f64], qd: &[f64]) -> Values {
+    let m = rbd::mass_matrix(robot, q);
+    let eig = m.clone().symmetric_eigenvalues();
+    let mdot = mass_rate(robot, q, qd);
+    let m_inv = m.lu().try_inverse().expect("M is invertible");
+    Values {
+        m_min: eig.min(),
+        m_max: eig.max(),
+        c: norm2(&rbd::coriolis_matrix(robot, q, qd)),
+        mdot: norm2(&mdot),
+        minv_dot: norm2(&(&m_inv * &mdot * &m_inv)),
+    }
+}
+
+/// A random state of R: positions uniform in the box, speeds at a random corner of the
+/// velocity box half of the time (where the rate bounds are attained), uniform otherwise.
+fn random_state(rng: &mut Rng, region: &Region) -> (Vec<f64>, Vec<f64>) {
+    let q = region
+        .q_box()
+        .iter()
+        .map(|i| rng.uniform(i.lo, i.hi))
+        .collect();
+    let corner = rng.chance(0.5);
+    let qd = region
+        .joints()
+        .iter()
+        .map(|j| {
+            let v = j.qd_max();
+            match (corner, rng.chance(0.5)) {
+                (true, true) => v,
+                (true, false) => -v,
+                (false, _) => rng.uniform(-v, v),
+            }
+        })
+        .collect();
+    (q, qd)
+}
+
+/// Every bound holds at 300 random states of each of 16 random robots (1 to 4 bodies, trees,
+/// mimic bodies, prismatic and continuous joints), and the certified value is on the safe side
+/// of the sampled one. The comparison allows the rounding of the numeric reference's value:
+/// a few n ulps of the scale of the quantity (64 n ε, the allowance of `bounds_sampled`), and
+/// κ(M) times that for d/dt M⁻¹.
+#[test]
+fn certified_bounds_hold_at_random_states_of_random_robots() {
+    let eps = f64::EPSILON;
+    for seed in 0..16u64 {
+        let (robot, region) = limited_random_robot(9100 + seed, 1 + (seed as usize % 4));
+        let n = robot.dof() as f64;
+        let b = bounds(&robot, region.clone(), Duration::from_secs(4));
+        let all = [
+            ("Mm", &b.m_eig_min),
+            ("MM", &b.m_eig_max),
+            ("CM", &b.c_norm_max),
+            ("Ṁ", &b.mdot_norm_max),
+            ("δ", &b.minv_dot_norm_max),
+        ];
+        for (what, bound) in all {
+            let safe = match bound.sense {
+                Sense::Min => bound.certified <= bound.sampled,
+                Sense::Max => bound.certified >= bound.sampled,
+            };
+            assert!(
+                safe,
+                "seed {seed}: {what} certified {} vs sampled {}",
+                bound.certified, bound.sampled
+            );
+        }
+        let mut rng = Rng::new(seed);
+        for _ in 0..300 {
+            let (q, qd) = random_state(&mut rng, &region);
+            let v = values_at(&robot, &q, &qd);
+            let tol = 64.0 * n * eps;
+            let kappa = v.m_max / v.m_min;
+            let state = format!("seed {seed} at q = {q:?}, q̇ = {qd:?}");
+            assert!(
+                v.m_min >= b.m_eig_min.certified - tol * v.m_max,
+                "{state}: λmin(M) {}",
+                v.m_min
+            );
+            assert!(
+                v.m_max <= b.m_eig_max.certified + tol * v.m_max,
+                "{state}: λmax(M) {}",
+                v.m_max
+            );
+            assert!(
+                v.c <= b.c_norm_max.certified * (1.0 + tol),
+                "{state}: ‖C‖ {}",
+                v.c
+            );
+            assert!(
+                v.mdot <= b.mdot_norm_max.certified * (1.0 + tol),
+                "{state}: ‖Ṁ‖ {}",
+                v.mdot
+            );
+            assert!(
+                v.minv_dot <= b.minv_dot_norm_max.certified * (1.0 + tol * kappa),
+                "{state}: ‖d/dt M⁻¹‖ {}",
+                v.minv_dot
+            );
+        }
+    }
+}
+
+/// The five values over a scan of q2 (the only coordinate M depends on) with every corner of
+/// the velocity box |q̇ᵢ| ≤ `speed`; the other coordinates are zero.
+fn scan_q2(robot: &Robot, q2: (f64, f64), speed: f64, steps: usize) -> Values {
+    let n = robot.dof();
+    let mut worst = Values {
+        m_min: f64::INFINITY,
+        m_max: 0.0,
+        c: 0.0,
+        mdot: 0.0,
+        minv_dot: 0.0,
+    };
+    for k in 0..=steps {
+        let mut q = vec![0.0; n];
+        q[1] = q2.0 + (q2.1 - q2.0) * k as f64 / steps as f64;
+        for bits in 0..1usize << n {
+            let qd: Vec<f64> = (0..n)
+                .map(|i| if bits >> i & 1 == 1 { speed } else { -speed })
+                .collect();
+            let v = values_at(robot, &q, &qd);
+            worst.m_min = worst.m_min.min(v.m_min);
+            worst.m_max = worst.m_max.max(v.m_max);
+            worst.c = worst.c.max(v.c);
+            worst.mdot = worst.mdot.max(v.mdot);
+            worst.minv_dot = worst.minv_dot.max(v.minv_dot);
+        }
+    }
+    worst
+}
+
+/// Each certified bound is no further from the scanned extreme than the searches' 1 %
+/// tolerance, plus the scan's own shortfall: 2 000 steps of q2 put the scan within
+/// ½|f''|·(step/2)² ≈ 1e-6 relative of the extreme of these smooth trigonometric forms, so
+/// 1.1 % bounds the gap of a search that converged.
+fn assert_tight(what: &str, b: &RegionBounds, exact: &Values) {
+    let pairs = [
+        ("Mm", b.m_eig_min.certified, exact.m_min),
+        ("MM", b.m_eig_max.certified, exact.m_max),
+        ("CM", b.c_norm_max.certified, exact.c),
+        ("Ṁ", b.mdot_norm_max.certified, exact.mdot),
+        ("δ", b.minv_dot_norm_max.certified, exact.minv_dot),
+    ];
+    for (name, certified, scanned) in pairs {
+        let gap = (certified - scanned).abs() / scanned;
+        assert!(
+            gap <= 0.011,
+            "{what} {name}: certified {certified} vs scanned {scanned} (gap {gap:.4})"
+        );
+    }
+}
+
+#[test]
+fn certified_bounds_of_the_two_link_arm_are_within_tolerance_of_a_scan() {
+    let robot = example("planar_2link");
+    let settings = RegionSettings {
+        qd_max: SpeedLimits::All(0.5),
+        ..RegionSettings::default()
+    };
+    let region = Region::new(&robot, &settings).expect("region");
+    let b = bounds(&robot, region, Duration::from_secs(20));
+    let pi = std::f64::consts::PI;
+    assert_tight("2-link", &b, &scan_q2(&robot, (-pi, pi), 0.5, 2000));
+}
+
+#[test]
+fn certified_bounds_of_the_scara_are_within_tolerance_of_a_scan() {
+    let robot = example("scara");
+    let settings = RegionSettings {
+        qd_max: SpeedLimits::All(2.0),
+        ..RegionSettings::default()
+    };
+    let region = Region::new(&robot, &settings).expect("region");
+    let q2 = region.q_box()[1];
+    let b = bounds(&robot, region, Duration::from_secs(20));
+    assert_tight("SCARA", &b, &scan_q2(&robot, (q2.lo, q2.hi), 2.0, 2000));
+}
