@@ -88,19 +88,21 @@ fn table(c: &CertificateRecord) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
-        "{:<44} {:>12}   {:>12} {:>10}  {:<9}  result",
-        "condition", "value", "threshold", "margin", "evidence"
+        "{:<44} {:>12}   {:>12} {:>10}  {:<9}  {:>12}  result",
+        "condition", "value", "threshold", "margin", "evidence", "sampled"
     );
     for k in &c.conditions {
+        let sampled = k.sampled.map_or_else(String::new, |s| format!("{s:.4e}"));
         let _ = writeln!(
             out,
-            "{:<44} {:>12.4e} {} {:>12.4e} {:>10.3}  {:<9}  {}",
+            "{:<44} {:>12.4e} {} {:>12.4e} {:>10.3}  {:<9}  {:>12}  {}",
             k.statement,
             k.value,
             k.relation,
             k.threshold,
             k.margin,
             k.evidence,
+            sampled,
             if k.holds { "PASS" } else { "FAIL" }
         );
     }

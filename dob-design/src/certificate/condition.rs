@@ -97,6 +97,10 @@ pub struct Condition {
     pub margin: f64,
     pub holds: bool,
     pub evidence: Evidence,
+    /// For a certified condition, the same value at the worst state met by sampling, where the
+    /// certificate computes one: an estimate of how far the certified value could still move
+    /// with tighter bounds. It never decides the condition.
+    pub sampled: Option<f64>,
 }
 
 impl Condition {
@@ -126,6 +130,15 @@ impl Condition {
             margin,
             holds,
             evidence,
+            sampled: None,
+        }
+    }
+
+    /// The condition with its sampled value (see [`Condition::sampled`]).
+    pub fn with_sampled(self, sampled: f64) -> Condition {
+        Condition {
+            sampled: Some(sampled),
+            ..self
         }
     }
 }

@@ -119,7 +119,8 @@ impl Conditions for Weighted {
                 Relation::Above,
                 0.0,
                 Evidence::Certified,
-            ),
+            )
+            .with_sampled(o.one_minus_eta - o.nu_sampled),
         ]
     }
 

@@ -108,7 +108,8 @@ pub struct Analysis {
     pub requirements: Requirements,
 }
 
-/// Share of the budget for the certified bounds; the rest is the certificate's search.
+/// Share of the budget for the certified bounds; the rest is the certificate's search (and, in
+/// a design, the synthesis's verification rounds).
 const BOUND_SHARE: f64 = 0.7;
 
 impl Analysis {
@@ -145,10 +146,16 @@ impl Analysis {
         }
     }
 
-    /// The certificate of `gains` at `rate_hz` on this analysis.
+    /// The certificate of `gains` at `rate_hz` on this analysis, with the share of `budget`
+    /// (the whole analysis's) that the bounds leave.
     pub fn certify(&self, gains: &Gains, rate_hz: f64, budget: Duration) -> Certificate {
+        self.certify_within(gains, rate_hz, budget.mul_f64(1.0 - BOUND_SHARE))
+    }
+
+    /// The certificate with `search` for its own search of R.
+    fn certify_within(&self, gains: &Gains, rate_hz: f64, search: Duration) -> Certificate {
         let settings = CertificateSettings {
-            budget: budget.mul_f64(1.0 - BOUND_SHARE),
+            budget: search,
             ..CertificateSettings::default()
         };
         let inputs = Inputs {
@@ -187,8 +194,11 @@ pub fn design(
         progress,
     );
     progress(Progress::Step("gain synthesis"));
+    // What the bounds leave is split evenly between the synthesis's verification rounds and
+    // the final certificate.
+    let search = settings.budget.mul_f64((1.0 - BOUND_SHARE) / 2.0);
     let certificate_settings = CertificateSettings {
-        budget: settings.budget.mul_f64(1.0 - BOUND_SHARE),
+        budget: search,
         ..CertificateSettings::default()
     };
     let (gains, weighted) = match settings.structure {
@@ -209,7 +219,7 @@ pub fn design(
         ),
     };
     progress(Progress::Step("certificate"));
-    let certificate = analysis.certify(&gains, settings.synthesis.rate_hz, settings.budget);
+    let certificate = analysis.certify_within(&gains, settings.synthesis.rate_hz, search);
     Ok(Design {
         gains,
         certificate,

@@ -64,6 +64,19 @@ mod extended {
         }
     }
 
+    /// The same for optional numbers.
+    pub mod option {
+        use super::*;
+        pub fn serialize<S: Serializer>(x: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+            x.map(to_number).serialize(s)
+        }
+        pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+            Option::<Number>::deserialize(d)?
+                .map(from_number)
+                .transpose()
+        }
+    }
+
     /// The same for optional arrays of three.
     pub mod triple {
         use super::*;
@@ -172,6 +185,10 @@ pub struct ConditionRecord {
     pub holds: bool,
     /// `certified` or `sampled`.
     pub evidence: String,
+    /// For a certified condition, its value at the worst sampled state (an estimate), where
+    /// the certificate computes one.
+    #[serde(default, with = "extended::option")]
+    pub sampled: Option<f64>,
 }
 
 /// `certificate`.
@@ -372,6 +389,7 @@ impl CertificateRecord {
                         Evidence::Sampled => "sampled",
                     }
                     .to_string(),
+                    sampled: k.sampled,
                 })
                 .collect(),
             lyapunov_range: [c.lyapunov.lower, c.lyapunov.upper],

@@ -112,18 +112,19 @@ pub fn report(record: &DesignRecord) -> String {
     let _ = writeln!(out, "## Conditions\n");
     let _ = writeln!(
         out,
-        "| condition | value | relation | threshold | margin | evidence | result |\n|---|---|---|---|---|---|---|"
+        "| condition | value | relation | threshold | margin | evidence | sampled value | result |\n|---|---|---|---|---|---|---|---|"
     );
     for c in &record.certificate.conditions {
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} | {:.3} | {} | {} |",
+            "| {} | {} | {} | {} | {:.3} | {} | {} | {} |",
             c.statement,
             num(c.value),
             c.relation,
             num(c.threshold),
             c.margin,
             c.evidence,
+            c.sampled.map_or_else(|| "".to_string(), num),
             if c.holds { "PASS" } else { "FAIL" }
         );
     }

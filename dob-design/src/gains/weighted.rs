@@ -4,8 +4,9 @@
 //! 2. **L** by the pencil program with the observer LMI of (6w): L + ½Ṁ(q, q̇) ⪰ ρ_o M(q) and
 //!    L ⪯ ωM(q), imposed at the sampled positions and, per position, at the two velocity-box
 //!    vertices where ½Ṁ is most negative in the inertia metric (Ṁ is linear in q̇, so the worst
-//!    q̇ for fixed q is a vertex). ρ_o ≤ 0 means the observer needs more than the rate allows:
-//!    infeasible. Then the LMI is verified on all of R by the certificate's branch and bound;
+//!    q̇ for fixed q is a vertex). ρ_o ≤ 0 means the observer needs more than ω: the cap is
+//!    raised once, up to h·ω = [`OBSERVER_CEILING`], and if that is not enough no L exists at
+//!    this rate (infeasible). Then the LMI is verified on all of R by the certificate's branch and bound;
 //!    a refuting state becomes a new constraint and L is solved again (cutting planes).
 //! 3. **Λ** = λI with λ = position_speed/h.
 //! 4. **K2** = ¼ L D⁻¹ L with D = diag(max over the samples of M_ii): stage 2 critically damped
@@ -20,7 +21,7 @@
 
 use super::pencil::{self, Lower, PencilError};
 use super::{Infeasible, SynthesisSettings};
-use crate::bounds::certified::RegionBounds;
+use crate::bounds::certified::{Bound, RegionBounds};
 use crate::bounds::forms::BoundForms;
 use crate::certificate::{eigen_range, CertificateSettings, ConditionName, Inputs};
 use crate::controller::{GainValues, Gains, GainsError, Structure};
@@ -28,6 +29,7 @@ use crate::rbd;
 use crate::region::Region;
 use crate::robot::Robot;
 use nalgebra::DMatrix;
+use std::time::Instant;
 
 /// What the weighted synthesis found besides the gains.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -130,7 +132,8 @@ fn full_position(forms: &BoundForms, region: &Region, at: &[f64]) -> Vec<f64> {
 }
 
 /// Weighted gains for `robot` on `region` (module documentation). `bounds` are the certified
-/// bounds of R; `certificate` bounds the verification of the observer LMI.
+/// bounds of R; `certificate` bounds the verification of the observer LMI, all rounds of
+/// cutting planes together.
 pub fn synthesize(
     robot: &Robot,
     forms: &BoundForms,
@@ -167,28 +170,48 @@ pub fn synthesize(
     let heaviest_inv = heaviest
         .try_inverse()
         .unwrap_or_else(|| DMatrix::identity(n, n));
+    let deadline = Instant::now() + certificate.budget;
+    let ceiling = OBSERVER_CEILING * settings.rate_hz;
+    let mut observer_omega = omega;
+    let mut observer_upper = upper.clone();
     let mut cuts = 0;
     loop {
-        let l = pencil::solve(settings.gain_form, n, &observer_lower, &upper)?;
+        let l = pencil::solve(settings.gain_form, n, &observer_lower, &observer_upper)?;
         if l.rho <= 0.0 {
-            let needed = omega - l.rho;
+            // ρ_o grows at most as fast as the cap ω: the observer needs a cap of at least
+            // ω − ρ_o. Within the gain-period limit, raise the cap to half as much again
+            // (room for a positive ρ_o) once; otherwise no L exists at this rate.
+            let needed = observer_omega - l.rho;
+            if observer_omega < ceiling && needed < ceiling {
+                observer_omega = (1.5 * needed).min(ceiling);
+                observer_upper = masses.iter().map(|m| m * observer_omega).collect();
+                continue;
+            }
             return Err(WeightedError::Infeasible(Infeasible {
                 condition: ConditionName::ObserverLmi,
                 needed,
-                allowed: omega,
-                rate_needed_hz: settings.rate_hz * needed / omega,
-                velocity_scale: omega / needed,
+                allowed: observer_omega,
+                rate_needed_hz: needed / OBSERVER_CEILING,
+                velocity_scale: observer_omega / needed,
                 try_weighted: false,
             }));
         }
         let k2 = pencil::sym(&(&l.x * &heaviest_inv * &l.x * 0.25));
         let gains = scalars(&lambda, &k1.x, &l.x, &k2, bounds)?;
+        // The rounds share the budget: each gets an equal part of what is left for the
+        // rounds that may still follow.
+        let share = CertificateSettings {
+            budget: deadline
+                .saturating_duration_since(Instant::now())
+                .div_f64((MAX_CUTS + 1 - cuts) as f64),
+            ..*certificate
+        };
         let inputs = Inputs {
             gains: &gains,
             bounds,
             forms,
             region,
-            settings: certificate,
+            settings: &share,
         };
         let terms = crate::certificate::observer_terms(&inputs);
         let proven = terms.one_minus_eta - terms.nu > 0.0;
@@ -211,6 +234,10 @@ pub fn synthesize(
 /// Rounds of cutting planes at most.
 const MAX_CUTS: usize = 6;
 
+/// The largest h·ω the observer may be given when the default speed is not enough: below the
+/// gain-period limit ½ of controller.md §7, with room for the spectral-radius check.
+const OBSERVER_CEILING: f64 = 0.4;
+
 /// The gains with α = 1 and γ, ε chosen as in the module documentation.
 fn scalars(
     lambda: &DMatrix<f64>,
@@ -219,7 +246,17 @@ fn scalars(
     k2: &DMatrix<f64>,
     bounds: &RegionBounds,
 ) -> Result<Gains, GainsError> {
-    let (m_min, m_max) = (bounds.m_eig_min.certified, bounds.m_eig_max.certified);
+    // The scalars only shape V; the certificate recomputes everything from the certified
+    // bounds. Where a certified bound is not usable (Mm ≤ 0 on a box the search could not
+    // resolve), the sampled one shapes them instead.
+    let usable = |b: &Bound| {
+        if b.certified > 0.0 && b.certified.is_finite() {
+            b.certified
+        } else {
+            b.sampled
+        }
+    };
+    let (m_min, m_max) = (usable(&bounds.m_eig_min), usable(&bounds.m_eig_max));
     let (k2_min, k2_max) = eigen_range(k2);
     let low = (1.0 / m_max).min(1.0 / k2_max);
     let high = (1.0 / m_min).max(1.0 / k2_min);
