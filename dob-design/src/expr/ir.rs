@@ -248,3 +248,50 @@ impl Ir {
         self.inputs.iter().map(|&v| value(v)).collect()
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::graph::{Graph, Id};
+    use super::super::testing::{point, recipe, vector_ir, QD};
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// With q̇ late: every operation that reads q̇ is flagged, so is every one that reads a
+        /// flagged temporary, and the unflagged ones compute the same bits whatever q̇ is.
+        #[test]
+        fn unflagged_operations_do_not_see_late_inputs(
+            rs in prop::collection::vec(recipe(), 1..4),
+            x in prop::array::uniform3(-2.0..2.0f64),
+            other in -2.0..2.0f64,
+        ) {
+            let mut g = Graph::new();
+            let outs: Vec<Id> = rs.iter().map(|r| r.build(&mut g)).collect();
+            let ir = vector_ir(&g, &outs);
+            let late = |v: Var| v.symbol() == QD;
+            let flags = ir.depends_on(late);
+            prop_assert_eq!(flags.len(), ir.ops().len());
+            for (k, op) in ir.ops().iter().enumerate() {
+                let reads_late = op.operands().any(|o| match o {
+                    Operand::Input(i) => late(ir.inputs()[i]),
+                    Operand::Temp(t) => flags[t],
+                    Operand::Const(_) => false,
+                });
+                prop_assert_eq!(flags[k], reads_late, "operation {}", k);
+            }
+            let temps = |qd: f64| {
+                let inputs = ir.bind(|v| if late(v) { qd } else { point(x)(v) });
+                let mut temps = Vec::new();
+                let mut out = vec![0.0; outs.len()];
+                ir.eval(&inputs, &mut temps, &mut out);
+                temps
+            };
+            let (a, b) = (temps(x[2]), temps(other));
+            for (k, flagged) in flags.iter().enumerate() {
+                if !flagged {
+                    prop_assert!(a[k].to_bits() == b[k].to_bits() || (a[k].is_nan() && b[k].is_nan()));
+                }
+            }
+        }
+    }
+}

@@ -21,7 +21,7 @@
 
 use super::pencil::{self, Lower, PencilError};
 use super::{Infeasible, SynthesisSettings};
-use crate::bounds::certified::{Bound, RegionBounds};
+use crate::bounds::certified::RegionBounds;
 use crate::bounds::forms::BoundForms;
 use crate::certificate::{eigen_range, CertificateSettings, ConditionName, Inputs};
 use crate::controller::{GainValues, Gains, GainsError, Structure};
@@ -246,17 +246,11 @@ fn scalars(
     k2: &DMatrix<f64>,
     bounds: &RegionBounds,
 ) -> Result<Gains, GainsError> {
-    // The scalars only shape V; the certificate recomputes everything from the certified
-    // bounds. Where a certified bound is not usable (Mm ≤ 0 on a box the search could not
-    // resolve), the sampled one shapes them instead.
-    let usable = |b: &Bound| {
-        if b.certified > 0.0 && b.certified.is_finite() {
-            b.certified
-        } else {
-            b.sampled
-        }
-    };
-    let (m_min, m_max) = (usable(&bounds.m_eig_min), usable(&bounds.m_eig_max));
+    // The scalars only shape V, so they come from the sampled extremes of M, the best
+    // estimates of the true ones; the certificate recomputes everything from the certified
+    // bounds. (A loose certified Mm would make γ = Bm'/Mm needlessly large, and with it the
+    // coupling γM z2 of (4w), which the sampled loop then cannot bear.)
+    let (m_min, m_max) = (bounds.m_eig_min.sampled, bounds.m_eig_max.sampled);
     let (k2_min, k2_max) = eigen_range(k2);
     let low = (1.0 / m_max).min(1.0 / k2_max);
     let high = (1.0 / m_min).max(1.0 / k2_min);

@@ -1,0 +1,74 @@
+//! The design record (architecture.md: its keys are a contract): it reads back as written,
+//! non-finite numbers included, and it carries the contract's keys.
+
+mod common;
+
+use common::examples::example;
+use dob_design::design::{design, DesignRecord, DesignSettings};
+use serde_json::Value;
+
+fn two_link_record() -> DesignRecord {
+    let robot = example("planar_2link");
+    let settings = DesignSettings::default();
+    let d = design(&robot, &settings, &|_| {}).expect("a design");
+    DesignRecord::new(&robot, "0".repeat(64), &settings, &d)
+}
+
+#[test]
+fn a_record_reads_back_as_written_non_finite_numbers_included() {
+    let mut record = two_link_record();
+    record.bounds.Minv_dot_norm_max.certified = f64::INFINITY;
+    record.certificate.conditions[0].margin = f64::NEG_INFINITY;
+    record.certificate.r0 = f64::NAN;
+    let text = serde_json::to_string_pretty(&record).unwrap();
+    let back: DesignRecord = serde_json::from_str(&text).unwrap();
+    assert_eq!(serde_json::to_string_pretty(&back).unwrap(), text);
+    assert_eq!(back.bounds.Minv_dot_norm_max.certified, f64::INFINITY);
+    assert_eq!(back.certificate.conditions[0].margin, f64::NEG_INFINITY);
+    assert!(back.certificate.r0.is_nan());
+    let v: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(v["bounds"]["Minv_dot_norm_max"]["certified"], "inf");
+    assert_eq!(v["certificate"]["r0"], "nan");
+}
+
+/// The keys the contract fixes, with matrices as full n×n rows and null for continuous joints.
+#[test]
+fn a_record_has_the_contract_keys() {
+    let v = serde_json::to_value(two_link_record()).unwrap();
+    for key in ["name", "sha256", "joints"] {
+        assert!(v["robot"].get(key).is_some(), "robot.{key}");
+    }
+    assert!(v["structure"] == "weighted" && v["rate_hz"] == 1000.0);
+    for key in ["q_min", "q_max", "qd_max", "ref_qd_max", "ref_qdd_max"] {
+        assert!(v["region"].get(key).is_some(), "region.{key}");
+    }
+    for key in ["Lambda", "K1", "L", "K2"] {
+        let rows = v["gains"][key].as_array().expect("rows");
+        assert_eq!(rows.len(), 2, "gains.{key}");
+        assert!(rows
+            .iter()
+            .all(|r| r.as_array().is_some_and(|r| r.len() == 2)));
+    }
+    for key in ["gamma", "alpha", "epsilon"] {
+        assert!(v["gains"][key].is_number(), "gains.{key}");
+    }
+    for key in [
+        "M_eig_min",
+        "M_eig_max",
+        "C_norm_max",
+        "Mdot_norm_max",
+        "Minv_dot_norm_max",
+    ] {
+        assert!(v["bounds"][key]["certified"].is_number(), "bounds.{key}");
+        assert!(v["bounds"][key]["sampled"].is_number(), "bounds.{key}");
+    }
+    for key in ["holds", "decay_rate", "r0", "conditions"] {
+        assert!(v["certificate"].get(key).is_some(), "certificate.{key}");
+    }
+    for c in v["certificate"]["conditions"].as_array().unwrap() {
+        for key in ["name", "value", "threshold", "margin", "holds"] {
+            assert!(c.get(key).is_some(), "condition.{key}");
+        }
+    }
+    assert!(v.get("solver").is_some() && v.get("versions").is_some());
+}
