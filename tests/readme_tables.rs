@@ -6,7 +6,7 @@ mod common;
 use common::{dob, root, stdout};
 use serde_json::Value;
 
-/// The rows of the Markdown table that follows the line starting with `caption`: the cells of
+/// The rows of the Markdown table at or after the line starting with `caption`: the cells of
 /// each row after the header and its rule.
 fn table(readme: &str, caption: &str) -> Vec<Vec<String>> {
     let start = readme
@@ -15,7 +15,7 @@ fn table(readme: &str, caption: &str) -> Vec<Vec<String>> {
         .unwrap_or_else(|| panic!("README has no line starting with {caption:?}"));
     readme
         .lines()
-        .skip(start + 1)
+        .skip(start)
         .skip_while(|l| !l.starts_with('|'))
         .take_while(|l| l.starts_with('|'))
         .skip(2)
@@ -46,6 +46,52 @@ fn the_operation_count_table_matches_dob_model_stats() {
                 stats["ops"][key]["total"].as_u64(),
                 Some(published),
                 "{name} {key}: README says {published}"
+            );
+        }
+    }
+}
+
+/// Whether `value` prints as `published` at the latter's number of decimals.
+fn rounds_to(value: f64, published: &str) -> bool {
+    let decimals = published.split('.').nth(1).map_or(0, str::len) as i32;
+    let p: f64 = published.parse().expect("a number");
+    (value - p).abs() <= 0.5 * 10f64.powi(-decimals) * (1.0 + 1e-9)
+}
+
+/// The table of what each structure needs on the SCARA at 2 rad/s: the design record's
+/// `requirements`, sampled and certified, row by row.
+#[test]
+fn the_requirements_table_matches_the_scara_design() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let rows = table(&readme, "| requirement |");
+    let dir = std::env::temp_dir().join(format!("dob-readme-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let record = dir.join("scara.json");
+    let out = dob(&[
+        "design",
+        "examples/urdf/scara.urdf",
+        "--qd-max",
+        "2",
+        "-o",
+        record.to_str().unwrap(),
+    ]);
+    stdout(&out);
+    let record: Value = serde_json::from_str(&std::fs::read_to_string(&record).unwrap()).unwrap();
+    let keys = [
+        "paper_k1",
+        "paper_velocity_rate",
+        "paper_alpha_l",
+        "paper_observer_rate",
+        "weighted_alpha_l",
+        "weighted_observer_rate",
+    ];
+    assert_eq!(rows.len(), keys.len());
+    for (row, key) in rows.iter().zip(keys) {
+        for (cell, kind) in row[1..].iter().zip(["sampled", "certified"]) {
+            let value = record["requirements"][key][kind].as_f64().unwrap();
+            assert!(
+                rounds_to(value, cell),
+                "{key} {kind}: the design gives {value}, README says {cell}"
             );
         }
     }

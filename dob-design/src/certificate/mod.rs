@@ -82,6 +82,8 @@ pub struct Certificate {
     pub attraction: Attraction,
     /// λ1, λ2, λ3 of (27a–c), for the paper structure.
     pub lambdas: Option<[f64; 3]>,
+    /// How many sampled states the §7 checks saw.
+    pub sampled_states: usize,
 }
 
 /// Checks `gains` on `region` with the certified `bounds` and the closed forms `forms`, at the
@@ -120,5 +122,6 @@ pub fn certify(inputs: &Inputs, rate_hz: f64, states: &[SampledState]) -> Certif
         lyapunov,
         attraction,
         lambdas,
+        sampled_states: states.len(),
     }
 }

@@ -413,8 +413,12 @@ pub fn coverage(c: &Certificate, region: &Region, margin: f64) -> String {
          ‖q̇d‖ ≤ {v} and ‖q̈d‖ ≤ {a} that keeps {pct}% of each limited joint's range from its \
          limits, and for every disturbance with τ̈d = 0 (constant or ramp), which the two-stage \
          observer then estimates exactly; V₀ decays at least as e^(−2·{rho:.3e}·t). Faster \
-         disturbances leave errors bounded by τ̈d but are not covered by this number.",
+         disturbances leave errors bounded by τ̈d but are not covered by this number. The \
+         conditions of this continuous-time proof are certified on all of R; that the loop \
+         sampled at the rate behaves like it (controller.md §7) is checked at {states} sampled \
+         states only, an estimate.",
         r0 = c.r0,
+        states = c.sampled_states,
         growth = c.attraction.growth,
         v = region.ref_qd_max(),
         a = region.ref_qdd_max(),
