@@ -374,10 +374,17 @@ impl BoundForms {
     /// `form` at a point `x` of the box coordinates, in f64 (sampled values), one lower
     /// triangle per block.
     pub fn at(&self, form: Form, x: &[f64]) -> Vec<Vec<f64>> {
+        self.eval_in(form, |l| x[l])
+    }
+
+    /// `form` evaluated in any value [`Domain`], with `lane(l)` the value of the coordinate of
+    /// box dimension `l` (joint `joints()[l]`), one lower triangle per block: the entry point
+    /// of domains that carry their own box, such as the Taylor models of
+    /// [`super::taylor_model`].
+    pub fn eval_in<D: Domain>(&self, form: Form, lane: impl Fn(usize) -> D) -> Vec<Vec<D>> {
         let ir = self.forms(form).0;
-        let all = ir.eval_with(|v| {
-            f64::constant(x[self.lane_of(v.of(Q).expect("the bound forms take q only"))])
-        });
+        let all =
+            ir.eval_with(|v| lane(self.lane_of(v.of(Q).expect("the bound forms take q only"))));
         ir.blocks()
             .iter()
             .map(|bl| bl.values(&all).to_vec())
