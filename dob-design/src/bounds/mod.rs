@@ -24,6 +24,7 @@ pub mod sampled;
 pub mod search;
 pub(crate) mod sequence;
 pub mod taylor;
+pub mod taylor_model;
 
 pub use interval_matrix::{
     is_positive_definite, lambda_max_upper, lambda_min_lower, spectral_norm_upper, IntervalMatrix,
