@@ -1,20 +1,31 @@
 //! Taylor models over boxes of joint positions, against independent computations: interval
 //! evaluation at sampled points of random expressions (a rigorous enclosure of the exact value,
-//! so containment needs no tolerance), the numeric reference dynamics (`rbd`) on random robots
-//! and the order of the remainder when the box is halved.
+//! so containment needs no tolerance), the numeric reference dynamics (`rbd`) on random robots,
+//! the order of the remainder when the box is halved, and dense scans of the textbook closed
+//! forms of the 2-link arm and the SCARA of controller.md §9 for λmin(M), λmax(M) and the
+//! weighted observer condition of §6b.
 
 mod common;
 
+use common::examples::example;
+use common::textbook::{Scara, TwoLink};
 use common::{random_robot, Rng, Robot, RobotOptions};
 use dob_design::bounds::forms::{BoundForms, Form, QBox};
+use dob_design::bounds::objectives::Extreme;
+use dob_design::bounds::search::{search, SearchResult, SearchSettings, Sense};
 use dob_design::bounds::taylor_model::monomials::BasisError;
-use dob_design::bounds::taylor_model::{ModelBox, Monomials, TaylorModel};
+use dob_design::bounds::taylor_model::observer::ObserverError;
+use dob_design::bounds::taylor_model::order::elimination_order;
+use dob_design::bounds::taylor_model::{
+    ModelBox, Monomials, ObserverCondition, TaylorEigen, TaylorModel,
+};
 use dob_design::dynamics::symbols::Q;
 use dob_design::dynamics::ClosedForm;
 use dob_design::expr::{Graph, Id, Interval, Ir, Label, Output, Shape, Var};
 use dob_design::rbd;
-use nalgebra::Vector3;
+use nalgebra::{DMatrix, Vector3};
 use proptest::prelude::*;
+use std::f64::consts::PI;
 
 /// Whether two enclosures share a point: both contain the exact value when both are sound.
 fn meet(a: Interval, b: Interval) -> bool {
@@ -322,10 +333,228 @@ fn the_remainder_shrinks_like_the_order_plus_one() {
     }
 }
 
+/// λmin and λmax of a symmetric matrix (floating point).
+fn extremes(m: DMatrix<f64>) -> (f64, f64) {
+    let e = m.symmetric_eigenvalues();
+    (e.min(), e.max())
+}
+
+/// The extremes of the eigenvalues of `mass(q2)` over a dense scan of q2 ∈ [−π, π].
+fn scan(mass: &dyn Fn(f64) -> DMatrix<f64>) -> (f64, f64) {
+    let n = 20_000;
+    (0..=n)
+        .map(|i| extremes(mass(-PI + 2.0 * PI * i as f64 / n as f64)))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (a, b)| {
+            (lo.min(a), hi.max(b))
+        })
+}
+
+fn settings(tolerance: f64) -> SearchSettings {
+    SearchSettings {
+        tolerance,
+        absolute: 0.0,
+        max_boxes: 20_000,
+        deadline: None,
+        seed: None,
+        decide: None,
+    }
+}
+
+/// The root box over the one coordinate M depends on (q2 for both robots): a full turn.
+fn full_turn(forms: &BoundForms) -> QBox {
+    assert_eq!(forms.joints(), &[1], "M depends on q2 only");
+    QBox::new(vec![-PI], vec![PI])
+}
+
+/// Certified λmin(M) and λmax(M) over the full turn, searched to a 0.5 % gap (no inertia floor:
+/// the models alone), against the dense scan: sound (the scan's values are attained, and are
+/// f64 eigenvalues of f64 matrices, within 1e-13 relative of the exact ones) and within 1 %.
+fn assert_eigen_bounds(forms: &BoundForms, mass: &dyn Fn(f64) -> DMatrix<f64>) {
+    let (lo, hi) = scan(mass);
+    let run = |extreme, sense| {
+        let objective = TaylorEigen::new(forms, extreme, 0.0, 4, 1e-3).unwrap();
+        search(
+            &objective,
+            full_turn(forms),
+            sense,
+            &settings(0.005),
+            &|_| {},
+        )
+    };
+    let min: SearchResult = run(Extreme::Smallest, Sense::Min);
+    assert!(min.converged, "{min:?}");
+    assert!(
+        min.certified <= lo * (1.0 + 1e-13),
+        "λmin {min:?} above the scan {lo}"
+    );
+    assert!(
+        min.certified >= 0.99 * lo,
+        "λmin {min:?} not within 1 % of {lo}"
+    );
+    let max = run(Extreme::Largest, Sense::Max);
+    assert!(max.converged, "{max:?}");
+    assert!(
+        max.certified >= hi * (1.0 - 1e-13),
+        "λmax {max:?} below the scan {hi}"
+    );
+    assert!(
+        max.certified <= 1.01 * hi,
+        "λmax {max:?} not within 1 % of {hi}"
+    );
+    assert_eq!(min, run(Extreme::Smallest, Sense::Min), "deterministic");
+}
+
+fn two_link() -> TwoLink {
+    TwoLink {
+        m1: 1.3,
+        m2: 0.9,
+        l1: 0.7,
+        lc1: 0.35,
+        lc2: 0.28,
+        i1: 0.06,
+        i2: 0.035,
+    }
+}
+
+/// Spong's M(q2) of the 2-link arm (Robot Modeling and Control, §7.4.2).
+fn two_link_mass(p: &TwoLink, q2: f64) -> DMatrix<f64> {
+    let c = q2.cos();
+    let m11 = p.m1 * p.lc1 * p.lc1
+        + p.m2 * (p.l1 * p.l1 + p.lc2 * p.lc2 + 2.0 * p.l1 * p.lc2 * c)
+        + p.i1
+        + p.i2;
+    let m12 = p.m2 * (p.lc2 * p.lc2 + p.l1 * p.lc2 * c) + p.i2;
+    let m22 = p.m2 * p.lc2 * p.lc2 + p.i2;
+    DMatrix::from_row_slice(2, 2, &[m11, m12, m12, m22])
+}
+
+#[test]
+fn two_link_eigenvalues_are_certified_within_one_percent() {
+    let p = two_link();
+    assert_eigen_bounds(&forms_of(&p.robot()), &|q2| two_link_mass(&p, q2));
+}
+
+/// The SCARA's M(q2) of controller.md §9 with the grouped parameters p1…p5.
+fn scara_mass(s: &Scara, q2: f64) -> DMatrix<f64> {
+    let [m1, m2, m3, m4] = s.m;
+    let (a1, a2, x1, x2) = (s.a1, s.a2, s.x1, s.x2);
+    let p1 = s.i.iter().sum::<f64>()
+        + m1 * x1 * x1
+        + m2 * (x2 * x2 + a1 * a1)
+        + (m3 + m4) * (a1 * a1 + a2 * a2);
+    let p2 = 2.0 * a1 * (x2 * m2 + a2 * (m3 + m4));
+    let p3 = m2 * x2 * x2 + a2 * a2 * (m3 + m4) + s.i[1] + s.i[2] + s.i[3];
+    let (p4, p5) = (m3 + m4, s.i[3]);
+    let c2 = q2.cos();
+    DMatrix::from_row_slice(
+        4,
+        4,
+        &[
+            p1 + p2 * c2,
+            p3 + 0.5 * p2 * c2,
+            0.0,
+            -p5,
+            p3 + 0.5 * p2 * c2,
+            p3,
+            0.0,
+            -p5,
+            0.0,
+            0.0,
+            p4,
+            0.0,
+            -p5,
+            -p5,
+            0.0,
+            p5,
+        ],
+    )
+}
+
+#[test]
+fn scara_eigenvalues_are_certified_within_one_percent() {
+    let s = Scara::paper();
+    assert_eigen_bounds(&forms_of(&s.robot()), &|q2| scara_mass(&s, q2));
+}
+
+/// The weighted observer condition on the 2-link arm, |q̇_i| ≤ 2: with αL = κ·diag(1, 0.2) the
+/// smallest λmin(αL + ½ q̇2 ∂M/∂q2) over a dense scan of q2 and both signs of q̇2 (only q2 enters
+/// M, so only q̇2 enters Ṁ) is positive for κ above a critical κ*. The search proves the
+/// condition at 1.2 κ* and refutes it (a sampled state where it fails) at 0.8 κ*.
+#[test]
+fn the_observer_condition_is_decided_on_the_two_link_arm() {
+    let p = two_link();
+    let forms = forms_of(&p.robot());
+    let v = 2.0;
+    // ∂M/∂q2 = −m2 l1 lc2 sin q2 · [[2, 1], [1, 0]].
+    let slope = |q2: f64| {
+        DMatrix::from_row_slice(2, 2, &[2.0, 1.0, 1.0, 0.0]) * (-p.m2 * p.l1 * p.lc2 * q2.sin())
+    };
+    let shape = DMatrix::from_diagonal(&nalgebra::DVector::from_vec(vec![1.0, 0.2]));
+    let margin = |kappa: f64| {
+        let n = 20_000;
+        (0..=n)
+            .flat_map(|i| [-1.0, 1.0].map(|sign| (i, sign)))
+            .map(|(i, sign)| {
+                let q2 = -PI + 2.0 * PI * i as f64 / n as f64;
+                extremes(&shape * kappa + slope(q2) * (0.5 * sign * v)).0
+            })
+            .fold(f64::INFINITY, f64::min)
+    };
+    // λmin is increasing in κ: bisect for the critical κ* with margin(κ*) = 0.
+    let (mut lo, mut hi) = (1e-6, 100.0);
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if margin(mid) > 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    let decide = |kappa: f64| {
+        let al = &shape * kappa;
+        let t = DMatrix::from_diagonal(&al.diagonal().map(|x| 1.0 / x.sqrt()));
+        let objective = ObserverCondition::new(&forms, &al, &t, &[v, v], 0.0, 4).unwrap();
+        let s = SearchSettings {
+            decide: Some(0.0),
+            tolerance: 0.0,
+            ..settings(0.0)
+        };
+        search(&objective, full_turn(&forms), Sense::Min, &s, &|_| {})
+    };
+    assert!(margin(1.2 * hi) > 0.0 && margin(0.8 * hi) < 0.0);
+    let proven = decide(1.2 * hi);
+    assert!(proven.converged && proven.certified >= 0.0, "{proven:?}");
+    let refuted = decide(0.8 * hi);
+    assert!(!refuted.converged && refuted.sampled < 0.0, "{refuted:?}");
+}
+
+/// On a serial chain the trailing blocks of M depend only on the distal joints, so the
+/// elimination order is tip first.
+#[test]
+fn serial_chains_are_eliminated_tip_first() {
+    let forms = forms_of(&example("arm_7dof"));
+    assert_eq!(elimination_order(&forms), vec![6, 5, 4, 3, 2, 1, 0]);
+}
+
 #[test]
 fn bad_inputs_are_errors() {
     assert_eq!(
         Monomials::new(17, 2).unwrap_err(),
         BasisError::TooManyDimensions { dims: 17 }
     );
+    let forms = forms_of(&two_link().robot());
+    let identity = DMatrix::<f64>::identity(2, 2);
+    let wrong = DMatrix::<f64>::identity(3, 3);
+    assert!(matches!(
+        ObserverCondition::new(&forms, &wrong, &identity, &[1.0, 1.0], 0.0, 4),
+        Err(ObserverError::Dimensions { rows: 3, .. })
+    ));
+    assert!(matches!(
+        ObserverCondition::new(&forms, &identity, &identity, &[1.0, -1.0], 0.0, 4),
+        Err(ObserverError::Speed { joint: 1, .. })
+    ));
+    assert!(matches!(
+        ObserverCondition::new(&forms, &identity, &identity, &[1.0], 0.0, 4),
+        Err(ObserverError::Speeds { count: 1, dof: 2 })
+    ));
 }

@@ -16,13 +16,23 @@
 //! * [`frame`]: one box, its half-widths and monomial magnitudes, and the rounding bounds;
 //! * [`model`]: the [`TaylorModel`] value, a [`crate::expr::Domain`] of the one evaluator, with
 //!   rigorous arithmetic (f64 coefficients, every rounding error bounded into R) and its range;
-//! * [`series`]: sin, cos, 1/v and √v by Taylor series with the Lagrange remainder.
+//! * [`series`]: sin, cos, 1/v and √v by Taylor series with the Lagrange remainder;
+//! * [`pivots`]: Sylvester's test on LDLᵀ pivots in Taylor models, in the elimination order
+//!   of [`order`] (tip first);
+//! * [`eigen`]: [`TaylorEigen`], the branch-and-bound objective of λmin(M) and λmax(M);
+//! * [`observer`]: [`ObserverCondition`], the decision of αL + ½Ṁ(q, q̇) ≻ 0 on a box.
 
+pub mod eigen;
 pub mod frame;
 pub mod model;
 pub mod monomials;
+pub mod observer;
+pub mod order;
+pub mod pivots;
 mod series;
 
+pub use eigen::TaylorEigen;
 pub use frame::ModelBox;
 pub use model::TaylorModel;
 pub use monomials::{BasisError, Monomials};
+pub use observer::ObserverCondition;

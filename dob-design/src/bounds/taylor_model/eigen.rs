@@ -1,0 +1,190 @@
+//! λmin(M(q)) and λmax(M(q)) over a box by Taylor models: the branch-and-bound objective
+//! behind Mm ≤ λmin(M) and λmax(M) ≤ MM of controller.md §5.
+//!
+//! On a box X, with the Taylor models of the lower triangle of M evaluated once:
+//! 1. a first certified bound from the rotated trailing-Schur bound of [`crate::bounds::eigen`]
+//!    on the models (with the inertia floor under it for λmin), and the centre's eigenvalue
+//!    λ_c, which bounds the extremum from the other side (a sampled value);
+//! 2. Sylvester's test ([`super::pivots`], tip first: [`super::order`]) on M − sI (λmin(M) > s on X when its pivots are
+//!    positive) or on sI − M (λmax(M) < s), with s a constant of the models, tried first at
+//!    λ_c less the wanted precision, then ever further from λ_c (4× per step) until proven
+//!    or the first bound is met, then by bisection between the last proven and the last
+//!    failed shift until they are within the precision.
+//!
+//! The split suggested is the box side that contributes most to the model of the first
+//! pivot that failed.
+
+use super::frame::ModelBox;
+use super::model::TaylorModel;
+use super::monomials::{BasisError, Monomials};
+use super::order::elimination_order;
+use super::pivots::positive_definite;
+use crate::bounds::eigen::{extreme_eigenvalue, Extreme};
+use crate::bounds::forms::{BoundForms, Form, QBox};
+use crate::bounds::search::{BoxBound, BoxObjective};
+use crate::expr::Interval;
+use nalgebra::DMatrix;
+
+/// Sylvester tests per box at most.
+const MAX_TESTS: usize = 24;
+
+/// λmin(M) or λmax(M) over boxes, in Taylor models (module documentation).
+pub struct TaylorEigen<'a> {
+    forms: &'a BoundForms,
+    extreme: Extreme,
+    floor: f64,
+    precision: f64,
+    monomials: Monomials,
+    order: Vec<usize>,
+}
+
+impl<'a> TaylorEigen<'a> {
+    /// The objective for `extreme` with Taylor models of `order` in the joints of `forms`.
+    /// `floor` is a lower bound of λmin valid everywhere ([`crate::bounds::inertia_floor`];
+    /// unused for λmax); `precision` is the relative width, to |λ_c|, at which a box's
+    /// bisection stops.
+    pub fn new(
+        forms: &'a BoundForms,
+        extreme: Extreme,
+        floor: f64,
+        order: usize,
+        precision: f64,
+    ) -> Result<TaylorEigen<'a>, BasisError> {
+        Ok(TaylorEigen {
+            forms,
+            extreme,
+            floor,
+            precision,
+            monomials: Monomials::new(forms.joints().len(), order)?,
+            order: elimination_order(forms),
+        })
+    }
+
+    /// The basis of the models.
+    pub fn monomials(&self) -> &Monomials {
+        &self.monomials
+    }
+
+    /// +1 for λmin, −1 for λmax: the orientation in which a larger shift is a better bound.
+    fn sign(&self) -> f64 {
+        match self.extreme {
+            Extreme::Smallest => 1.0,
+            Extreme::Largest => -1.0,
+        }
+    }
+}
+
+/// Position of entry (i, j) in a lower triangle stored row by row.
+pub(super) fn lower(i: usize, j: usize) -> usize {
+    let (a, b) = if j <= i { (i, j) } else { (j, i) };
+    a * (a + 1) / 2 + b
+}
+
+/// The symmetric matrix of a lower triangle stored row by row.
+fn symmetric(n: usize, triangle: &[f64]) -> DMatrix<f64> {
+    DMatrix::from_fn(n, n, |i, j| triangle[lower(i, j)])
+}
+
+/// The index of the largest width (`None` when all are zero).
+pub(super) fn widest(widths: &[f64]) -> Option<usize> {
+    widths
+        .iter()
+        .enumerate()
+        .filter(|(_, &w)| w > 0.0)
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .map(|(l, _)| l)
+}
+
+impl BoxObjective for TaylorEigen<'_> {
+    fn bound(&self, b: &QBox) -> BoxBound {
+        let n = self.forms.dof();
+        let sign = self.sign();
+        let frame = ModelBox::new(&self.monomials, b);
+        let mass = self.mass_models(&frame);
+        let centre = symmetric(n, &self.forms.at(Form::Mass, &b.centre())[0]);
+        // The Schur bound reads the lower triangle only.
+        let entries: Vec<TaylorModel> = (0..n * n)
+            .map(|e| {
+                let (i, j) = (e / n, e % n);
+                if j <= i {
+                    mass[lower(i, j)].clone()
+                } else {
+                    TaylorModel::constant(Interval::point(0.0))
+                }
+            })
+            .collect();
+        let schur = extreme_eigenvalue(&entries, &centre, self.extreme);
+        let sampled = schur.at_centre;
+        let floor = match self.extreme {
+            Extreme::Smallest => self.floor,
+            Extreme::Largest => f64::NEG_INFINITY,
+        };
+        // Oriented: prove sign·λ > x for x as large as possible, up to sign·λ_c.
+        let mut proven = (sign * schur.bound).max(floor);
+        let mut split = schur.split;
+        if !sampled.is_finite() {
+            return BoxBound {
+                certified: sign * proven,
+                sampled,
+                split,
+            };
+        }
+        let target = sign * sampled;
+        let tolerance = self.precision * sampled.abs();
+        let test = |x: f64| {
+            let s = sign * x;
+            positive_definite(&self.order, |i, j| {
+                let m = mass[lower(i, j)].clone();
+                let shifted = if i == j {
+                    m - TaylorModel::constant(Interval::point(s))
+                } else {
+                    m
+                };
+                shifted.scaled(sign)
+            })
+        };
+        // The ladder from λ_c outwards until a shift is proven, then bisection.
+        let mut failed = target;
+        let mut step = tolerance;
+        let mut ladder = true;
+        for _ in 0..MAX_TESTS {
+            if failed - proven <= tolerance {
+                break;
+            }
+            ladder &= target - step > proven;
+            let x = if ladder {
+                target - step
+            } else {
+                proven + (failed - proven) / 2.0
+            };
+            match test(x) {
+                Ok(()) => {
+                    proven = x;
+                    ladder = false;
+                }
+                Err(e) => {
+                    split = widest(&e.pivot.lane_widths()).or(split);
+                    failed = x;
+                    step *= 4.0;
+                }
+            }
+        }
+        BoxBound {
+            certified: sign * proven,
+            sampled,
+            split,
+        }
+    }
+}
+
+impl TaylorEigen<'_> {
+    /// The models of M's lower triangle over the box of `frame`.
+    pub fn mass_models<'b>(&self, frame: &'b ModelBox<'b>) -> Vec<TaylorModel<'b>> {
+        let lanes: Vec<TaylorModel> = (0..frame.monomials().dims())
+            .map(|l| TaylorModel::variable(frame, l))
+            .collect();
+        self.forms
+            .eval_in(Form::Mass, |l| lanes[l].clone())
+            .swap_remove(0)
+    }
+}

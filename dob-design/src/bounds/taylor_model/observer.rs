@@ -1,0 +1,308 @@
+//! The weighted observer condition of controller.md §6b, αL + ½Ṁ(q, q̇) ≻ 0 on R, decided box
+//! by box in Taylor models.
+//!
+//! Ṁ(q, q̇) = Σ_k q̇_k ∂M/∂q_k is linear in q̇, so λmin(αL + ½Ṁ(q, ·)) is concave and its minimum
+//! over the velocity box is attained at a vertex (§6); αL + ½Ṁ(q, v) and αL + ½Ṁ(q, −v)
+//! differ, so every one of the 2^m vertices counts (m the joints M depends on: the others do
+//! not enter Ṁ). With a constant symmetric nonsingular T (≈ (αL)^(−1/2), which makes the
+//! matrix ≈ I and its pivots well conditioned), the quantity decided is
+//!
+//! ```text
+//! f(q, v) = λmin(W + Σ_k v_k E_k(q)),   W = T(αL)T,   E_k = ½ T (∂M/∂q_k) T,
+//! ```
+//!
+//! congruent to αL + ½Ṁ, so f > 0 exactly when the condition holds (Sylvester's law of
+//! inertia). On a box X, with ∂M/∂q_k in Taylor models once and E_k formed from them:
+//! 1. the sampled value: f at the box centre, for every vertex (floating point), the vertices
+//!    then taken worst first;
+//! 2. a bound for every velocity at once: λmin of the interval matrix W + Σ_k [−v̄_k, v̄_k]·E_k(X)
+//!    ([`lambda_min_lower`]), which decides easy boxes outright and stays valid for vertices not
+//!    examined;
+//! 3. per vertex v: the interval matrix W + Σ_k v_k·E_k(X) of the entries' ranges (cheap), then,
+//!    when that is not enough, the Taylor models of W + Σ_k v_k E_k − θI and Sylvester's test
+//!    on their pivots ([`super::pivots`]), which proves f > θ at every q of the box;
+//! 4. the first vertex that fails stops the box: its certified bound is the smaller of that
+//!    vertex's interval bound and the bound of step 2, and the split suggested is the side
+//!    contributing most to the pivot that failed.
+//!
+//! So a box's certified value is a lower bound of f over the box and every vertex, and it
+//! reaches the threshold θ exactly when every vertex is proven: run the search with
+//! `decide: Some(θ)`.
+
+use super::eigen::{lower, widest};
+use super::frame::ModelBox;
+use super::model::TaylorModel;
+use super::monomials::{BasisError, Monomials};
+use super::order::elimination_order;
+use super::pivots::positive_definite;
+use crate::bounds::forms::{BoundForms, Form, QBox};
+use crate::bounds::interval_matrix::{lambda_min_lower, SymmetricIntervalMatrix};
+use crate::bounds::search::{BoxBound, BoxObjective};
+use crate::expr::Interval;
+use nalgebra::{DMatrix, SymmetricEigen};
+
+/// Joints whose velocities the condition may enumerate (2^12 = 4096 vertices).
+pub const MAX_VELOCITY_JOINTS: usize = 12;
+
+/// Sweeps allowed to the floating-point eigensolver per dimension (it has no limit of its own).
+const SWEEPS_PER_ROW: usize = 30;
+
+/// Why the condition cannot be set up.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ObserverError {
+    #[error(transparent)]
+    Basis(#[from] BasisError),
+    #[error("the {what} is {rows}×{cols}, the robot has {dof} joints")]
+    Dimensions {
+        what: &'static str,
+        rows: usize,
+        cols: usize,
+        dof: usize,
+    },
+    #[error("{count} velocity bounds for {dof} joints")]
+    Speeds { count: usize, dof: usize },
+    #[error("the velocity bound of joint {joint} is {value}, not finite and non-negative")]
+    Speed { joint: usize, value: f64 },
+    #[error(
+        "Ṁ depends on {joints} joint velocities: at most {MAX_VELOCITY_JOINTS} can be enumerated"
+    )]
+    TooManyVertices { joints: usize },
+}
+
+/// A linear combination Σ c·x of point coefficients and values.
+type Combination<X> = dyn Fn(&mut dyn Iterator<Item = (f64, &X)>) -> X;
+
+/// The decision of αL + ½Ṁ ≻ 0 over boxes (module documentation).
+pub struct ObserverCondition<'a> {
+    forms: &'a BoundForms,
+    scaling: DMatrix<f64>,
+    /// W = T(αL)T, enclosed.
+    weighted_gain: SymmetricIntervalMatrix,
+    /// v̄_k of the joints M depends on, in the order of [`BoundForms::joints`].
+    speeds: Vec<f64>,
+    threshold: f64,
+    monomials: Monomials,
+    order: Vec<usize>,
+}
+
+impl<'a> ObserverCondition<'a> {
+    /// The condition for the gain `alpha_l` = αL (symmetric), the scaling `scaling` = T
+    /// (symmetric, nonsingular: any such T is sound), the velocity bounds `qd_max` (one per
+    /// joint: |q̇_i| ≤ v̄_i), the threshold θ to prove f above, and Taylor models of `order`.
+    pub fn new(
+        forms: &'a BoundForms,
+        alpha_l: &DMatrix<f64>,
+        scaling: &DMatrix<f64>,
+        qd_max: &[f64],
+        threshold: f64,
+        order: usize,
+    ) -> Result<ObserverCondition<'a>, ObserverError> {
+        let n = forms.dof();
+        for (what, m) in [("gain αL", alpha_l), ("scaling T", scaling)] {
+            if m.shape() != (n, n) {
+                return Err(ObserverError::Dimensions {
+                    what,
+                    rows: m.nrows(),
+                    cols: m.ncols(),
+                    dof: n,
+                });
+            }
+        }
+        if qd_max.len() != n {
+            return Err(ObserverError::Speeds {
+                count: qd_max.len(),
+                dof: n,
+            });
+        }
+        if let Some((joint, &value)) = qd_max
+            .iter()
+            .enumerate()
+            .find(|(_, v)| !(v.is_finite() && **v >= 0.0))
+        {
+            return Err(ObserverError::Speed { joint, value });
+        }
+        let joints = forms.joints();
+        if joints.len() > MAX_VELOCITY_JOINTS {
+            return Err(ObserverError::TooManyVertices {
+                joints: joints.len(),
+            });
+        }
+        // The hull of both triangles encloses the symmetric part of a rounded αL.
+        let gain = SymmetricIntervalMatrix::from_lower_fn(n, |i, j| {
+            let (a, b) = (alpha_l[(i, j)], alpha_l[(j, i)]);
+            Interval::new(a.min(b), a.max(b))
+        });
+        Ok(ObserverCondition {
+            forms,
+            scaling: scaling.clone(),
+            weighted_gain: gain.congruence(scaling),
+            speeds: joints.iter().map(|&j| qd_max[j]).collect(),
+            threshold,
+            monomials: Monomials::new(joints.len(), order)?,
+            order: elimination_order(forms),
+        })
+    }
+
+    /// The velocity vertices: bit k of the index set gives −v̄_k.
+    fn vertices(&self) -> impl Iterator<Item = Vec<f64>> + '_ {
+        let m = self.speeds.len();
+        (0..1usize << m).map(move |bits| {
+            (0..m)
+                .map(|k| {
+                    if (bits >> k) & 1 == 1 {
+                        -self.speeds[k]
+                    } else {
+                        self.speeds[k]
+                    }
+                })
+                .collect()
+        })
+    }
+
+    /// ½ T S T for a symmetric S given by its lower triangle, in any linear combination
+    /// `combine(terms)` = Σ c·x of point coefficients and entries; the lower triangle.
+    fn congruence<X: Clone>(&self, s: &[X], combine: &Combination<X>) -> Vec<X> {
+        let n = self.forms.dof();
+        let t = &self.scaling;
+        let entry = |i: usize, j: usize| &s[lower(i, j)];
+        // Y = S T (row-major, n × n), then ½ TᵀY, lower triangle; zero coefficients skipped.
+        let y: Vec<X> = (0..n * n)
+            .map(|e| {
+                let (i, j) = (e / n, e % n);
+                combine(
+                    &mut (0..n)
+                        .filter(|&k| t[(k, j)] != 0.0)
+                        .map(|k| (t[(k, j)], entry(i, k))),
+                )
+            })
+            .collect();
+        (0..n)
+            .flat_map(|i| (0..=i).map(move |j| (i, j)))
+            .map(|(i, j)| {
+                combine(
+                    &mut (0..n)
+                        .filter(|&k| t[(k, i)] != 0.0)
+                        .map(|k| (0.5 * t[(k, i)], &y[k * n + j])),
+                )
+            })
+            .collect()
+    }
+}
+
+/// Σ c·x in floating point.
+fn point_sum(terms: &mut dyn Iterator<Item = (f64, &f64)>) -> f64 {
+    terms.fold(0.0, |acc, (c, x)| acc + c * x)
+}
+
+/// Σ c·x in Taylor models.
+fn model_sum<'b>(terms: &mut dyn Iterator<Item = (f64, &TaylorModel<'b>)>) -> TaylorModel<'b> {
+    terms.fold(
+        TaylorModel::constant(Interval::point(0.0)),
+        |acc, (c, x)| acc.add_scaled(c, x),
+    )
+}
+
+/// λmin of a symmetric point matrix (floating point: a sampled value; NaN if it fails).
+fn lambda_min(a: DMatrix<f64>) -> f64 {
+    let n = a.nrows();
+    SymmetricEigen::try_new(a, f64::EPSILON, SWEEPS_PER_ROW * n.max(1))
+        .map_or(f64::NAN, |e| e.eigenvalues.min())
+}
+
+impl BoxObjective for ObserverCondition<'_> {
+    fn bound(&self, b: &QBox) -> BoxBound {
+        let n = self.forms.dof();
+        let w = &self.weighted_gain;
+        // Sampled: every vertex at the centre, in floating point.
+        let centre_slopes = self.forms.at(Form::MassSlopes, &b.centre());
+        let centre_e: Vec<Vec<f64>> = centre_slopes
+            .iter()
+            .map(|s| self.congruence(s, &point_sum))
+            .collect();
+        let w_mid = w.midpoint();
+        let mut vertices: Vec<(f64, Vec<f64>)> = self
+            .vertices()
+            .map(|v| {
+                let a = DMatrix::from_fn(n, n, |i, j| {
+                    w_mid[(i, j)]
+                        + v.iter()
+                            .zip(&centre_e)
+                            .map(|(vk, e)| vk * e[lower(i, j)])
+                            .sum::<f64>()
+                });
+                (lambda_min(a), v)
+            })
+            .collect();
+        vertices.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let sampled = vertices.first().map_or(f64::INFINITY, |v| v.0);
+        // The Taylor models of E_k = ½ T ∂M/∂q_k T.
+        let frame = ModelBox::new(&self.monomials, b);
+        let lanes: Vec<TaylorModel> = (0..b.dims())
+            .map(|l| TaylorModel::variable(&frame, l))
+            .collect();
+        let slopes = self.forms.eval_in(Form::MassSlopes, |l| lanes[l].clone());
+        let e: Vec<Vec<TaylorModel>> = slopes
+            .iter()
+            .map(|s| self.congruence(s, &model_sum))
+            .collect();
+        let ranges: Vec<Vec<Interval>> = e
+            .iter()
+            .map(|ek| ek.iter().map(|x| x.range()).collect())
+            .collect();
+        let interval_bound = |speeds: &mut dyn Iterator<Item = Interval>| {
+            let speeds: Vec<Interval> = speeds.collect();
+            lambda_min_lower(&SymmetricIntervalMatrix::from_lower_fn(n, |i, j| {
+                speeds
+                    .iter()
+                    .zip(&ranges)
+                    .fold(w.get(i, j), |acc, (&v, r)| acc + v * r[lower(i, j)])
+            }))
+        };
+        let everywhere =
+            interval_bound(&mut self.speeds.iter().map(|&s| Interval { lo: -s, hi: s }));
+        if everywhere >= self.threshold {
+            return BoxBound {
+                certified: everywhere,
+                sampled,
+                split: None,
+            };
+        }
+        let mut certified = f64::INFINITY;
+        for (_, v) in &vertices {
+            let cheap = interval_bound(&mut v.iter().map(|&x| Interval::point(x)));
+            if cheap >= self.threshold {
+                certified = certified.min(cheap);
+                continue;
+            }
+            let theta = TaylorModel::constant(Interval::point(self.threshold));
+            let proof = positive_definite(&self.order, |i, j| {
+                let entry = v
+                    .iter()
+                    .zip(&e)
+                    .fold(TaylorModel::constant(w.get(i, j)), |acc, (&vk, ek)| {
+                        acc.add_scaled(vk, &ek[lower(i, j)])
+                    });
+                if i == j {
+                    entry - theta.clone()
+                } else {
+                    entry
+                }
+            });
+            match proof {
+                Ok(()) => certified = certified.min(self.threshold),
+                Err(failure) => {
+                    return BoxBound {
+                        certified: cheap.min(everywhere),
+                        sampled,
+                        split: widest(&failure.pivot.lane_widths()),
+                    }
+                }
+            }
+        }
+        BoxBound {
+            certified,
+            sampled,
+            split: None,
+        }
+    }
+}
