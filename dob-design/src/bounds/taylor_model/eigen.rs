@@ -130,7 +130,7 @@ impl BoxObjective for TaylorEigen<'_> {
             };
         }
         let target = sign * sampled;
-        let tolerance = self.precision * sampled.abs();
+        let tolerance = (self.precision * sampled.abs()).max(f64::MIN_POSITIVE);
         let test = |x: f64| {
             let s = sign * x;
             positive_definite(&self.order, |i, j| {

@@ -6,9 +6,8 @@
 //! the articulated-body factorisation): the light wrist pivots, on which λmin(M) hinges, are
 //! then Taylor models in one or two variables and stay tight on wide boxes, and only the heavy
 //! proximal pivots, far from zero, carry every variable. Eliminating from the root instead puts
-//! every variable into every pivot from the first one on. On the 7-DOF example arm at
-//! s = λmin(centre) − 7 %, root first proves λmin(M) > s on boxes of 0.18 rad per side, tip
-//! first on boxes of 0.36 rad.
+//! every variable into every pivot from the first one on: on the 7-DOF example arm, tip first
+//! proves λmin(M) close to the centre's value on boxes about twice as wide as root first.
 //!
 //! The dependence is structural: the lowered form of M evaluated in [`Support`], the set of box
 //! variables a value depends on.
