@@ -18,9 +18,10 @@
 //! 2. a bound for every velocity at once: λmin of the interval matrix W + Σ_k [−v̄_k, v̄_k]·E_k(X)
 //!    ([`lambda_min_lower`]), which decides easy boxes outright and stays valid for vertices not
 //!    examined;
-//! 3. per vertex v: the interval matrix W + Σ_k v_k·E_k(X) of the entries' ranges (cheap), then,
-//!    when that is not enough, the Taylor models of W + Σ_k v_k E_k − θI and Sylvester's test
-//!    on their pivots ([`super::pivots`]), which proves f > θ at every q of the box;
+//! 3. per vertex v: the interval matrix W + Σ_k v_k·E_k(X) of the entries' ranges (cheapest),
+//!    then that of the ranges of the models of W + Σ_k v_k E_k (tighter: the cancellations
+//!    between the E_k are kept), and, when neither is enough, Sylvester's test on the pivots of
+//!    those models less θI ([`super::pivots`]), which proves f > θ at every q of the box;
 //! 4. the first vertex that fails stops the box: its certified bound is the smaller of that
 //!    vertex's interval bound and the bound of step 2, and the split suggested is the side
 //!    contributing most to the pivot that failed.
@@ -274,14 +275,29 @@ impl BoxObjective for ObserverCondition<'_> {
                 certified = certified.min(cheap);
                 continue;
             }
+            // The models of W + Σ_k v_k E_k, whose ranges keep the cancellations between the
+            // E_k that the sum of their separate ranges loses.
+            let a: Vec<TaylorModel> = (0..n)
+                .flat_map(|i| (0..=i).map(move |j| (i, j)))
+                .map(|(i, j)| {
+                    v.iter()
+                        .zip(&e)
+                        .fold(TaylorModel::constant(w.get(i, j)), |acc, (&vk, ek)| {
+                            acc.add_scaled(vk, &ek[lower(i, j)])
+                        })
+                })
+                .collect();
+            let combined = lambda_min_lower(&SymmetricIntervalMatrix::from_lower_fn(n, |i, j| {
+                a[lower(i, j)].range()
+            }));
+            let cheap = cheap.max(combined);
+            if cheap >= self.threshold {
+                certified = certified.min(cheap);
+                continue;
+            }
             let theta = TaylorModel::constant(Interval::point(self.threshold));
             let proof = positive_definite(&self.order, |i, j| {
-                let entry = v
-                    .iter()
-                    .zip(&e)
-                    .fold(TaylorModel::constant(w.get(i, j)), |acc, (&vk, ek)| {
-                        acc.add_scaled(vk, &ek[lower(i, j)])
-                    });
+                let entry = a[lower(i, j)].clone();
                 if i == j {
                     entry - theta.clone()
                 } else {
