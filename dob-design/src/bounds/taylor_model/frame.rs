@@ -11,10 +11,11 @@
 //! the smallest subnormal, a sum of two coefficients errs by at most u times the exact
 //! result, a product by u times it plus η/2 (gradual underflow), and an inner product of P
 //! terms by γ_P = Pu/(1 − Pu) times the sum of the absolute products plus Pη/2 (Higham,
-//! *Accuracy and Stability of Numerical Algorithms*, §3.1). The weights W = Σ_α |c_α|·m_α
-//! these bounds multiply are themselves computed in f64 and inflated: a sum of N non-negative
-//! rounded products exceeds its computed value by at most a factor 1 + 2(N + 1)u plus Nη
-//! (Higham eq. (3.5) for each product, (4.4) for the sum, both with Nu ≤ ¼).
+//! *Accuracy and Stability of Numerical Algorithms*, ch. 2–3). The weights W = Σ_α |c_α|·m_α
+//! these bounds multiply are themselves computed in f64 and inflated: each product |c_α|·m_α
+//! is rounded by a factor within 1 ± u (plus η/2), and a floating-point sum of N non-negative
+//! terms is within a factor 1 ± γ_(N−1) of the exact one, so the exact weight is at most the
+//! computed one plus Nη, times 1 + 2(N + 1)u (for Nu ≤ ¼).
 
 use super::monomials::Monomials;
 use crate::bounds::forms::QBox;

@@ -355,7 +355,8 @@ impl<'b> TaylorModel<'b> {
 }
 
 /// The degree parts of the coefficients `c` on `frame`; with `univariate_apart`, without the
-/// degree-1 monomials and the squares Δ_l² (which [`TaylorModel::range`] bounds exactly).
+/// degree-1 monomials and the squares Δ_l² (which [`TaylorModel::range`] bounds exactly; the
+/// weight then leaves them out too).
 fn spread(frame: &ModelBox, c: &[f64], univariate_apart: bool) -> Spread {
     let m = frame.monomials();
     let magnitudes = frame.magnitudes();
