@@ -14,7 +14,8 @@ use super::forms::{BoundForms, QBox};
 use super::inertia_floor::inertia_floor;
 use super::objectives::{Extreme, MassEigen, RateMatrix, VelocityNorm};
 use super::sampled::SampledBounds;
-use super::search::{search, BoxObjective, SearchResult, SearchSettings};
+use super::search::{search, BoxObjective, SearchResult, SearchSettings, Tighter};
+use super::taylor_model::TaylorEigen;
 use super::Sense;
 use crate::region::Region;
 use crate::robot::{Coord, Robot};
@@ -137,6 +138,36 @@ pub fn root_box(forms: &BoundForms, region: &Region) -> QBox {
     QBox::new(lo, hi)
 }
 
+/// Order of the Taylor models of M, and the relative precision at which a box's eigenvalue
+/// bound stops improving ([`TaylorEigen`]).
+const MODEL_ORDER: usize = 4;
+const MODEL_PRECISION: f64 = 2.5e-3;
+
+/// The bound of an extreme eigenvalue of M on a box: the tighter of the centred and
+/// second-order forms of [`MassEigen`] and the Taylor models of [`TaylorEigen`] (the latter
+/// win on the wide boxes of many joints), or the former alone when the robot has too many
+/// joints for a model basis.
+fn mass_eigen<'a>(
+    forms: &'a BoundForms,
+    extreme: Extreme,
+    sense: Sense,
+    floor: f64,
+) -> Box<dyn BoxObjective + 'a> {
+    let forms_only = MassEigen {
+        forms,
+        extreme,
+        floor,
+    };
+    match TaylorEigen::new(forms, extreme, floor, MODEL_ORDER, MODEL_PRECISION) {
+        Ok(models) => Box::new(Tighter {
+            sense,
+            first: forms_only,
+            second: models,
+        }),
+        Err(_) => Box::new(forms_only),
+    }
+}
+
 /// The five bounds over `region`. `floor` is a lower bound of λmin(M) valid everywhere
 /// ([`super::inertia_floor`]). `progress(name, partial)` is called as each search goes.
 pub fn certified_bounds(
@@ -156,21 +187,13 @@ pub fn certified_bounds(
     let jobs: [(BoundName, Box<dyn BoxObjective + '_>, Sense, f64); 5] = [
         (
             BoundName::MEigMin,
-            Box::new(MassEigen {
-                forms,
-                extreme: Extreme::Smallest,
-                floor,
-            }),
+            mass_eigen(forms, Extreme::Smallest, Sense::Min, floor),
             Sense::Min,
             sampled.m_eig_min.value,
         ),
         (
             BoundName::MEigMax,
-            Box::new(MassEigen {
-                forms,
-                extreme: Extreme::Largest,
-                floor,
-            }),
+            mass_eigen(forms, Extreme::Largest, Sense::Max, floor),
             Sense::Max,
             sampled.m_eig_max.value,
         ),

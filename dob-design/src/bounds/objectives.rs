@@ -1,5 +1,5 @@
 //! The quantities the certificate bounds over R (controller.md §5, §6b), as branch-and-bound
-//! [`Objective`]s over boxes of joint positions.
+//! [`BoxObjective`](super::search::BoxObjective)s over boxes of joint positions.
 //!
 //! * [`MassEigen`]: λmin(M) (for Mm) or λmax(M) (for MM).
 //! * [`VelocityNorm`]: the largest spectral norm over the velocity box of a matrix linear in

@@ -41,6 +41,35 @@ pub trait BoxObjective: Sync {
     fn bound(&self, b: &QBox) -> BoxBound;
 }
 
+/// Two objectives bounding the same quantity, box by box the tighter certified bound (and
+/// its split) with the better sampled value: sound whenever both are.
+pub struct Tighter<A, B> {
+    pub sense: Sense,
+    pub first: A,
+    pub second: B,
+}
+
+impl<A: BoxObjective, B: BoxObjective> BoxObjective for Tighter<A, B> {
+    fn bound(&self, b: &QBox) -> BoxBound {
+        let (x, y) = (self.first.bound(b), self.second.bound(b));
+        let (best, sampled) = match self.sense {
+            Sense::Min => (
+                if y.certified > x.certified { y } else { x },
+                x.sampled.min(y.sampled),
+            ),
+            Sense::Max => (
+                if y.certified < x.certified { y } else { x },
+                x.sampled.max(y.sampled),
+            ),
+        };
+        BoxBound {
+            certified: best.certified,
+            sampled,
+            split: best.split,
+        }
+    }
+}
+
 /// When the search stops.
 #[derive(Clone, Copy, Debug)]
 pub struct SearchSettings {

@@ -75,7 +75,7 @@ pub struct Certificate {
     pub holds: bool,
     /// ρ: V̇ ≤ −2ρV₀ (module documentation).
     pub decay_rate: f64,
-    /// Every start with ‖[z1; z2; τ̃d; η̃](0)‖ ≤ r0 stays in R.
+    /// Every start with ‖(z1, z2, τ̃d, η̃)(0)‖ ≤ r0 stays in R.
     pub r0: f64,
     pub conditions: Vec<Condition>,
     pub lyapunov: LyapunovRange,

@@ -9,7 +9,9 @@
 //!   from the branch and bound of [`crate::bounds::objectives::VelocityNorm`]:
 //!   αL = T⁻¹WT⁻¹ ⪰ (1 − η)T⁻² and ½Ṁ ⪰ −νT⁻², so αL + ½Ṁ ⪰ ((1 − η) − ν)T⁻² ≻ 0 whenever
 //!   the value (1 − η) − ν is positive. Scaling L by s scales ν by 1/s: the condition's
-//!   boundary is at s = ν/(1 − η).
+//!   boundary is at s = ν/(1 − η). Both are lower bounds of f = λmin(T(αL + ½Ṁ)T) over R; when
+//!   the norm bound cannot prove f > 0 (it adds up the worst velocity directions one by one),
+//!   Taylor models decide f > θ box by box and vertex by vertex ([`observer_value`]).
 //!
 //! Decay: with p = λmin(P) and ℓ = ((1 − η) − ν)·λmin(T⁻²) ≤ λmin(αL + ½Ṁ),
 //! −V̇ ≥ p(‖z1‖² + ‖z2‖²) + αℓ‖w‖² and V₀ ≤ ½ε‖z1‖² + ½γMM‖z2‖² + ½αMM‖w‖², so
@@ -17,11 +19,12 @@
 
 use super::attraction::eigen_range;
 use super::condition::{Condition, ConditionName, Evidence, Relation};
-use super::{Conditions, Inputs};
+use super::{CertificateSettings, Conditions, Inputs};
 use crate::bounds::certified::root_box;
 use crate::bounds::interval_matrix::{lambda_min_lower, SymmetricIntervalMatrix};
 use crate::bounds::objectives::{RateMatrix, VelocityNorm};
 use crate::bounds::search::{search, SearchSettings};
+use crate::bounds::taylor_model::ObserverCondition;
 use crate::bounds::Sense;
 use crate::expr::Interval;
 use nalgebra::DMatrix;
@@ -101,10 +104,68 @@ pub fn observer_terms(inputs: &Inputs) -> ObserverTerms {
     }
 }
 
+/// Share of the certificate's budget for the norm search of ν; the rest goes to the
+/// Taylor-model decision when the norm bound does not prove the condition.
+const NORM_SHARE: f64 = 1.0 / 3.0;
+
+/// The observer condition's certified value, a lower bound of min over R of
+/// f = λmin(T(αL + ½Ṁ)T): (1 − η) − ν from the norm search, and when that does not prove
+/// f > 0 while the sampled states do not refute it, the better of that and the Taylor-model
+/// decision of f > θ with θ half the sampled minimum
+/// ([`crate::bounds::taylor_model::observer`]): the norm bound adds up the worst cases of the
+/// velocity directions, the models keep their cancellations. Also the sampled minimum.
+fn observer_value(inputs: &Inputs, terms: &ObserverTerms, deadline: Instant) -> (f64, f64) {
+    let p = Interval::point;
+    let by_norm = (p(terms.one_minus_eta) - p(terms.nu)).lo;
+    let sampled = terms.one_minus_eta - terms.nu_sampled;
+    if by_norm > 0.0 || sampled.is_nan() || sampled <= 0.0 {
+        return (by_norm, sampled);
+    }
+    let g = inputs.gains;
+    let qd_max: Vec<f64> = inputs.region.joints().iter().map(|j| j.qd_max()).collect();
+    let Ok(objective) = ObserverCondition::new(
+        inputs.forms,
+        &(g.l() * g.alpha()),
+        &observer_scaling(inputs),
+        &qd_max,
+        0.5 * sampled,
+        MODEL_ORDER,
+    ) else {
+        return (by_norm, sampled);
+    };
+    let settings = SearchSettings {
+        tolerance: 0.0,
+        absolute: 0.0,
+        max_boxes: inputs.settings.max_boxes,
+        deadline: Some(deadline),
+        seed: None,
+        decide: Some(0.5 * sampled),
+    };
+    let r = search(
+        &objective,
+        root_box(inputs.forms, inputs.region),
+        Sense::Min,
+        &settings,
+        &|_| {},
+    );
+    (by_norm.max(r.certified), sampled.min(r.sampled))
+}
+
+/// Order of the Taylor models of the observer decision.
+const MODEL_ORDER: usize = 4;
+
 impl Conditions for Weighted {
     fn conditions(&self, inputs: &Inputs) -> Vec<Condition> {
-        let o = observer_terms(inputs);
-        let lmi = (Interval::point(o.one_minus_eta) - Interval::point(o.nu)).lo;
+        let start = Instant::now();
+        let norm_inputs = Inputs {
+            settings: &CertificateSettings {
+                budget: inputs.settings.budget.mul_f64(NORM_SHARE),
+                ..*inputs.settings
+            },
+            ..*inputs
+        };
+        let o = observer_terms(&norm_inputs);
+        let (lmi, sampled) = observer_value(inputs, &o, start + inputs.settings.budget);
         vec![
             Condition::new(
                 ConditionName::TrackingBlock,
@@ -120,7 +181,7 @@ impl Conditions for Weighted {
                 0.0,
                 Evidence::Certified,
             )
-            .with_sampled(o.one_minus_eta - o.nu_sampled),
+            .with_sampled(sampled),
         ]
     }
 

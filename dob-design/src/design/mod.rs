@@ -1,7 +1,7 @@
 //! The design: URDF → region R → certified bounds → gains → certificate, and the record that
 //! carries it (architecture.md: the pipeline's last step before code generation).
 //!
-//! [`design`] synthesises gains for a structure and certifies them; [`certify`] checks gains
+//! [`design`] synthesises gains for a structure and certifies them; [`Analysis::certify`] checks gains
 //! that a user brings, recomputing everything from the gains alone. Both share [`Analysis`]:
 //! the closed forms, the sampled and certified bounds of R and the sampled states of §7.
 
@@ -108,8 +108,7 @@ pub struct Analysis {
     pub requirements: Requirements,
 }
 
-/// Share of the budget for the certified bounds; the rest is the certificate's search (and, in
-/// a design, the synthesis's verification rounds).
+/// Share of the budget for the certified bounds; the rest is the certificate's search.
 const BOUND_SHARE: f64 = 0.7;
 
 impl Analysis {
@@ -149,13 +148,8 @@ impl Analysis {
     /// The certificate of `gains` at `rate_hz` on this analysis, with the share of `budget`
     /// (the whole analysis's) that the bounds leave.
     pub fn certify(&self, gains: &Gains, rate_hz: f64, budget: Duration) -> Certificate {
-        self.certify_within(gains, rate_hz, budget.mul_f64(1.0 - BOUND_SHARE))
-    }
-
-    /// The certificate with `search` for its own search of R.
-    fn certify_within(&self, gains: &Gains, rate_hz: f64, search: Duration) -> Certificate {
         let settings = CertificateSettings {
-            budget: search,
+            budget: budget.mul_f64(1.0 - BOUND_SHARE),
             ..CertificateSettings::default()
         };
         let inputs = Inputs {
@@ -194,22 +188,13 @@ pub fn design(
         progress,
     );
     progress(Progress::Step("gain synthesis"));
-    // What the bounds leave is split evenly between the synthesis's verification rounds and
-    // the final certificate.
-    let search = settings.budget.mul_f64((1.0 - BOUND_SHARE) / 2.0);
-    let certificate_settings = CertificateSettings {
-        budget: search,
-        ..CertificateSettings::default()
-    };
     let (gains, weighted) = match settings.structure {
         Structure::Weighted => {
             let (g, info) = weighted::synthesize(
                 robot,
-                &analysis.forms,
                 &analysis.region,
                 &analysis.bounds,
                 &settings.synthesis,
-                &certificate_settings,
             )?;
             (g, Some(info))
         }
@@ -219,7 +204,7 @@ pub fn design(
         ),
     };
     progress(Progress::Step("certificate"));
-    let certificate = analysis.certify_within(&gains, settings.synthesis.rate_hz, search);
+    let certificate = analysis.certify(&gains, settings.synthesis.rate_hz, settings.budget);
     Ok(Design {
         gains,
         certificate,

@@ -4,10 +4,13 @@
 //! 2. **L** by the pencil program with the observer LMI of (6w): L + ½Ṁ(q, q̇) ⪰ ρ_o M(q) and
 //!    L ⪯ ωM(q), imposed at the sampled positions and, per position, at the two velocity-box
 //!    vertices where ½Ṁ is most negative in the inertia metric (Ṁ is linear in q̇, so the worst
-//!    q̇ for fixed q is a vertex). ρ_o ≤ 0 means the observer needs more than ω: the cap is
-//!    raised once, up to h·ω = [`OBSERVER_CEILING`], and if that is not enough no L exists at
-//!    this rate (infeasible). Then the LMI is verified on all of R by the certificate's branch and bound;
-//!    a refuting state becomes a new constraint and L is solved again (cutting planes).
+//!    q̇ for fixed q is a vertex); ρ_o ≤ 0 means no L exists under the cap. Then the worst
+//!    state of R is sought by sampling the numeric reference: while the condition's margin
+//!    there (in the metric of αL, where 1 means Ṁ is negligible) is below half of
+//!    [`MARGIN_TARGET`], that state becomes a new constraint and L is solved again (cutting
+//!    planes). When there is no L, or the margin stays below the target, the cap ω is raised
+//!    once, up to h·ω = [`OBSERVER_CEILING`]; with no L at the ceiling the design is
+//!    infeasible at this rate. The certificate then proves the condition on all of R, or not.
 //! 3. **Λ** = λI with λ = position_speed/h.
 //! 4. **K2** = ¼ L D⁻¹ L with D = diag(max over the samples of M_ii): stage 2 critically damped
 //!    on each joint's heaviest inertia (overdamped elsewhere), the fastest stage-2 rates
@@ -22,14 +25,14 @@
 use super::pencil::{self, Lower, PencilError};
 use super::{Infeasible, SynthesisSettings};
 use crate::bounds::certified::RegionBounds;
-use crate::bounds::forms::BoundForms;
-use crate::certificate::{eigen_range, CertificateSettings, ConditionName, Inputs};
+use crate::bounds::sampled::{sample_extremum, Objective, SamplingSettings, Sense, VelocityShape};
+use crate::certificate::{eigen_range, ConditionName};
 use crate::controller::{GainValues, Gains, GainsError, Structure};
 use crate::rbd;
 use crate::region::Region;
 use crate::robot::Robot;
 use nalgebra::DMatrix;
-use std::time::Instant;
+use std::num::NonZeroUsize;
 
 /// What the weighted synthesis found besides the gains.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
@@ -38,6 +41,11 @@ pub struct WeightedInfo {
     pub velocity_rate: f64,
     /// ρ_o: the slowest observer rate of (6w) at the samples, s⁻¹.
     pub observer_rate: f64,
+    /// The cap ω of the observer's rates, s⁻¹.
+    pub observer_cap: f64,
+    /// The smallest λmin(T(αL + ½Ṁ)T) found by sampling R (an estimate of the condition's
+    /// margin).
+    pub sampled_margin: f64,
     /// Constraints added by the cutting planes.
     pub cuts: usize,
     /// LMIs of the last observer program.
@@ -117,30 +125,13 @@ fn worst_corners(robot: &Robot, q: &[f64], qd_max: &[f64]) -> Vec<Lower> {
         .collect()
 }
 
-/// A position of the whole robot from a point of the bound forms' coordinates (the joints M
-/// depends on), the others at the middle of their range.
-fn full_position(forms: &BoundForms, region: &Region, at: &[f64]) -> Vec<f64> {
-    let mut q: Vec<f64> = region
-        .q_box()
-        .iter()
-        .map(|s| s.lo + (s.hi - s.lo) / 2.0)
-        .collect();
-    for (&j, &x) in forms.joints().iter().zip(at) {
-        q[j] = x;
-    }
-    q
-}
-
 /// Weighted gains for `robot` on `region` (module documentation). `bounds` are the certified
-/// bounds of R; `certificate` bounds the verification of the observer LMI, all rounds of
-/// cutting planes together.
+/// bounds of R.
 pub fn synthesize(
     robot: &Robot,
-    forms: &BoundForms,
     region: &Region,
     bounds: &RegionBounds,
     settings: &SynthesisSettings,
-    certificate: &CertificateSettings,
 ) -> Result<(Gains, WeightedInfo), WeightedError> {
     let n = robot.dof();
     let omega = settings.omega();
@@ -170,69 +161,141 @@ pub fn synthesize(
     let heaviest_inv = heaviest
         .try_inverse()
         .unwrap_or_else(|| DMatrix::identity(n, n));
-    let deadline = Instant::now() + certificate.budget;
-    let ceiling = OBSERVER_CEILING * settings.rate_hz;
-    let mut observer_omega = omega;
-    let mut observer_upper = upper.clone();
+    let mut cap = Cap {
+        omega,
+        ceiling: OBSERVER_CEILING * settings.rate_hz,
+        raised: false,
+    };
     let mut cuts = 0;
     loop {
+        let observer_upper: Vec<DMatrix<f64>> = masses.iter().map(|m| m * cap.omega).collect();
         let l = pencil::solve(settings.gain_form, n, &observer_lower, &observer_upper)?;
+        let needed = cap.omega - l.rho;
         if l.rho <= 0.0 {
-            // ρ_o grows at most as fast as the cap ω: the observer needs a cap of at least
-            // ω − ρ_o. Within the gain-period limit, raise the cap to half as much again
-            // (room for a positive ρ_o) once; otherwise no L exists at this rate.
-            let needed = observer_omega - l.rho;
-            if observer_omega < ceiling && needed < ceiling {
-                observer_omega = (1.5 * needed).min(ceiling);
-                observer_upper = masses.iter().map(|m| m * observer_omega).collect();
+            if cap.raise(1.5 * needed / cap.omega) {
                 continue;
             }
             return Err(WeightedError::Infeasible(Infeasible {
                 condition: ConditionName::ObserverLmi,
                 needed,
-                allowed: observer_omega,
+                allowed: cap.omega,
                 rate_needed_hz: needed / OBSERVER_CEILING,
-                velocity_scale: observer_omega / needed,
+                velocity_scale: cap.omega / needed,
                 try_weighted: false,
             }));
         }
         let k2 = pencil::sym(&(&l.x * &heaviest_inv * &l.x * 0.25));
         let gains = scalars(&lambda, &k1.x, &l.x, &k2, bounds)?;
-        // The rounds share the budget: each gets an equal part of what is left for the
-        // rounds that may still follow.
-        let share = CertificateSettings {
-            budget: deadline
-                .saturating_duration_since(Instant::now())
-                .div_f64((MAX_CUTS + 1 - cuts) as f64),
-            ..*certificate
-        };
-        let inputs = Inputs {
-            gains: &gains,
-            bounds,
-            forms,
+        // The LMI holds at the programme's samples; the worst state of R by sampling the
+        // numeric reference (with local refinement) becomes a new constraint while its
+        // margin is below half the target.
+        let worst = sample_extremum(
             region,
-            settings: &share,
-        };
-        let terms = crate::certificate::observer_terms(&inputs);
-        let proven = terms.one_minus_eta - terms.nu > 0.0;
-        let refuted = terms.nu_sampled >= 0.95 * terms.one_minus_eta;
-        if proven || !refuted || cuts >= MAX_CUTS {
-            let info = WeightedInfo {
-                velocity_rate: k1.rho,
-                observer_rate: l.rho,
-                cuts,
-                observer_lmis: observer_lower.len() + upper.len(),
-            };
-            return Ok((gains, info));
+            &ObserverMargin::new(robot, &gains),
+            &SamplingSettings {
+                samples: REFUTATION_SAMPLES,
+                refinements: 4,
+                seed: 0x0b5 + cuts as u64,
+            },
+        );
+        if worst.value < 0.5 * MARGIN_TARGET && cuts < MAX_CUTS {
+            observer_lower.extend(worst_corners(robot, &worst.q, &qd_max));
+            cuts += 1;
+            continue;
         }
-        let q = full_position(forms, region, &terms.at);
-        observer_lower.extend(worst_corners(robot, &q, &qd_max));
-        cuts += 1;
+        if worst.value < MARGIN_TARGET && cap.raise((1.0 - worst.value) / (1.0 - MARGIN_TARGET)) {
+            continue;
+        }
+        let info = WeightedInfo {
+            velocity_rate: k1.rho,
+            observer_rate: l.rho,
+            observer_cap: cap.omega,
+            sampled_margin: worst.value,
+            cuts,
+            observer_lmis: observer_lower.len() + observer_upper.len(),
+        };
+        return Ok((gains, info));
+    }
+}
+
+/// The cap ω of the observer's rates, raised at most once (see [`synthesize`]): raising it to
+/// c·ω lets L grow by c, which divides the part of Ṁ in the condition by c.
+struct Cap {
+    omega: f64,
+    ceiling: f64,
+    raised: bool,
+}
+
+impl Cap {
+    /// Raises the cap by `factor` up to the ceiling, unless it was raised before or is there.
+    fn raise(&mut self, factor: f64) -> bool {
+        let can = !self.raised && self.omega < self.ceiling;
+        if can {
+            self.raised = true;
+            self.omega = (factor * self.omega).min(self.ceiling);
+        }
+        can
+    }
+}
+
+/// λmin(T(αL + ½Ṁ(q, q̇))T) with T = (αL)^(−1/2), the observer condition of (6w) in the metric
+/// of αL (1 without Ṁ), from the numeric reference: minimised over R to refute a candidate L.
+struct ObserverMargin<'a> {
+    robot: &'a Robot,
+    scaling: DMatrix<f64>,
+}
+
+impl ObserverMargin<'_> {
+    fn new<'a>(robot: &'a Robot, gains: &Gains) -> ObserverMargin<'a> {
+        let al = gains.l() * gains.alpha();
+        let e = al.symmetric_eigen();
+        let d = DMatrix::from_diagonal(&e.eigenvalues.map(|x| 1.0 / x.sqrt()));
+        ObserverMargin {
+            robot,
+            scaling: &e.eigenvectors * d * e.eigenvectors.transpose(),
+        }
+    }
+}
+
+impl Objective for ObserverMargin<'_> {
+    fn sense(&self) -> Sense {
+        Sense::Min
+    }
+
+    fn velocity_shape(&self) -> VelocityShape {
+        // λmin of a matrix affine in q̇ is concave: its minimum is at a vertex.
+        VelocityShape::Vertices { even: false }
+    }
+
+    fn at(&self, q: &[f64]) -> impl Fn(&[f64]) -> f64 {
+        let t = &self.scaling;
+        let e: Vec<DMatrix<f64>> = rbd::mass_matrix_derivatives(self.robot, q)
+            .iter()
+            .map(|d| t * d * t * 0.5)
+            .collect();
+        let n = t.nrows();
+        move |qd: &[f64]| {
+            let m = e
+                .iter()
+                .zip(qd)
+                .fold(DMatrix::identity(n, n), |acc, (d, v)| acc + d * *v);
+            pencil::sym(&m).symmetric_eigenvalues().min()
+        }
     }
 }
 
 /// Rounds of cutting planes at most.
 const MAX_CUTS: usize = 6;
+
+/// The margin the observer condition is designed for, in the metric of αL (where 1 means
+/// Ṁ is negligible): a proof over wide boxes of many joints needs most of it.
+const MARGIN_TARGET: f64 = 0.85;
+
+/// Quasi-random positions of each refutation search.
+const REFUTATION_SAMPLES: NonZeroUsize = match NonZeroUsize::new(512) {
+    Some(n) => n,
+    None => unreachable!(),
+};
 
 /// The largest h·ω the observer may be given when the default speed is not enough: below the
 /// gain-period limit ½ of controller.md §7, with room for the spectral-radius check.
