@@ -38,4 +38,5 @@ pub mod gains;
 pub mod rbd;
 pub mod region;
 pub mod robot;
+pub mod sim;
 pub mod spatial;

@@ -43,7 +43,7 @@ impl EffortLimits {
     }
 
     /// `tau` clamped joint by joint to ±limit. `tau` must have one entry per limit.
-    pub(super) fn clamp(&self, tau: &DVector<f64>) -> DVector<f64> {
+    pub fn clamp(&self, tau: &DVector<f64>) -> DVector<f64> {
         DVector::from_iterator(
             tau.len(),
             tau.iter().zip(&self.limits).map(|(&t, limit)| match limit {

@@ -1,0 +1,142 @@
+//! How the baselines get gains of the same bandwidth as the design (README, "dob simulate").
+//!
+//! All matching is done on the controllers' model with M frozen at M0 = M(q_d(0)), the start of
+//! the reference, and at rest (C = 0):
+//!
+//! * **CTC.** The design's law (2) gives ż1 = z2 − Λ z1 and M ż2 = −K1 z2 (controller.md §3),
+//!   i.e. with K̄ = M0⁻¹ K1 the error e = z1 obeys ë + (Λ + K̄) ė + K̄ Λ e = 0. Computed torque
+//!   τ = M(q̈d − Kd ė − Kp e) + C q̇ + G gives ë + Kd ė + Kp e = 0, so Kd = Λ + K̄ and
+//!   Kp = K̄ Λ give CTC exactly the design's tracking poles at M0 (the eigenvalues of Λ and K̄).
+//! * **NDO** (Mohammadi et al. 2013, controller.md §8). Y = y·I with y = ½(ξ + 2βσ),
+//!   σ ≥ λmax(M) and ξ ≥ sup‖Ṁ‖ the certified bounds of the design, and β the design's observer
+//!   rate: the slowest stage-1 rate at M0, λmin(M0⁻¹ αL) (the estimation error of stage 1 obeys
+//!   τ̃̇ = −αL M⁻¹ τ̃ + …, the NDO's τ̃̇ = −Y M⁻¹ τ̃ + τ̇d). The NDO's observer is integrated by
+//!   forward Euler at h like the reference controller's, whose error map I − h Y M⁻¹ has the
+//!   eigenvalues 1 − h y/λ(M); a scalar y large enough for the heavy joints can make them
+//!   negative (oscillating) or below −1 (unstable) on the light ones, which is the reason for the
+//!   weighted structure (controller.md §6b). So y is capped at Mm/h (Mm ≤ λmin(M) on R, the
+//!   certified bound), where the lightest direction becomes deadbeat, and β is lowered to match;
+//!   [`NdoGain::capped`] says when.
+//! * **Exosystem DOB** (Chen 2004). Its observer gains are the design's own, αL for the
+//!   disturbance and K2 for its rate (see [`super::baselines`]), so its error dynamics are the
+//!   two-stage observer's plus the internal model of the known frequency ω.
+
+use nalgebra::{DMatrix, SymmetricEigen};
+
+use crate::controller::Gains;
+
+/// The CTC gains: ë + Kd ė + Kp e = 0.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CtcGains {
+    pub kp: DMatrix<f64>,
+    pub kd: DMatrix<f64>,
+}
+
+/// Bounds over the region R that the NDO's gain formula uses (the design's certified bounds).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InertiaBounds {
+    /// Mm ≤ λmin(M(q)) on R.
+    pub m_eig_min: f64,
+    /// σ: λmax(M(q)) ≤ σ on R.
+    pub m_eig_max: f64,
+    /// ξ: ‖Ṁ(q, q̇)‖₂ ≤ ξ on R.
+    pub mdot_norm_max: f64,
+}
+
+/// The NDO's gain Y = y·I.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct NdoGain {
+    /// The rate β the gain was computed for (s⁻¹).
+    pub beta: f64,
+    /// y = ½(ξ + 2βσ).
+    pub y: f64,
+    /// The design's rate asked for a y above Mm/h, so β was lowered (module documentation).
+    pub capped: bool,
+}
+
+/// Everything the baselines are given.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Matched {
+    pub ctc: CtcGains,
+    pub ndo: NdoGain,
+    /// The frequency the exosystem DOB is told (rad/s); 0 models a constant or ramp.
+    pub omega: f64,
+}
+
+/// Why the baselines cannot be matched.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum MatchError {
+    #[error("the mass matrix at the start of the reference is not positive definite")]
+    MassNotPositiveDefinite,
+    #[error(
+        "the NDO cannot be sampled at {period} s: its gain y = ½(ξ + 2βσ) is at least \
+         ξ/2 = {half_xi:e}, above Mm/h = {y_max:e} for every rate β > 0"
+    )]
+    NdoTooFast {
+        period: f64,
+        half_xi: f64,
+        y_max: f64,
+    },
+}
+
+impl Matched {
+    /// The baselines' gains for the design's `gains` at the model's mass matrix `m0` (at the
+    /// start of the reference), the design's `bounds`, the period `h` and the frequency `omega`
+    /// given to the exosystem DOB.
+    pub fn new(
+        gains: &Gains,
+        m0: &DMatrix<f64>,
+        bounds: &InertiaBounds,
+        h: f64,
+        omega: f64,
+    ) -> Result<Matched, MatchError> {
+        let chol = m0
+            .clone()
+            .cholesky()
+            .ok_or(MatchError::MassNotPositiveDefinite)?;
+        let k_bar = chol.solve(gains.k1());
+        let ctc = CtcGains {
+            kd: gains.lambda() + &k_bar,
+            kp: &k_bar * gains.lambda(),
+        };
+        // λmin(M0⁻¹ αL) = λmin(R⁻¹ αL R⁻ᵀ) for M0 = R Rᵀ, a symmetric matrix.
+        let r_inv = chol
+            .l()
+            .try_inverse()
+            .ok_or(MatchError::MassNotPositiveDefinite)?;
+        let similar = &r_inv * gains.l() * gains.alpha() * r_inv.transpose();
+        let symmetric = (&similar + similar.transpose()) * 0.5;
+        let rate = SymmetricEigen::new(symmetric).eigenvalues.min();
+        Ok(Matched {
+            ctc,
+            ndo: ndo_gain(rate, bounds, h)?,
+            omega,
+        })
+    }
+}
+
+/// y = ½(ξ + 2βσ) for the rate `beta`, capped at Mm/h (module documentation).
+fn ndo_gain(beta: f64, bounds: &InertiaBounds, h: f64) -> Result<NdoGain, MatchError> {
+    let half_xi = 0.5 * bounds.mdot_norm_max;
+    let y = half_xi + beta * bounds.m_eig_max;
+    let y_max = bounds.m_eig_min / h;
+    if y <= y_max {
+        return Ok(NdoGain {
+            beta,
+            y,
+            capped: false,
+        });
+    }
+    if half_xi >= y_max {
+        return Err(MatchError::NdoTooFast {
+            period: h,
+            half_xi,
+            y_max,
+        });
+    }
+    Ok(NdoGain {
+        beta: (y_max - half_xi) / bounds.m_eig_max,
+        y: y_max,
+        capped: true,
+    })
+}
