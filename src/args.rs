@@ -24,6 +24,9 @@ pub enum Command {
     Certify(CertifyArgs),
     /// Emit the controller crate of a design (designing it first when given a URDF).
     Generate(GenerateArgs),
+    /// Simulate a design's controller and the baselines on a scenario (designing it first
+    /// when given a URDF).
+    Simulate(SimulateArgs),
 }
 
 /// Which joints of the URDF make up the robot.
@@ -207,4 +210,18 @@ pub struct GenerateArgs {
     /// The crate joins an enclosing Cargo workspace (no `[workspace]` table of its own).
     #[arg(long)]
     pub member: bool,
+}
+
+#[derive(Args)]
+pub struct SimulateArgs {
+    /// A design record, or a robot description to design for first (with the design flags).
+    pub input: PathBuf,
+    #[command(flatten)]
+    pub flags: DesignFlags,
+    /// The scenario (TOML; its keys are documented in the README).
+    #[arg(long, value_name = "FILE.toml")]
+    pub scenario: PathBuf,
+    /// The directory for the trajectories, the summaries and the plots.
+    #[arg(short, long, value_name = "DIR")]
+    pub output: PathBuf,
 }

@@ -10,6 +10,7 @@ mod commands;
 mod error;
 mod output;
 mod parse;
+mod plots;
 mod progress;
 mod states;
 
@@ -30,6 +31,7 @@ fn main() -> ExitCode {
         args::Command::Design(design) => commands::design::run(&design),
         args::Command::Certify(certify) => commands::certify::run(&certify),
         args::Command::Generate(generate) => commands::generate::run(&generate),
+        args::Command::Simulate(simulate) => commands::simulate::run(&simulate),
     };
     match result {
         Ok(Outcome::Success) => ExitCode::SUCCESS,

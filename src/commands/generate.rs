@@ -70,7 +70,7 @@ pub fn run(args: &GenerateArgs) -> Result<Outcome, CliError> {
     }
 }
 
-fn read_record(path: &Path) -> Result<DesignRecord, CliError> {
+pub fn read_record(path: &Path) -> Result<DesignRecord, CliError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| CliError::new(format!("{}: cannot read ({e})", path.display())))?;
     serde_json::from_str(&text)

@@ -4,3 +4,4 @@ pub mod certify;
 pub mod design;
 pub mod generate;
 pub mod model;
+pub mod simulate;

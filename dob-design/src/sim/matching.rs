@@ -15,8 +15,8 @@
 //!   eigenvalues 1 − h y/λ(M); a scalar y large enough for the heavy joints can make them
 //!   negative (oscillating) or below −1 (unstable) on the light ones, which is the reason for the
 //!   weighted structure (controller.md §6b). So y is capped at Mm/h (Mm ≤ λmin(M) on R, the
-//!   certified bound), where the lightest direction becomes deadbeat, and β is lowered to match;
-//!   [`NdoGain::capped`] says when.
+//!   certified bound), where the lightest direction becomes deadbeat; [`NdoGain`] says when,
+//!   and which rate the formula still guarantees (none when Mm/h < ξ/2).
 //! * **Exosystem DOB** (Chen 2004). Its observer gains are the design's own, αL for the
 //!   disturbance and K2 for its rate (see [`super::baselines`]), so its error dynamics are the
 //!   two-stage observer's plus the internal model of the known frequency ω.
@@ -46,12 +46,16 @@ pub struct InertiaBounds {
 /// The NDO's gain Y = y·I.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct NdoGain {
-    /// The rate β the gain was computed for (s⁻¹).
+    /// The design's observer rate β the gain was asked for (s⁻¹).
     pub beta: f64,
-    /// y = ½(ξ + 2βσ).
+    /// y = ½(ξ + 2βσ), or Mm/h when that is smaller.
     pub y: f64,
-    /// The design's rate asked for a y above Mm/h, so β was lowered (module documentation).
+    /// Whether y was capped at Mm/h (module documentation).
     pub capped: bool,
+    /// The rate Mohammadi's formula guarantees for this y, (y − ξ/2)/σ (s⁻¹): β when not
+    /// capped; zero or negative when even y = ξ/2 is above the cap, and then the NDO runs with
+    /// no convergence guarantee.
+    pub guaranteed_rate: f64,
 }
 
 /// Everything the baselines are given.
@@ -68,15 +72,6 @@ pub struct Matched {
 pub enum MatchError {
     #[error("the mass matrix at the start of the reference is not positive definite")]
     MassNotPositiveDefinite,
-    #[error(
-        "the NDO cannot be sampled at {period} s: its gain y = ½(ξ + 2βσ) is at least \
-         ξ/2 = {half_xi:e}, above Mm/h = {y_max:e} for every rate β > 0"
-    )]
-    NdoTooFast {
-        period: f64,
-        half_xi: f64,
-        y_max: f64,
-    },
 }
 
 impl Matched {
@@ -109,34 +104,22 @@ impl Matched {
         let rate = SymmetricEigen::new(symmetric).eigenvalues.min();
         Ok(Matched {
             ctc,
-            ndo: ndo_gain(rate, bounds, h)?,
+            ndo: ndo_gain(rate, bounds, h),
             omega,
         })
     }
 }
 
 /// y = ½(ξ + 2βσ) for the rate `beta`, capped at Mm/h (module documentation).
-fn ndo_gain(beta: f64, bounds: &InertiaBounds, h: f64) -> Result<NdoGain, MatchError> {
+fn ndo_gain(beta: f64, bounds: &InertiaBounds, h: f64) -> NdoGain {
     let half_xi = 0.5 * bounds.mdot_norm_max;
-    let y = half_xi + beta * bounds.m_eig_max;
+    let formula = half_xi + beta * bounds.m_eig_max;
     let y_max = bounds.m_eig_min / h;
-    if y <= y_max {
-        return Ok(NdoGain {
-            beta,
-            y,
-            capped: false,
-        });
+    let y = formula.min(y_max);
+    NdoGain {
+        beta,
+        y,
+        capped: formula > y_max,
+        guaranteed_rate: (y - half_xi) / bounds.m_eig_max,
     }
-    if half_xi >= y_max {
-        return Err(MatchError::NdoTooFast {
-            period: h,
-            half_xi,
-            y_max,
-        });
-    }
-    Ok(NdoGain {
-        beta: (y_max - half_xi) / bounds.m_eig_max,
-        y: y_max,
-        capped: true,
-    })
 }

@@ -1,0 +1,305 @@
+//! The plots of `dob simulate`, as PNG and SVG (plotters): the tracking error per joint, the
+//! disturbance against each observer's estimate, and the torque, all controllers of a scenario
+//! on one figure per quantity, one panel per joint.
+//!
+//! Text in PNGs is drawn with the DejaVu Sans font embedded from `assets/fonts/` (see its
+//! licence file there), never with a system font lookup, which an offline machine or CI may
+//! not have. SVGs name the font family and leave the drawing of text to the viewer.
+
+use crate::commands::simulate::Units;
+use crate::error::CliError;
+use dob_design::robot::Robot;
+use dob_design::sim::{ControllerKind, Outcome};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+use std::sync::Once;
+
+const FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
+const FAMILY: &str = "sans-serif";
+
+/// Pixels of one panel (one joint) and of the figure's width.
+const PANEL_HEIGHT: u32 = 260;
+const WIDTH: u32 = 1200;
+
+/// At most this many points per line: a plot cannot show more, and the SVGs stay small.
+const MAX_POINTS: usize = 1500;
+
+/// The error plot is logarithmic: this many decades below its largest value at most.
+const DECADES: f64 = 9.0;
+
+fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        // The embedded font is a valid TTF; if it were not, text would be missing from the
+        // PNGs but nothing else would fail.
+        let _ = plotters::style::register_font(FAMILY, FontStyle::Normal, FONT);
+    });
+}
+
+fn color(kind: ControllerKind) -> RGBColor {
+    match kind {
+        ControllerKind::Dob => RGBColor(31, 119, 180),
+        ControllerKind::DobStage1 => RGBColor(255, 127, 14),
+        ControllerKind::Ctc => RGBColor(214, 39, 40),
+        ControllerKind::Ndo => RGBColor(44, 160, 44),
+        ControllerKind::Exosystem => RGBColor(148, 103, 189),
+    }
+}
+
+/// One line of a panel.
+struct Line {
+    label: String,
+    color: RGBColor,
+    width: u32,
+    points: Vec<(f64, f64)>,
+}
+
+/// One joint's panel.
+struct Panel {
+    title: String,
+    y_label: String,
+    lines: Vec<Line>,
+}
+
+/// A figure: its title, panels, whether the y values are log₁₀ of the quantity, and the
+/// settling time marked on every panel.
+struct Figure {
+    title: String,
+    panels: Vec<Panel>,
+    log: bool,
+    settle: f64,
+}
+
+/// Every `stride`-th point of `values` over the samples' times, so that at most
+/// [`MAX_POINTS`] remain.
+fn thinned(times: &[f64], values: impl Fn(usize) -> Option<f64>) -> Vec<(f64, f64)> {
+    let stride = times.len().div_ceil(MAX_POINTS).max(1);
+    (0..times.len())
+        .step_by(stride)
+        .filter_map(|k| values(k).filter(|v| v.is_finite()).map(|v| (times[k], v)))
+        .collect()
+}
+
+/// The three figures of a comparison.
+fn figures(
+    outcomes: &[Outcome],
+    robot: &Robot,
+    units: &[Units],
+    settle: f64,
+) -> Vec<(String, Figure)> {
+    let joint = |i: usize| format!("joint {} ({})", i + 1, robot.joints[i].name);
+    let times = |o: &Outcome| o.run.samples.iter().map(|s| s.t).collect::<Vec<f64>>();
+    let n = robot.dof();
+    let error_panels = (0..n)
+        .map(|i| Panel {
+            title: joint(i),
+            y_label: format!("|q − q_d| ({}), log scale", units[i].position),
+            lines: outcomes
+                .iter()
+                .map(|o| {
+                    let samples = &o.run.samples;
+                    Line {
+                        label: o.kind.name().to_string(),
+                        color: color(o.kind),
+                        width: 2,
+                        points: thinned(&times(o), |k| {
+                            let e = (samples[k].q[i] - samples[k].q_ref[i]).abs();
+                            (e > 0.0).then(|| e.log10())
+                        }),
+                    }
+                })
+                .collect(),
+        })
+        .collect();
+    let disturbance_panels = (0..n)
+        .map(|i| {
+            let mut lines: Vec<Line> = outcomes
+                .iter()
+                .filter(|o| o.run.samples.iter().any(|s| s.tau_d_hat.is_some()))
+                .map(|o| {
+                    let samples = &o.run.samples;
+                    Line {
+                        label: format!("τ̂d, {}", o.kind.name()),
+                        color: color(o.kind),
+                        width: 2,
+                        points: thinned(&times(o), |k| {
+                            samples[k].tau_d_hat.as_ref().map(|hat| hat[i])
+                        }),
+                    }
+                })
+                .collect();
+            if let Some(first) = outcomes.first() {
+                let samples = &first.run.samples;
+                lines.push(Line {
+                    label: format!("τd, true ({} run)", first.kind.name()),
+                    color: BLACK,
+                    width: 1,
+                    points: thinned(&times(first), |k| Some(samples[k].tau_d[i])),
+                });
+            }
+            Panel {
+                title: joint(i),
+                y_label: format!("τd ({})", units[i].torque),
+                lines,
+            }
+        })
+        .collect();
+    let torque_panels = (0..n)
+        .map(|i| Panel {
+            title: joint(i),
+            y_label: format!("τ ({})", units[i].torque),
+            lines: outcomes
+                .iter()
+                .map(|o| {
+                    let samples = &o.run.samples;
+                    Line {
+                        label: o.kind.name().to_string(),
+                        color: color(o.kind),
+                        width: 2,
+                        points: thinned(&times(o), |k| Some(samples[k].tau[i])),
+                    }
+                })
+                .collect(),
+        })
+        .collect();
+    vec![
+        (
+            "tracking_error".to_string(),
+            Figure {
+                title: format!("{}: tracking error per joint", robot.name),
+                panels: error_panels,
+                log: true,
+                settle,
+            },
+        ),
+        (
+            "disturbance".to_string(),
+            Figure {
+                title: format!(
+                    "{}: disturbance τd (relative to the model) and its estimates",
+                    robot.name
+                ),
+                panels: disturbance_panels,
+                log: false,
+                settle,
+            },
+        ),
+        (
+            "torque".to_string(),
+            Figure {
+                title: format!("{}: applied torque per joint", robot.name),
+                panels: torque_panels,
+                log: false,
+                settle,
+            },
+        ),
+    ]
+}
+
+/// The y range of a panel: its data with 5 % room, at most [`DECADES`] for a log plot.
+fn y_range(panel: &Panel, log: bool) -> (f64, f64) {
+    let values = panel
+        .lines
+        .iter()
+        .flat_map(|l| l.points.iter().map(|p| p.1));
+    let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+        (lo.min(v), hi.max(v))
+    });
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (-1.0, 1.0);
+    }
+    let lo = if log { lo.max(hi - DECADES) } else { lo };
+    let pad = ((hi - lo) * 0.05).max(if log { 0.1 } else { 1e-9 });
+    (lo - pad, hi + pad)
+}
+
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, Shift>,
+    figure: &Figure,
+    duration: f64,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    root.fill(&WHITE)?;
+    let root = root.titled(&figure.title, (FAMILY, 26))?;
+    let areas = root.split_evenly((figure.panels.len(), 1));
+    for (area, panel) in areas.iter().zip(&figure.panels) {
+        let (lo, hi) = y_range(panel, figure.log);
+        let mut chart = ChartBuilder::on(area)
+            .caption(&panel.title, (FAMILY, 18))
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(90)
+            .build_cartesian_2d(0.0..duration, lo..hi)?;
+        let log = figure.log;
+        chart
+            .configure_mesh()
+            .x_desc("t (s)")
+            .y_desc(&panel.y_label)
+            .label_style((FAMILY, 14))
+            .axis_desc_style((FAMILY, 15))
+            .y_label_formatter(&|v| {
+                if log {
+                    format!("1e{v:.0}")
+                } else {
+                    format!("{v:.3}")
+                }
+            })
+            .draw()?;
+        chart.draw_series(LineSeries::new(
+            [(figure.settle, lo), (figure.settle, hi)],
+            BLACK.mix(0.3).stroke_width(1),
+        ))?;
+        for line in &panel.lines {
+            let style = line.color.stroke_width(line.width);
+            chart
+                .draw_series(LineSeries::new(line.points.iter().copied(), style))?
+                .label(&line.label)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font((FAMILY, 14))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()?;
+    }
+    root.present()
+}
+
+/// Writes every figure of the comparison to DIR as NAME.png and NAME.svg.
+pub fn draw_all(
+    dir: &Path,
+    outcomes: &[Outcome],
+    robot: &Robot,
+    units: &[Units],
+    settle: f64,
+) -> Result<(), CliError> {
+    register_font();
+    let duration = outcomes
+        .iter()
+        .filter_map(|o| o.run.samples.last().map(|s| s.t))
+        .fold(0.0, f64::max)
+        .max(f64::MIN_POSITIVE);
+    for (name, figure) in figures(outcomes, robot, units, settle) {
+        let height = PANEL_HEIGHT * figure.panels.len() as u32 + 50;
+        let png = dir.join(format!("{name}.png"));
+        let svg = dir.join(format!("{name}.svg"));
+        let fail = |path: &Path, e: String| {
+            CliError::new(format!("{}: cannot draw the plot ({e})", path.display()))
+        };
+        draw(
+            BitMapBackend::new(&png, (WIDTH, height)).into_drawing_area(),
+            &figure,
+            duration,
+        )
+        .map_err(|e| fail(&png, e.to_string()))?;
+        draw(
+            SVGBackend::new(&svg, (WIDTH, height)).into_drawing_area(),
+            &figure,
+            duration,
+        )
+        .map_err(|e| fail(&svg, e.to_string()))?;
+    }
+    Ok(())
+}
