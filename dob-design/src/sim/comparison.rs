@@ -4,7 +4,7 @@
 //! certified bounds the NDO's gain formula needs, the region R, the rate and the effort
 //! limits), from a fresh [`Design`] or a [`DesignRecord`] read back. [`Comparison::run`] builds
 //! the plant of the scenario, matches the baselines ([`super::matching`]) and runs the
-//! controllers in parallel; results come back in the scenario's order, each run being
+//! controllers, each over the model of [`super::model`], in parallel; results come back in the scenario's order, each run being
 //! independent of the others, so they do not depend on the thread count.
 
 use nalgebra::{DMatrix, Vector3};
@@ -13,12 +13,11 @@ use rayon::prelude::*;
 use super::controllers::{build, ControllerKind};
 use super::matching::{InertiaBounds, MatchError, Matched};
 use super::metrics::{summarize, ControllerSummary};
+use super::model::PolarisedDynamics;
 use super::plant::PlantError;
 use super::run::{run, Run, RunError, Setup};
 use super::scenario::Scenario;
-use crate::controller::{
-    EffortError, EffortLimits, Gains, GainsError, NumericDynamics, SetupError, Structure,
-};
+use crate::controller::{EffortError, EffortLimits, Gains, GainsError, SetupError, Structure};
 use crate::design::{Design, DesignRecord, DesignSettings};
 use crate::rbd;
 use crate::region::{Region, RegionError, RegionSettings, SpeedLimits};
@@ -190,7 +189,7 @@ impl Comparison {
             .par_iter()
             .enumerate()
             .map(|(index, &kind)| {
-                let dynamics = NumericDynamics {
+                let dynamics = PolarisedDynamics {
                     robot: self.model.clone(),
                     gravity: self.gravity,
                 };

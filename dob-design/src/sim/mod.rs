@@ -5,7 +5,7 @@
 //! * [`plant`]: the true robot (mass scale, payloads, another URDF) and its RK4 integration;
 //! * [`disturbance`]: additive τd with the sign of controller.md (1);
 //! * [`noise`]: seeded sensor noise and quantisation;
-//! * [`reference`]: the trajectories tracked;
+//! * [`reference`]: the trajectories tracked; [`model`]: the controllers' numeric model;
 //! * [`controllers`]: the [`SampledController`] seam and the controllers of a comparison,
 //!   [`baselines`] (CTC, NDO, exosystem DOB) and [`matching`] (their bandwidth);
 //! * [`scenario`]: the scenario file, checked;
@@ -18,6 +18,7 @@ pub mod controllers;
 pub mod disturbance;
 pub mod matching;
 pub mod metrics;
+pub mod model;
 pub mod noise;
 pub mod plant;
 pub mod reference;

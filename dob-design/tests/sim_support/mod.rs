@@ -1,0 +1,46 @@
+//! What the simulation tests share: designs of the example robots made by
+//! `dob_design::design::design` (deterministic), and comparisons run on them.
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+
+use dob_design::design::{design, DesignSettings};
+use dob_design::region::SpeedLimits;
+use dob_design::robot::{load_file, Robot, Selection};
+use dob_design::sim::{parse, Comparison, ControllerKind, ControllerSummary, Outcome};
+
+/// An example robot of `examples/urdf/`.
+pub fn example(name: &str) -> Robot {
+    let path =
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../examples/urdf/{name}.urdf"));
+    load_file(&path, &Selection::default()).expect("example loads")
+}
+
+/// The weighted design of `robot` (URDF velocity limits unless `qd_max` is given), and the
+/// comparison it gives.
+pub fn comparison(robot: &Robot, qd_max: Option<f64>) -> Comparison {
+    let mut settings = DesignSettings::default();
+    if let Some(v) = qd_max {
+        settings.region.qd_max = SpeedLimits::All(v);
+    }
+    let designed = design(robot, &settings, &|_| {}).expect("the design runs");
+    assert!(designed.certificate.holds, "the design certifies");
+    Comparison::from_design(robot, &designed, &settings).expect("comparison")
+}
+
+/// Runs the scenario `text` on the comparison, the plant being the model itself.
+pub fn outcomes(comparison: &Comparison, text: &str) -> Vec<Outcome> {
+    let scenario = parse(text, &comparison.model).expect("scenario parses");
+    comparison
+        .run(&scenario, &comparison.model, &|_| {})
+        .expect("the runs finish")
+}
+
+/// The summary of `kind` among `outcomes`.
+pub fn summary(outcomes: &[Outcome], kind: ControllerKind) -> &ControllerSummary {
+    &outcomes
+        .iter()
+        .find(|o| o.kind == kind)
+        .expect("the controller ran")
+        .summary
+}
