@@ -296,6 +296,11 @@ impl Context<'_> {
     }
 }
 
+/// Where an optional key's value is, if it is given.
+fn span_of<T>(field: &Field<T>) -> Option<Range<usize>> {
+    field.as_ref().map(Spanned::span)
+}
+
 fn finite(_: f64) -> bool {
     true
 }
@@ -308,33 +313,87 @@ fn non_negative(v: f64) -> bool {
     v >= 0.0
 }
 
-/// The key of the line where a TOML or serde error points: the name before `=`, or the table
-/// of a `[table]` header.
-fn key_at(text: &str, span: &Range<usize>) -> String {
+/// The table a byte offset of `text` is in: "" at the top level, `reference`, `plant.payload`,
+/// or `disturbance[k]` for the k-th `[[disturbance]]` (1-based).
+fn table_at(text: &str, offset: usize) -> String {
+    let mut table = String::new();
+    let mut arrays: Vec<(String, usize)> = Vec::new();
+    for line in text[..offset.min(text.len())].lines() {
+        let line = line.trim();
+        if let Some(name) = line.strip_prefix("[[").and_then(|l| l.split("]]").next()) {
+            let name = name.trim().to_string();
+            let count = match arrays.iter_mut().find(|(n, _)| *n == name) {
+                Some((_, c)) => {
+                    *c += 1;
+                    *c
+                }
+                None => {
+                    arrays.push((name.clone(), 1));
+                    1
+                }
+            };
+            table = format!("{name}[{count}]");
+        } else if let Some(name) = line.strip_prefix('[').and_then(|l| l.split(']').next()) {
+            table = name.trim().to_string();
+        }
+    }
+    table
+}
+
+/// A TOML or serde error as a [`ScenarioError`]: the key is the one the message names
+/// (a missing or unknown field) or the one on the line the error points at, within its table.
+fn syntax_error(text: &str, error: &toml::de::Error) -> ScenarioError {
+    let span = error.span().unwrap_or(0..0);
     let start = span.start.min(text.len());
     let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
     let line_end = text[start..].find('\n').map_or(text.len(), |i| start + i);
-    let line = text[line_start..line_end].trim();
-    match line.split_once('=') {
-        Some((key, _)) => key.trim().to_string(),
-        None => line
+    let line_text = text[line_start..line_end].trim();
+    let raw = error.message().trim().replace('\n', " ");
+    let named = |prefix: &str| {
+        raw.strip_prefix(prefix)
+            .and_then(|rest| rest.split('`').next())
+            .map(str::to_string)
+    };
+    let (name, message, table_offset) = if let Some(field) = named("missing field `") {
+        (field, "is missing".to_string(), start + 1)
+    } else if line_text.starts_with('[') {
+        let name = line_text
             .trim_matches(|c| c == '[' || c == ']')
             .trim()
-            .to_string(),
+            .to_string();
+        (name, raw.clone(), line_start)
+    } else {
+        let name = line_text
+            .split_once('=')
+            .map_or(line_text, |(key, _)| key)
+            .trim()
+            .to_string();
+        (name, raw.clone(), line_start)
+    };
+    let message = if message.contains("untagged enum Values") {
+        "must be a number or a list with one number per joint".to_string()
+    } else {
+        message
+    };
+    let table = if line_text.starts_with('[') && !raw.starts_with("missing field") {
+        String::new()
+    } else {
+        table_at(text, table_offset)
+    };
+    ScenarioError {
+        line: text[..start].matches('\n').count() + 1,
+        key: if table.is_empty() {
+            name
+        } else {
+            format!("{table}.{name}")
+        },
+        message,
     }
 }
 
 /// Parses and checks the scenario `text` for the controllers' model `robot`.
 pub fn parse(text: &str, robot: &Robot) -> Result<Scenario, ScenarioError> {
-    let raw: RawScenario = toml::from_str(text).map_err(|e| {
-        let span = e.span().unwrap_or(0..0);
-        let message = e.message().trim().replace('\n', " ");
-        ScenarioError {
-            line: text[..span.start.min(text.len())].matches('\n').count() + 1,
-            key: key_at(text, &span),
-            message,
-        }
-    })?;
+    let raw: RawScenario = toml::from_str(text).map_err(|e| syntax_error(text, &e))?;
     let cx = Context { text, robot };
     let duration = cx.number(&raw.duration, "duration", "positive", positive)?;
     let settle = match &raw.settle {
@@ -461,12 +520,12 @@ fn reference(cx: &Context, raw: &Spanned<RawReference>) -> Result<Trajectory, Sc
     let kind = r.kind.get_ref().as_str();
     let owner = r.kind.span();
     let present = [
-        ("target", r.target.is_some()),
-        ("start", r.start.is_some()),
-        ("period", r.period.is_some()),
-        ("amplitude", r.amplitude.is_some()),
-        ("omega", r.omega.is_some()),
-        ("offset", r.offset.is_some()),
+        ("target", span_of(&r.target)),
+        ("start", span_of(&r.start)),
+        ("period", span_of(&r.period)),
+        ("amplitude", span_of(&r.amplitude)),
+        ("omega", span_of(&r.omega)),
+        ("offset", span_of(&r.offset)),
     ];
     let allowed: &[&str] = match kind {
         "cycloid" => &["target", "start", "period"],
@@ -480,12 +539,12 @@ fn reference(cx: &Context, raw: &Spanned<RawReference>) -> Result<Trajectory, Sc
             ))
         }
     };
-    if let Some((key, _)) = present
+    if let Some((key, Some(span))) = present
         .iter()
-        .find(|(key, given)| *given && !allowed.contains(key))
+        .find(|(key, given)| given.is_some() && !allowed.contains(key))
     {
         return Err(cx.error(
-            &owner,
+            span,
             &format!("reference.{key}"),
             format!(
                 "does not apply to a {kind} reference (its keys: {})",
@@ -543,22 +602,22 @@ fn disturbance(
     let owner = d.kind.span();
     let key = |name: &str| format!("disturbance[{number}].{name}");
     let present = [
-        ("joint", d.joint.is_some()),
-        ("value", d.value.is_some()),
-        ("time", d.time.is_some()),
-        ("slope", d.slope.is_some()),
-        ("offset", d.offset.is_some()),
-        ("amplitude", d.amplitude.is_some()),
-        ("omega", d.omega.is_some()),
-        ("phase", d.phase.is_some()),
-        ("omega_start", d.omega_start.is_some()),
-        ("omega_end", d.omega_end.is_some()),
-        ("fc", d.fc.is_some()),
-        ("fs", d.fs.is_some()),
-        ("fv", d.fv.is_some()),
-        ("vs", d.vs.is_some()),
-        ("link", d.link.is_some()),
-        ("mass", d.mass.is_some()),
+        ("joint", span_of(&d.joint)),
+        ("value", span_of(&d.value)),
+        ("time", span_of(&d.time)),
+        ("slope", span_of(&d.slope)),
+        ("offset", span_of(&d.offset)),
+        ("amplitude", span_of(&d.amplitude)),
+        ("omega", span_of(&d.omega)),
+        ("phase", span_of(&d.phase)),
+        ("omega_start", span_of(&d.omega_start)),
+        ("omega_end", span_of(&d.omega_end)),
+        ("fc", span_of(&d.fc)),
+        ("fs", span_of(&d.fs)),
+        ("fv", span_of(&d.fv)),
+        ("vs", span_of(&d.vs)),
+        ("link", span_of(&d.link)),
+        ("mass", span_of(&d.mass)),
     ];
     let allowed: &[&str] = match kind {
         "constant" => &["joint", "value"],
@@ -579,12 +638,12 @@ fn disturbance(
             ))
         }
     };
-    if let Some((name, _)) = present
+    if let Some((name, Some(span))) = present
         .iter()
-        .find(|(name, given)| *given && !allowed.contains(name))
+        .find(|(name, given)| given.is_some() && !allowed.contains(name))
     {
         return Err(cx.error(
-            &owner,
+            span,
             &key(name),
             format!(
                 "does not apply to a {kind} disturbance (its keys: {})",
