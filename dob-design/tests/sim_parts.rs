@@ -268,3 +268,101 @@ fn ndo_estimate_decays_at_its_rate() {
     let miss = (estimate - &tau_d).norm();
     assert!(miss <= bound, "|τ̃| = {miss:e} above {bound:e}");
 }
+
+/// Sensor noise: the measurement's error has the stated standard deviation (10⁴ draws: the
+/// sample deviation's relative standard error is 1/√(2N) ≈ 0.7 %, so 5 % is seven of them),
+/// quantised positions are multiples of the resolution within half a step of the truth plus
+/// noise, and a seed gives the same sequence again.
+#[test]
+fn sensor_noise_has_its_deviation_quantisation_and_seed() {
+    use dob_design::sim::noise::{NoiseSpec, Sensors};
+    let spec = NoiseSpec {
+        seed: 7,
+        q_std: vec![1e-3, 0.0],
+        qd_std: vec![2e-2, 5e-3],
+        q_resolution: vec![0.0, 1e-3],
+    };
+    let mut sensors = Sensors::new(spec.clone());
+    let mut again = Sensors::new(spec);
+    let (q, qd) = ([0.3, 0.123456], [0.0, 1.0]);
+    let n = 10_000;
+    let mut sums = [0.0; 3];
+    for _ in 0..n {
+        let (mut mq, mut mqd) = ([0.0; 2], [0.0; 2]);
+        sensors.measure(&q, &qd, &mut mq, &mut mqd);
+        let (mut aq, mut aqd) = ([0.0; 2], [0.0; 2]);
+        again.measure(&q, &qd, &mut aq, &mut aqd);
+        assert_eq!((mq, mqd), (aq, aqd), "same seed, same noise");
+        sums[0] += (mq[0] - q[0]).powi(2);
+        sums[1] += (mqd[0] - qd[0]).powi(2);
+        sums[2] += (mqd[1] - qd[1]).powi(2);
+        let steps = mq[1] / 1e-3;
+        assert!(
+            (steps - steps.round()).abs() < 1e-9,
+            "{} is not on the grid",
+            mq[1]
+        );
+        assert!((mq[1] - q[1]).abs() <= 0.5e-3 + 1e-12);
+    }
+    for (sum, std) in sums.iter().zip([1e-3, 2e-2, 5e-3]) {
+        let measured = (sum / n as f64).sqrt();
+        assert!(
+            (measured / std - 1.0).abs() <= 0.05,
+            "deviation {measured:e} vs {std:e}"
+        );
+    }
+}
+
+/// A 0.7 kg payload attached to link 2's frame (the elbow, l1 = 1 m from the shoulder) of the
+/// 2-link arm at t = 1 s while it holds a pose: before, the plant is the model (τd = 0); once
+/// the arm has settled, the recorded τd is the payload's gravity torque (m g l1 cos q1, 0) (the
+/// arm at rest: q̇, q̈ → 0, and the inertial terms with them), and the two-stage estimate agrees
+/// with it.
+/// Settled means 4 s after the change at the design's slowest rate (≈ 15 s⁻¹): e^{−60}.
+#[test]
+fn a_payload_change_is_felt_from_its_time_on() {
+    let robot = example("planar_2link");
+    let c = comparison(&robot, None);
+    let text = "duration = 5.0\ncontrollers = [\"dob\"]\n[reference]\nkind = \"hold\"\n\
+                target = [0.4, -0.9]\n[[disturbance]]\nkind = \"payload\"\nlink = \"link2\"\n\
+                mass = 0.7\ntime = 1.0\n";
+    let runs = sim_support::outcomes(&c, text);
+    let samples = &runs[0].run.samples;
+    let before = samples.iter().filter(|s| s.t < 1.0);
+    assert!(
+        before.flat_map(|s| &s.tau_d).all(|x| x.abs() <= 1e-9),
+        "no payload before 1 s"
+    );
+    let last = samples.last().expect("samples");
+    let q1 = last.q[0];
+    let m = 0.7 * 9.81;
+    let expected = [m * q1.cos(), 0.0];
+    let hat = last.tau_d_hat.as_ref().expect("estimate");
+    for i in 0..2 {
+        assert!(
+            (last.tau_d[i] - expected[i]).abs() <= 1e-6,
+            "τd {:?} vs {expected:?}",
+            last.tau_d
+        );
+        assert!(
+            (hat[i] - expected[i]).abs() <= 1e-6,
+            "τ̂d {hat:?} vs {expected:?}"
+        );
+    }
+}
+
+/// The same comparison twice, its controllers in parallel, gives bit-identical samples.
+#[test]
+fn comparisons_are_deterministic() {
+    let robot = example("planar_2link");
+    let c = comparison(&robot, None);
+    let text = "duration = 1.0\n[reference]\nkind = \"sine\"\namplitude = 0.3\nomega = 1.0\n\
+                [[disturbance]]\nkind = \"chirp\"\namplitude = 0.5\nomega_start = 1.0\n\
+                omega_end = 5.0\n[noise]\nseed = 3\nq_std = 1e-4\nqd_std = 1e-3\n";
+    let a = sim_support::outcomes(&c, text);
+    let b = sim_support::outcomes(&c, text);
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!(x.kind, y.kind);
+        assert_eq!(x.run, y.run, "{:?} differs between runs", x.kind);
+    }
+}
