@@ -1,6 +1,6 @@
 //! The plots of `dob simulate`, as PNG and SVG (plotters): the tracking error per joint, the
-//! disturbance against each observer's estimate, and the torque, all controllers of a scenario
-//! on one figure per quantity, one panel per joint.
+//! disturbance against each observer's estimate and the estimation error, and the torque, all
+//! controllers of a scenario on one figure per quantity, one panel per joint.
 //!
 //! Text in PNGs is drawn with the DejaVu Sans font embedded from `assets/fonts/` (see its
 //! licence file there), never with a system font lookup, which an offline machine or CI may
@@ -131,18 +131,44 @@ fn figures(
                 .collect();
             if let Some(first) = outcomes.first() {
                 let samples = &first.run.samples;
-                lines.push(Line {
-                    label: format!("τd, true ({} run)", first.kind.name()),
-                    color: BLACK,
-                    width: 1,
-                    points: thinned(&times(first), |k| Some(samples[k].tau_d[i])),
-                });
+                lines.insert(
+                    0,
+                    Line {
+                        label: format!("τd, true ({} run)", first.kind.name()),
+                        color: BLACK,
+                        width: 1,
+                        points: thinned(&times(first), |k| Some(samples[k].tau_d[i])),
+                    },
+                );
             }
             Panel {
                 title: joint(i),
                 y_label: format!("τd ({})", units[i].torque),
                 lines,
             }
+        })
+        .collect();
+    let estimation_panels = (0..n)
+        .map(|i| Panel {
+            title: joint(i),
+            y_label: format!("|τd − τ̂d| ({}), log scale", units[i].torque),
+            lines: outcomes
+                .iter()
+                .filter(|o| o.run.samples.iter().any(|s| s.tau_d_hat.is_some()))
+                .map(|o| {
+                    let samples = &o.run.samples;
+                    Line {
+                        label: o.kind.name().to_string(),
+                        color: color(o.kind),
+                        width: 2,
+                        points: thinned(&times(o), |k| {
+                            let hat = samples[k].tau_d_hat.as_ref()?;
+                            let miss = (samples[k].tau_d[i] - hat[i]).abs();
+                            (miss > 0.0).then(|| miss.log10())
+                        }),
+                    }
+                })
+                .collect(),
         })
         .collect();
     let torque_panels = (0..n)
@@ -182,6 +208,15 @@ fn figures(
                 ),
                 panels: disturbance_panels,
                 log: false,
+                settle,
+            },
+        ),
+        (
+            "estimation_error".to_string(),
+            Figure {
+                title: format!("{}: disturbance estimation error per joint", robot.name),
+                panels: estimation_panels,
+                log: true,
                 settle,
             },
         ),
@@ -239,7 +274,7 @@ fn draw<DB: DrawingBackend>(
             .axis_desc_style((FAMILY, 15))
             .y_label_formatter(&|v| {
                 if log {
-                    format!("1e{v:.0}")
+                    format!("{:.0e}", 10f64.powf(*v))
                 } else {
                     format!("{v:.3}")
                 }
@@ -249,7 +284,9 @@ fn draw<DB: DrawingBackend>(
             [(figure.settle, lo), (figure.settle, hi)],
             BLACK.mix(0.3).stroke_width(1),
         ))?;
-        for line in &panel.lines {
+        // The last line is drawn on top: the lines come in the scenario's order, the design's
+        // controller first, and it is the one a reader looks for.
+        for line in panel.lines.iter().rev() {
             let style = line.color.stroke_width(line.width);
             chart
                 .draw_series(LineSeries::new(line.points.iter().copied(), style))?

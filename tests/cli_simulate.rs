@@ -165,7 +165,12 @@ fn a_record_gives_the_documented_files() {
         assert_eq!(estimate_empty, *name == "ctc", "{name}: tau_d_hat columns");
     }
 
-    for plot in ["tracking_error", "disturbance", "torque"] {
+    for plot in [
+        "tracking_error",
+        "disturbance",
+        "estimation_error",
+        "torque",
+    ] {
         let png = std::fs::read(out_dir.join(format!("{plot}.png"))).expect("png");
         assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n", "{plot}.png is a PNG");
         let svg = std::fs::read_to_string(out_dir.join(format!("{plot}.svg"))).expect("svg");

@@ -2,7 +2,7 @@
 //! given a URDF, the design is made first with the design flags, as `dob generate` does.
 //!
 //! DIR receives `trajectory_<controller>.csv`, `summary.json`, `summary.md` and the plots
-//! (`tracking_error`, `disturbance`, `torque`, each as PNG and SVG). A design whose certificate
+//! (`tracking_error`, `disturbance`, `estimation_error`, `torque`, each as PNG and SVG). A design whose certificate
 //! does not hold is still simulated, with its designed gains, and stderr says so.
 
 use super::design::{designed, failed, load, Designed};
