@@ -98,11 +98,13 @@ pub struct State {
 
 /// RK4 stage buffers, n entries each.
 struct Stages {
+    /// The stage's state.
     q: Vec<f64>,
     qd: Vec<f64>,
+    /// τ − τd at the stage, and τd.
     tau: Vec<f64>,
     tau_d: Vec<f64>,
-    /// Stage slopes of q̇ (k1..k4 for q are the stage velocities) and of q.
+    /// The slopes k1…k4: of q (the stage velocities) and of q̇ (the stage accelerations).
     dq: [Vec<f64>; 4],
     dqd: [Vec<f64>; 4],
 }
@@ -151,11 +153,6 @@ impl Plant {
         })
     }
 
-    /// The robot the plant is during the period that starts at `t`.
-    pub fn robot_at(&self, t: f64) -> &Robot {
-        phase(&self.phases, t)
-    }
-
     /// Advances `state` over one controller period [t, t + h) under the held torque `tau`,
     /// and returns q̈ at the start of the period (the first stage: the acceleration the torque
     /// produced at t, from which the caller can recover the disturbance the plant felt).
@@ -174,7 +171,8 @@ impl Plant {
         let mut start = vec![0.0; n];
         for step in 0..self.substeps {
             let t0 = t + step as f64 * dt;
-            // Stage j at time t0 + c_j dt from the state plus a_j dt times the previous slope.
+            // Classical RK4: stage j at t0 + c_j dt from the state plus a_j dt times slope j − 1,
+            // (c, a) = (0, 0), (½, ½), (½, ½), (1, 1); weights 1/6, 2/6, 2/6, 1/6.
             let nodes = [(0.0, 0.0), (0.5, 0.5), (0.5, 0.5), (1.0, 1.0)];
             for (j, &(c, a)) in nodes.iter().enumerate() {
                 for i in 0..n {

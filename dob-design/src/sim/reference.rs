@@ -33,14 +33,6 @@ pub struct Setpoint {
 }
 
 impl Trajectory {
-    /// Number of joints.
-    pub fn dof(&self) -> usize {
-        match self {
-            Trajectory::Cycloid { target, .. } | Trajectory::Hold { target } => target.len(),
-            Trajectory::Sine { offset, .. } => offset.len(),
-        }
-    }
-
     /// The reference at time `t` ≥ 0.
     pub fn at(&self, t: f64) -> Setpoint {
         match self {
