@@ -202,8 +202,7 @@ struct Context<'a> {
 
 impl Context<'_> {
     fn line(&self, span: &Range<usize>) -> usize {
-        let end = span.start.min(self.text.len());
-        self.text[..end].matches('\n').count() + 1
+        line_of(self.text, span.start)
     }
 
     fn error(&self, span: &Range<usize>, key: &str, message: impl Into<String>) -> ScenarioError {
@@ -313,12 +312,27 @@ fn non_negative(v: f64) -> bool {
     v >= 0.0
 }
 
+/// The text before byte `offset`, cut at the last character boundary at or before it (spans
+/// from the parser, and offsets computed from them, may fall anywhere).
+fn before(text: &str, offset: usize) -> &str {
+    let mut end = offset.min(text.len());
+    while !text.is_char_boundary(end) {
+        end -= 1;
+    }
+    &text[..end]
+}
+
+/// The 1-based line of byte `offset`.
+fn line_of(text: &str, offset: usize) -> usize {
+    before(text, offset).matches('\n').count() + 1
+}
+
 /// The table a byte offset of `text` is in: "" at the top level, `reference`, `plant.payload`,
 /// or `disturbance[k]` for the k-th `[[disturbance]]` (1-based).
 fn table_at(text: &str, offset: usize) -> String {
     let mut table = String::new();
     let mut arrays: Vec<(String, usize)> = Vec::new();
-    for line in text[..offset.min(text.len())].lines() {
+    for line in before(text, offset).lines() {
         let line = line.trim();
         if let Some(name) = line.strip_prefix("[[").and_then(|l| l.split("]]").next()) {
             let name = name.trim().to_string();
@@ -344,7 +358,7 @@ fn table_at(text: &str, offset: usize) -> String {
 /// (a missing or unknown field) or the one on the line the error points at, within its table.
 fn syntax_error(text: &str, error: &toml::de::Error) -> ScenarioError {
     let span = error.span().unwrap_or(0..0);
-    let start = span.start.min(text.len());
+    let start = before(text, span.start).len();
     let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
     let line_end = text[start..].find('\n').map_or(text.len(), |i| start + i);
     let line_text = text[line_start..line_end].trim();
@@ -381,7 +395,7 @@ fn syntax_error(text: &str, error: &toml::de::Error) -> ScenarioError {
         table_at(text, table_offset)
     };
     ScenarioError {
-        line: text[..start].matches('\n').count() + 1,
+        line: line_of(text, start),
         key: if table.is_empty() {
             name
         } else {
