@@ -282,3 +282,55 @@ fn bad_scenarios_are_one_sentence_naming_key_and_line_with_exit_2() {
         assert!(!out_dir.exists(), "case {index}: no output directory");
     }
 }
+
+/// `[plant] urdf`: a second URDF, relative to the scenario file, is the plant. With link 2
+/// 0.2 kg heavier than the model's, holding q = 0 (the arm level) the plant feels the extra
+/// gravity torque 0.2 g · 1.5 m on the shoulder and 0.2 g · 0.5 m on the elbow (link 2's centre
+/// of mass is 0.5 m past the elbow, examples/README.md). Another robot's URDF is refused naming
+/// the key and the line.
+#[test]
+fn a_second_urdf_is_the_plant() {
+    let dir = scratch("plant");
+    let record = two_link_record(&dir);
+    let urdf =
+        std::fs::read_to_string(root().join("examples/urdf/planar_2link.urdf")).expect("urdf");
+    let mass = "<mass value=\"1\"/>";
+    let position = urdf.rfind(mass).expect("link 2's mass");
+    let heavier = format!(
+        "{}<mass value=\"1.2\"/>{}",
+        &urdf[..position],
+        &urdf[position + mass.len()..]
+    );
+    std::fs::write(dir.join("heavier.urdf"), heavier).expect("write");
+    let text = "duration = 3.0\ncontrollers = [\"dob\"]\n[reference]\nkind = \"hold\"\n\
+                target = [0.0, 0.0]\n[plant]\nurdf = \"heavier.urdf\"\n";
+    let scenario = dir.join("scenario.toml");
+    std::fs::write(&scenario, text).expect("write");
+    let out_dir = dir.join("out");
+    succeeded(&simulate(&record, &scenario, &out_dir, &[]));
+    let csv = std::fs::read_to_string(out_dir.join("trajectory_dob.csv")).expect("csv");
+    let (_, rows) = csv_rows(&csv);
+    let last = rows.last().expect("rows");
+    let (tau_d1, tau_d2) = (last[9].expect("tau_d_1"), last[10].expect("tau_d_2"));
+    // At rest after 3 s (the design's slowest rate ≈ 15 s⁻¹: e^{−45}) only gravity differs.
+    assert!((tau_d1 - 0.2 * 9.81 * 1.5).abs() <= 1e-6, "τd1 = {tau_d1}");
+    assert!((tau_d2 - 0.2 * 9.81 * 0.5).abs() <= 1e-6, "τd2 = {tau_d2}");
+
+    std::fs::copy(
+        root().join("examples/urdf/scara.urdf"),
+        dir.join("scara.urdf"),
+    )
+    .expect("copy");
+    std::fs::write(&scenario, text.replace("heavier.urdf", "scara.urdf")).expect("write");
+    let out = simulate(&record, &scenario, &dir.join("out2"), &[]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(
+        String::from_utf8_lossy(&out.stderr),
+        format!(
+            "{}: line 7, key `plant.urdf`: {} has the joints (joint1, joint2, joint3, joint4), \
+             the model has (joint1, joint2)\n",
+            scenario.display(),
+            dir.join("scara.urdf").display()
+        )
+    );
+}

@@ -133,10 +133,14 @@ fn plant_robot(
     selection: &SelectionArgs,
     model: &Robot,
 ) -> Result<Robot, CliError> {
-    let Some((path, line)) = &scenario.plant.urdf else {
+    let Some(urdf) = &scenario.plant.urdf else {
         return Ok(model.clone());
     };
-    let full = scenario_path.parent().unwrap_or(Path::new("")).join(path);
+    let line = urdf.line;
+    let full = scenario_path
+        .parent()
+        .unwrap_or(Path::new(""))
+        .join(&urdf.path);
     let at = |message: String| {
         CliError::new(format!(
             "{}: line {line}, key `plant.urdf`: {message}",

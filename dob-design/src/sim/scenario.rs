@@ -32,9 +32,17 @@ pub struct Mismatch {
     pub mass_scale: f64,
     /// A payload carried from the start.
     pub payload: Option<Payload>,
-    /// Another URDF for the plant (as written, relative to the scenario file), with the line of
-    /// its key for errors the caller finds when loading it.
-    pub urdf: Option<(PathBuf, usize)>,
+    /// Another URDF for the plant.
+    pub urdf: Option<PlantUrdf>,
+}
+
+/// `[plant] urdf`: the caller loads it (the simulator does no file input).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlantUrdf {
+    /// As written in the scenario, relative to the scenario file.
+    pub path: PathBuf,
+    /// The line of the key, for the errors the caller finds when loading the file.
+    pub line: usize,
 }
 
 impl Mismatch {
@@ -461,7 +469,8 @@ pub fn parse(text: &str, robot: &Robot) -> Result<Scenario, ScenarioError> {
     };
     let mut disturbances = Vec::new();
     let mut payload_changes = Vec::new();
-    let mut sine_frequency: Option<(f64, Range<usize>)> = None;
+    // Every (ω, where, disturbance number) of a sine acting on some joint.
+    let mut sines: Vec<(f64, Range<usize>, usize)> = Vec::new();
     for (index, d) in raw.disturbance.iter().flatten().enumerate() {
         match disturbance(&cx, d, index + 1, duration)? {
             Parsed::Additive(additive) => {
@@ -472,27 +481,8 @@ pub fn parse(text: &str, robot: &Robot) -> Result<Scenario, ScenarioError> {
                     Some(spanned),
                 ) = (&additive, &d.get_ref().omega)
                 {
-                    for (w, a) in omega.iter().zip(amplitude) {
-                        if *a == 0.0 {
-                            continue;
-                        }
-                        match &sine_frequency {
-                            Some((seen, _)) if seen != w => {
-                                if raw.exosystem.is_none() {
-                                    return Err(cx.error(
-                                        &spanned.span(),
-                                        &format!("disturbance[{}].omega", index + 1),
-                                        format!(
-                                            "is {w} rad/s, another sine has {seen} rad/s: give \
-                                             the frequency the exosystem DOB is told in \
-                                             [exosystem] omega"
-                                        ),
-                                    ));
-                                }
-                            }
-                            Some(_) => {}
-                            None => sine_frequency = Some((*w, spanned.span())),
-                        }
+                    for (w, _) in omega.iter().zip(amplitude).filter(|(_, a)| **a != 0.0) {
+                        sines.push((w.abs(), spanned.span(), index + 1));
                     }
                 }
                 disturbances.push(additive);
@@ -502,7 +492,23 @@ pub fn parse(text: &str, robot: &Robot) -> Result<Scenario, ScenarioError> {
     }
     let exosystem_omega = match &raw.exosystem {
         Some(e) => cx.number(&e.omega, "exosystem.omega", "non-negative", non_negative)?,
-        None => sine_frequency.map_or(0.0, |(w, _)| w.abs()),
+        None => {
+            let first = sines.first().map_or(0.0, |s| s.0);
+            let other = sines.iter().find(|s| s.0 != first);
+            match other {
+                Some((w, span, number)) if controllers.contains(&ControllerKind::Exosystem) => {
+                    return Err(cx.error(
+                        span,
+                        &format!("disturbance[{number}].omega"),
+                        format!(
+                            "is {w} rad/s, another sine has {first} rad/s: give the frequency \
+                             the exosystem DOB is told in [exosystem] omega"
+                        ),
+                    ))
+                }
+                _ => first,
+            }
+        }
     };
     let plant = match &raw.plant {
         None => Mismatch {
@@ -802,10 +808,10 @@ fn mismatch(cx: &Context, raw: &RawPlant) -> Result<Mismatch, ScenarioError> {
                 )
             })
             .transpose()?,
-        urdf: raw
-            .urdf
-            .as_ref()
-            .map(|u| (PathBuf::from(u.get_ref()), cx.line(&u.span()))),
+        urdf: raw.urdf.as_ref().map(|u| PlantUrdf {
+            path: PathBuf::from(u.get_ref()),
+            line: cx.line(&u.span()),
+        }),
     })
 }
 
