@@ -7,6 +7,8 @@
 //! controllers, each over the model of [`super::model`], in parallel; results come back in the scenario's order, each run being
 //! independent of the others, so they do not depend on the thread count.
 
+use std::sync::atomic::{AtomicUsize, Ordering};
+
 use nalgebra::{DMatrix, Vector3};
 use rayon::prelude::*;
 
@@ -178,11 +180,12 @@ impl Comparison {
             noise: scenario.noise.clone(),
         };
         let matched = self.matched(scenario)?;
-        let done = std::sync::atomic::AtomicUsize::new(0);
-        let previous: Vec<std::sync::atomic::AtomicUsize> = scenario
+        // Steps done by all runs, and by each run at its last report.
+        let done = AtomicUsize::new(0);
+        let reported: Vec<AtomicUsize> = scenario
             .controllers
             .iter()
-            .map(|_| std::sync::atomic::AtomicUsize::new(0))
+            .map(|_| AtomicUsize::new(0))
             .collect();
         scenario
             .controllers
@@ -202,10 +205,8 @@ impl Comparison {
                     self.period(),
                 )?;
                 let report = |steps: usize| {
-                    use std::sync::atomic::Ordering::Relaxed;
-                    let before = previous[index].swap(steps, Relaxed);
-                    let total = done.fetch_add(steps - before, Relaxed) + steps - before;
-                    progress(total);
+                    let new = steps - reported[index].swap(steps, Ordering::Relaxed);
+                    progress(done.fetch_add(new, Ordering::Relaxed) + new);
                 };
                 let run = run(&setup, controller.as_mut(), &report)?;
                 let summary = summarize(
