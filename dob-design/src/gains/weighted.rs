@@ -9,7 +9,7 @@
 //!    there (in the metric of αL, where 1 means Ṁ is negligible) is below half of
 //!    [`MARGIN_TARGET`], that state becomes a new constraint and L is solved again (cutting
 //!    planes). When there is no L, or the margin stays below the target, the cap ω is raised
-//!    once, up to h·ω = [`OBSERVER_CEILING`]; with no L at the ceiling the design is
+//!    (at most [`MAX_RAISES`] times), up to h·ω = [`OBSERVER_CEILING`]; with no L at the ceiling the design is
 //!    infeasible at this rate. The certificate then proves the condition on all of R, or not.
 //! 3. **Λ** = λI with λ = position_speed/h.
 //! 4. **K2** = ¼ L D⁻¹ L with D = diag(max over the samples of M_ii): stage 2 critically damped
@@ -164,7 +164,7 @@ pub fn synthesize(
     let mut cap = Cap {
         omega,
         ceiling: OBSERVER_CEILING * settings.rate_hz,
-        raised: false,
+        raises: 0,
     };
     let mut cuts = 0;
     loop {
@@ -218,25 +218,31 @@ pub fn synthesize(
     }
 }
 
-/// The cap ω of the observer's rates, raised at most once (see [`synthesize`]): raising it to
-/// c·ω lets L grow by c, which divides the part of Ṁ in the condition by c.
+/// The cap ω of the observer's rates, raised at most [`MAX_RAISES`] times (see
+/// [`synthesize`]): raising it to c·ω lets L grow by c, which divides the part of Ṁ in the
+/// condition by c.
 struct Cap {
     omega: f64,
     ceiling: f64,
-    raised: bool,
+    raises: usize,
 }
 
 impl Cap {
-    /// Raises the cap by `factor` up to the ceiling, unless it was raised before or is there.
+    /// Raises the cap by `factor` up to the ceiling, unless it was raised [`MAX_RAISES`] times
+    /// or is there.
     fn raise(&mut self, factor: f64) -> bool {
-        let can = !self.raised && self.omega < self.ceiling;
+        let can = self.raises < MAX_RAISES && self.omega < self.ceiling;
         if can {
-            self.raised = true;
+            self.raises += 1;
             self.omega = (factor * self.omega).min(self.ceiling);
         }
         can
     }
 }
+
+/// Raises of the cap at most: a raise by the estimated factor can fall just short when the
+/// samples of the next programme are less favourable.
+const MAX_RAISES: usize = 3;
 
 /// λmin(T(αL + ½Ṁ(q, q̇))T) with T = (αL)^(−1/2), the observer condition of (6w) in the metric
 /// of αL (1 without Ṁ), from the numeric reference: minimised over R to refute a candidate L.
