@@ -1,16 +1,21 @@
 //! The emitted crates of `generated/` against the workspace: regenerating each one from its
-//! design record gives byte-identical files, and its controller matches the reference
-//! controller `dob_design::controller` step for step on a closed-loop run with the numeric
-//! plant (f64 to 1e-10, f32 within a stated bound).
+//! design record gives byte-identical files; its controller matches the reference controller
+//! `dob_design::controller` step for step on a closed-loop run with the numeric plant (f64 to
+//! 1e-10, f32 within a stated bound); and the simulator, with the emitted controller in the
+//! loop, reproduces the reference controller's run of the paper's scenarios.
 
 use dob_codegen::{generate, CrateSpec};
 use dob_design::controller::{
-    Controller, EffortLimits, NumericDynamics, Observer, Reference, Structure,
+    Controller, ControllerError, EffortLimits, NumericDynamics, Observer, Reference, Structure,
 };
 use dob_design::design::DesignRecord;
-use dob_design::rbd;
 use dob_design::robot::{load_file, Robot, Selection};
-use nalgebra::Vector3;
+use dob_design::sim::disturbance::Disturbance;
+use dob_design::sim::model::PolarisedDynamics;
+use dob_design::sim::plant::State;
+use dob_design::sim::reference::Trajectory;
+use dob_design::sim::{self, Comparison, ControllerKind, Run, SampledController, Setup};
+use nalgebra::{DVector, Vector3};
 use std::path::{Path, PathBuf};
 
 /// The crates of `generated/`: directory and crate name.
@@ -81,6 +86,7 @@ fn regenerating_each_crate_gives_the_same_bytes() {
 trait Emitted {
     fn new(dt: f64) -> Self;
     fn step(&mut self, q: &[f64], qd: &[f64], r: &Reference) -> Vec<f64>;
+    fn disturbance_estimate(&self) -> Vec<f64>;
 }
 
 macro_rules! emitted {
@@ -106,6 +112,13 @@ macro_rules! emitted {
                     .map(|&x| x as f64)
                     .collect()
             }
+            fn disturbance_estimate(&self) -> Vec<f64> {
+                self.0
+                    .disturbance_estimate()
+                    .iter()
+                    .map(|&x| x as f64)
+                    .collect()
+            }
         }
     };
 }
@@ -117,6 +130,49 @@ emitted!(Scara32, dob_scara, f32);
 emitted!(Arm64, dob_arm_7dof, f64);
 emitted!(Arm32, dob_arm_7dof, f32);
 
+/// The structure a design record names.
+fn structure(record: &DesignRecord) -> Structure {
+    if record.structure == "paper" {
+        Structure::Paper
+    } else {
+        Structure::Weighted
+    }
+}
+
+/// The reference controller drives the loop; the emitted controllers are given the same
+/// measurements and references, and the largest differences of their torques are kept.
+struct Tee<A, B> {
+    reference: Controller<NumericDynamics>,
+    f64c: A,
+    f32c: B,
+    worst64: f64,
+    worst32: f64,
+    scale: f64,
+}
+
+impl<A: Emitted, B: Emitted> SampledController for Tee<A, B> {
+    fn step(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        r: &Reference,
+    ) -> Result<DVector<f64>, ControllerError> {
+        let tau = self.reference.step(q, qd, r)?;
+        let a = self.f64c.step(q, qd, r);
+        let b = self.f32c.step(q, qd, r);
+        for i in 0..tau.len() {
+            self.scale = self.scale.max(tau[i].abs());
+            self.worst64 = self.worst64.max((tau[i] - a[i]).abs());
+            self.worst32 = self.worst32.max((tau[i] - b[i]).abs());
+        }
+        Ok(tau)
+    }
+
+    fn disturbance_estimate(&self) -> Option<&DVector<f64>> {
+        self.reference.disturbance_estimate()
+    }
+}
+
 /// A closed-loop run of `steps` periods with the numeric plant (RK4, 4 substeps, zero-order
 /// hold) driven by the reference controller; the emitted controllers see the same samples.
 /// Returns the largest |τ_ref − τ_f64| and |τ_ref − τ_f32| relative to the largest |τ_ref|.
@@ -125,27 +181,13 @@ fn compare<A: Emitted, B: Emitted>(dir: &str, steps: usize) -> (f64, f64) {
     let robot = robot(&record);
     let n = robot.dof();
     let gravity = Vector3::from(record.gravity);
-    let structure = if record.structure == "paper" {
-        Structure::Paper
-    } else {
-        Structure::Weighted
-    };
-    let gains = record.gains.gains(n, structure).expect("valid gains");
+    let gains = record
+        .gains
+        .gains(n, structure(&record))
+        .expect("valid gains");
     let h = 1.0 / record.rate_hz;
     let effort = EffortLimits::new(robot.joints.iter().map(|j| j.limits.effort).collect())
         .expect("valid limits");
-    let mut reference_controller = Controller::new(
-        NumericDynamics {
-            robot: robot.clone(),
-            gravity,
-        },
-        gains,
-        Observer::TwoStage,
-        effort,
-        h,
-    )
-    .expect("a controller");
-    let (mut f64c, mut f32c) = (A::new(h), B::new(h));
     // Start off the reference, track a slow sine, under a constant disturbance.
     let centre: Vec<f64> = (0..n)
         .map(|i| match (record.region.q_min[i], record.region.q_max[i]) {
@@ -153,49 +195,46 @@ fn compare<A: Emitted, B: Emitted>(dir: &str, steps: usize) -> (f64, f64) {
             _ => 0.0,
         })
         .collect();
-    let mut q: Vec<f64> = centre.iter().map(|c| c + 0.02).collect();
-    let mut qd = vec![0.0; n];
-    let disturbance: Vec<f64> = (0..n).map(|i| 0.1 * (i as f64 + 1.0)).collect();
-    let (mut worst64, mut worst32, mut scale) = (0.0f64, 0.0f64, 1e-9f64);
-    for k in 0..steps {
-        let t = k as f64 * h;
-        let qr: Vec<f64> = centre.iter().map(|c| c + 0.1 * (2.0 * t).sin()).collect();
-        let qdr: Vec<f64> = (0..n).map(|_| 0.2 * (2.0 * t).cos()).collect();
-        let qddr: Vec<f64> = (0..n).map(|_| -0.4 * (2.0 * t).sin()).collect();
-        let r = Reference {
-            q: &qr,
-            qd: &qdr,
-            qdd: &qddr,
-        };
-        let tau = reference_controller.step(&q, &qd, &r).expect("a step");
-        let a = f64c.step(&q, &qd, &r);
-        let b = f32c.step(&q, &qd, &r);
-        for i in 0..n {
-            scale = scale.max(tau[i].abs());
-            worst64 = worst64.max((tau[i] - a[i]).abs());
-            worst32 = worst32.max((tau[i] - b[i]).abs());
-        }
-        let net: Vec<f64> = (0..n).map(|i| tau[i] - disturbance[i]).collect();
-        let f = |q: &[f64], qd: &[f64]| rbd::forward_dynamics(&robot, q, qd, &net, &gravity);
-        let dt = h / 4.0;
-        for _ in 0..4 {
-            let add = |x: &[f64], y: &[f64], s: f64| -> Vec<f64> {
-                x.iter().zip(y).map(|(a, b)| a + s * b).collect()
-            };
-            let k1v = f(&q, &qd);
-            let k2q = add(&qd, k1v.as_slice(), dt / 2.0);
-            let k2v = f(&add(&q, &qd, dt / 2.0), &k2q);
-            let k3q = add(&qd, k2v.as_slice(), dt / 2.0);
-            let k3v = f(&add(&q, &k2q, dt / 2.0), &k3q);
-            let k4q = add(&qd, k3v.as_slice(), dt);
-            let k4v = f(&add(&q, &k3q, dt), &k4q);
-            for i in 0..n {
-                q[i] += dt / 6.0 * (qd[i] + 2.0 * k2q[i] + 2.0 * k3q[i] + k4q[i]);
-                qd[i] += dt / 6.0 * (k1v[i] + 2.0 * k2v[i] + 2.0 * k3v[i] + k4v[i]);
-            }
-        }
-    }
-    (worst64 / scale, worst32 / scale)
+    let setup = Setup {
+        model: robot.clone(),
+        plant: robot.clone(),
+        payload_changes: Vec::new(),
+        gravity,
+        period: h,
+        substeps: 4,
+        steps,
+        trajectory: Trajectory::Sine {
+            amplitude: vec![0.1; n],
+            omega: vec![2.0; n],
+            offset: centre.clone(),
+        },
+        initial: State {
+            q: centre.iter().map(|c| c + 0.02).collect(),
+            qd: vec![0.0; n],
+        },
+        disturbances: vec![Disturbance::Constant {
+            value: (0..n).map(|i| 0.1 * (i as f64 + 1.0)).collect(),
+        }],
+        noise: None,
+    };
+    let mut tee = Tee {
+        reference: Controller::new(
+            NumericDynamics { robot, gravity },
+            gains,
+            Observer::TwoStage,
+            effort,
+            h,
+        )
+        .expect("a controller"),
+        f64c: A::new(h),
+        f32c: B::new(h),
+        worst64: 0.0,
+        worst32: 0.0,
+        scale: 1e-9,
+    };
+    let run = sim::run(&setup, &mut tee, &|_| {}).expect("a run");
+    assert_eq!(run.diverged_at, None, "{dir}: the loop diverged");
+    (tee.worst64 / tee.scale, tee.worst32 / tee.scale)
 }
 
 /// f64: the emitted closed forms and the numeric reference agree to about 1e-13 per
@@ -228,4 +267,128 @@ fn the_scara_crate_matches_the_reference_controller() {
 #[test]
 fn the_seven_joint_crate_matches_the_reference_controller() {
     check::<Arm64, Arm32>("arm_7dof");
+}
+
+/// An emitted controller as the simulator's controller: it runs its own closed loop.
+struct InLoop<A> {
+    controller: A,
+    estimate: DVector<f64>,
+}
+
+impl<A: Emitted> SampledController for InLoop<A> {
+    fn step(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        r: &Reference,
+    ) -> Result<DVector<f64>, ControllerError> {
+        let tau = self.controller.step(q, qd, r);
+        self.estimate = DVector::from_vec(self.controller.disturbance_estimate());
+        Ok(DVector::from_vec(tau))
+    }
+
+    fn disturbance_estimate(&self) -> Option<&DVector<f64>> {
+        Some(&self.estimate)
+    }
+}
+
+/// The largest difference of q (rad or m), of τ and of τ̂d (relative to the largest |τ| of
+/// the reference run) between two runs of the same loop.
+fn difference(reference: &Run, emitted: &Run) -> (f64, f64, f64) {
+    assert_eq!(reference.samples.len(), emitted.samples.len());
+    let scale = reference
+        .samples
+        .iter()
+        .flat_map(|s| &s.tau)
+        .fold(1e-9f64, |m, x| m.max(x.abs()));
+    let worst = |f: &dyn Fn(&sim::Sample) -> Vec<f64>| {
+        reference
+            .samples
+            .iter()
+            .zip(&emitted.samples)
+            .flat_map(|(a, b)| f(a).into_iter().zip(f(b)).map(|(x, y)| (x - y).abs()))
+            .fold(0.0f64, f64::max)
+    };
+    (
+        worst(&|s| s.q.clone()),
+        worst(&|s| s.tau.clone()) / scale,
+        worst(&|s| s.tau_d_hat.clone().expect("an observer")) / scale,
+    )
+}
+
+/// `dob simulate`'s run of the design's controller on `scenario` (a scenario file's text),
+/// against the same loop with the emitted f64 controller in it: the two runs differ only by
+/// the rounding of closed forms against the numeric reference (1e-13 per evaluation), which
+/// the stable loop does not amplify past 1e-9.
+fn in_the_loop<A: Emitted>(dir: &str, scenario: &str) {
+    let record = record(dir);
+    let robot = robot(&record);
+    let scenario = sim::parse(scenario, &robot).expect("a valid scenario");
+    let comparison = Comparison::from_record(&robot, &record).expect("a comparison");
+    let setup = comparison.setup(&scenario, &robot).expect("a setup");
+    let mut reference = sim::build(
+        ControllerKind::Dob,
+        PolarisedDynamics {
+            robot: robot.clone(),
+            gravity: comparison.gravity,
+        },
+        &comparison.gains,
+        &comparison.matched(&scenario).expect("matched baselines"),
+        comparison.effort.clone(),
+        comparison.period(),
+    )
+    .expect("the reference controller");
+    let reference = sim::run(&setup, reference.as_mut(), &|_| {}).expect("a run");
+    let mut emitted = InLoop {
+        controller: A::new(comparison.period()),
+        estimate: DVector::zeros(robot.dof()),
+    };
+    let emitted = sim::run(&setup, &mut emitted, &|_| {}).expect("a run");
+    assert_eq!(reference.diverged_at, None, "{dir}: the reference diverged");
+    assert_eq!(emitted.diverged_at, None, "{dir}: the emitted diverged");
+    let (q, tau, estimate) = difference(&reference, &emitted);
+    assert!(q <= 1e-9, "{dir}: q differs by {q:e}");
+    assert!(
+        tau <= 1e-9,
+        "{dir}: τ differs by {tau:e} of the largest torque"
+    );
+    assert!(
+        estimate <= 1e-9,
+        "{dir}: τ̂d differs by {estimate:e} of the largest torque"
+    );
+}
+
+/// A scenario file of `examples/scenarios/`.
+fn scenario_file(name: &str) -> String {
+    std::fs::read_to_string(root().join("examples/scenarios").join(name))
+        .expect("the scenario is readable")
+}
+
+#[test]
+fn the_two_link_crate_in_the_loop_reproduces_the_sinusoid_experiment() {
+    in_the_loop::<TwoLink64>("planar_2link", &scenario_file("two_link_sine.toml"));
+}
+
+#[test]
+fn the_two_link_crate_in_the_loop_reproduces_the_ramp_experiment() {
+    in_the_loop::<TwoLink64>("planar_2link", &scenario_file("two_link_ramp.toml"));
+}
+
+/// The SCARA's cycloid of the friction experiment under smooth disturbances. Not the Stribeck
+/// friction itself: its sgn(q̇) jumps by 2 fs where q̇ changes sign, and the SCARA starts at
+/// rest, so a difference of 1e-13 in q̇ there is a different torque of up to 7 N·m for one
+/// substep (measured: 1.7e-4 rad apart after 10 s). That is the plant's discontinuity, not the
+/// controller's.
+#[test]
+fn the_scara_crate_in_the_loop_reproduces_the_reference_run() {
+    let text = scenario_file("scara_friction.toml");
+    let cycloid = &text[..text.find("[[disturbance]]").expect("the friction")];
+    let smooth = "[[disturbance]]\nkind = \"sine\"\namplitude = [0.5, 0.3, 0.2, 0.1]\nomega = 2.0\nphase = 1.0\n\n\
+                  [[disturbance]]\nkind = \"ramp\"\nslope = [0.05, -0.05, 0.1, 0.02]\n";
+    in_the_loop::<Scara64>("scara", &format!("{cycloid}{smooth}"));
+}
+
+#[test]
+fn the_seven_joint_crate_in_the_loop_reproduces_the_payload_experiment() {
+    in_the_loop::<Arm64>("arm_7dof", &scenario_file("arm_7dof_payload.toml"));
 }

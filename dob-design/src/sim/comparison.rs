@@ -151,22 +151,16 @@ impl Comparison {
         )?)
     }
 
-    /// Runs every controller of `scenario` on `plant` (the true robot before the scenario's
-    /// mismatch, e.g. the model itself or another URDF), calling `progress` with the number of
-    /// steps done by all runs together.
-    pub fn run(
-        &self,
-        scenario: &Scenario,
-        plant: &Robot,
-        progress: &(dyn Fn(usize) + Sync),
-    ) -> Result<Vec<Outcome>, SimError> {
+    /// The loop every controller of `scenario` runs in, on `plant` (the true robot before the
+    /// scenario's mismatch).
+    pub fn setup(&self, scenario: &Scenario, plant: &Robot) -> Result<Setup, SimError> {
         if plant.dof() != self.model.dof() {
             return Err(SimError::PlantSize {
                 plant: plant.dof(),
                 model: self.model.dof(),
             });
         }
-        let setup = Setup {
+        Ok(Setup {
             model: self.model.clone(),
             plant: scenario.plant.apply(plant)?,
             payload_changes: scenario.payload_changes.clone(),
@@ -178,7 +172,19 @@ impl Comparison {
             initial: scenario.initial_state(),
             disturbances: scenario.disturbances.clone(),
             noise: scenario.noise.clone(),
-        };
+        })
+    }
+
+    /// Runs every controller of `scenario` on `plant` (the true robot before the scenario's
+    /// mismatch, e.g. the model itself or another URDF), calling `progress` with the number of
+    /// steps done by all runs together.
+    pub fn run(
+        &self,
+        scenario: &Scenario,
+        plant: &Robot,
+        progress: &(dyn Fn(usize) + Sync),
+    ) -> Result<Vec<Outcome>, SimError> {
+        let setup = self.setup(scenario, plant)?;
         let matched = self.matched(scenario)?;
         // Steps done by all runs, and by each run at its last report.
         let done = AtomicUsize::new(0);
