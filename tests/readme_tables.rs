@@ -96,3 +96,53 @@ fn the_requirements_table_matches_the_scara_design() {
         }
     }
 }
+
+/// The quick start: its command, run as written (in a scratch directory, so the crate lands
+/// there), ends with the line the README quotes and writes the crate.
+#[test]
+fn the_quick_start_prints_what_the_readme_quotes() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let section: Vec<&str> = readme
+        .lines()
+        .skip_while(|l| *l != "## Quick start")
+        .take_while(|l| !l.starts_with("## `"))
+        .collect();
+    let command = section
+        .iter()
+        .find_map(|l| l.strip_prefix("    cargo run -- "))
+        .expect("the quick start's command");
+    let dir = common::scratch("quick-start");
+    let args: Vec<String> = command
+        .split_whitespace()
+        .map(|a| {
+            if a.ends_with(".urdf") {
+                root().join(a).to_string_lossy().into_owned()
+            } else {
+                a.to_string()
+            }
+        })
+        .collect();
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let run = common::dob_in(&dir, &args);
+    stdout(&run);
+    // The closing line is a status message: the last line on stderr.
+    let stderr = String::from_utf8(run.stderr).unwrap();
+    let line = stderr.lines().last().unwrap_or_default().trim();
+    assert!(
+        !line.is_empty() && section.iter().any(|l| l.trim() == line),
+        "the quick start prints {line:?}, which the README does not quote"
+    );
+    let out = args[args.iter().position(|a| *a == "-o").unwrap() + 1];
+    for file in [
+        "Cargo.toml",
+        "src/lib.rs",
+        "DESIGN.json",
+        "REPORT.md",
+        "README.md",
+    ] {
+        assert!(
+            dir.join(out).join(file).is_file(),
+            "the crate has no {file}"
+        );
+    }
+}
