@@ -172,6 +172,9 @@ pub struct DesignArgs {
     /// Also write a human report (Markdown) here.
     #[arg(long, value_name = "FILE.md")]
     pub report: Option<PathBuf>,
+    /// Print the wall-clock time of each step of the design on standard output.
+    #[arg(long)]
+    pub stats: bool,
     /// Where the design record (JSON) goes.
     #[arg(short, long, value_name = "DESIGN.json")]
     pub output: PathBuf,

@@ -385,3 +385,37 @@ fn generate_writes_a_crate_and_refuses_to_overwrite() {
         "--name '9lives': a crate name is ASCII letters, digits, '-' and '_', starting with a letter",
     );
 }
+
+/// `--stats`: every step of the design in order with its seconds, and their total.
+#[test]
+fn design_stats_time_every_step() {
+    let dir = scratch("design-stats");
+    let (out, _) = design(&dir, "stats", &["--stats"]);
+    assert_exit(&out, 0);
+    let text = String::from_utf8(out.stdout).unwrap();
+    let rows: Vec<(String, f64)> = text
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let (step, seconds) = l.rsplit_once(' ').expect("a step and its seconds");
+            (step.trim().to_string(), seconds.parse().expect("seconds"))
+        })
+        .collect();
+    let steps: Vec<&str> = rows.iter().map(|(s, _)| s.as_str()).collect();
+    assert_eq!(
+        steps,
+        [
+            "closed forms",
+            "sampled estimates",
+            "certified bounds",
+            "gain synthesis",
+            "certificate",
+            "total"
+        ]
+    );
+    let (parts, total) = rows.split_at(rows.len() - 1);
+    let sum: f64 = parts.iter().map(|(_, s)| s).sum();
+    // Each printed time is rounded to 1 ms.
+    assert!((sum - total[0].1).abs() <= 0.0005 * rows.len() as f64);
+    assert!(parts.iter().all(|(_, s)| *s >= 0.0));
+}

@@ -4,7 +4,7 @@ use crate::args::{DesignArgs, DesignFlags, GainFormArg, SelectionArgs, Structure
 use crate::error::CliError;
 use crate::output::emit;
 use crate::parse::{budget, check_rate, parse_gravity, parse_selection, region_settings};
-use crate::progress::Display;
+use crate::progress::{Display, StepTimes};
 use crate::Outcome;
 use dob_design::controller::Structure;
 use dob_design::design::record::{sha256_hex, DesignRecord, SelectionRecord};
@@ -15,7 +15,11 @@ use dob_design::robot::{self, Robot};
 use std::path::Path;
 
 pub fn run(args: &DesignArgs) -> Result<Outcome, CliError> {
-    let record = match designed(&args.urdf, &args.flags)? {
+    let (designed, times) = designed(&args.urdf, &args.flags)?;
+    if args.stats {
+        print!("{}", times.table());
+    }
+    let record = match designed {
         Designed::Record(record) => *record,
         Designed::Infeasible(why) => return Ok(Outcome::Failed(why)),
     };
@@ -52,24 +56,26 @@ pub enum Designed {
     Infeasible(String),
 }
 
-/// Runs the design of the flags for the URDF at `urdf` (with a progress display).
-pub fn designed(urdf: &Path, flags: &DesignFlags) -> Result<Designed, CliError> {
+/// Runs the design of the flags for the URDF at `urdf` (with a progress display), and times
+/// its steps.
+pub fn designed(urdf: &Path, flags: &DesignFlags) -> Result<(Designed, StepTimes), CliError> {
     let (robot, bytes) = load(urdf, &flags.region.selection)?;
     let settings = settings(flags)?;
     let display = Display::new();
     let outcome = design(&robot, &settings, &|p| display.show(p));
-    display.finish();
+    let times = display.finish();
     let designed = match outcome {
         Ok(d) => d,
         Err(DesignError::Region(e)) => {
             return Err(CliError::new(format!("{}: {e}", urdf.display())))
         }
         Err(DesignError::Infeasible(i)) => {
-            return Ok(Designed::Infeasible(format!(
+            let why = format!(
                 "{}: no gains of the {} structure: {i}",
                 urdf.display(),
                 structure_word(settings.structure)
-            )))
+            );
+            return Ok((Designed::Infeasible(why), times));
         }
         Err(DesignError::Synthesis(e)) => {
             return Err(CliError::new(format!("{}: {e}", urdf.display())))
@@ -87,7 +93,7 @@ pub fn designed(urdf: &Path, flags: &DesignFlags) -> Result<Designed, CliError> 
     }
     record.robot.path = urdf.display().to_string();
     record.robot.selection = selection_record(&flags.region.selection);
-    Ok(Designed::Record(Box::new(record)))
+    Ok((Designed::Record(Box::new(record)), times))
 }
 
 /// The `--base/--tip/--lock` of the command line, as the record keeps them.

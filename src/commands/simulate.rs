@@ -29,7 +29,7 @@ pub fn run(args: &SimulateArgs) -> Result<Outcome, CliError> {
         let urdf = PathBuf::from(&record.robot.path);
         (record, urdf)
     } else {
-        match designed(&args.input, &args.flags)? {
+        match designed(&args.input, &args.flags)?.0 {
             Designed::Record(record) => (*record, args.input.clone()),
             Designed::Infeasible(why) => return Ok(Outcome::Failed(why)),
         }
