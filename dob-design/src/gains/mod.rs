@@ -68,29 +68,45 @@ impl SynthesisSettings {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Infeasible {
     pub condition: ConditionName,
-    /// The smallest gain the condition needs, in the gain's unit.
-    pub needed: f64,
-    /// The largest gain the rate allows.
+    /// The largest gain the rate allows, in the gain's unit.
     pub allowed: f64,
-    /// The rate at which the needed gain would be allowed, Hz.
-    pub rate_needed_hz: f64,
-    /// The factor on every velocity limit that would make it feasible at this rate (< 1).
+    /// What a larger gain (a higher rate) would do.
+    pub gain: GainNeed,
+    /// A factor on every velocity limit that would make it feasible at this rate (< 1).
     pub velocity_scale: f64,
     /// Whether the other structure (the weighted one, for the paper's) is the way out.
     pub try_weighted: bool,
 }
 
+/// Whether a larger gain, allowed by a higher rate, would make an infeasible condition hold.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum GainNeed {
+    /// The condition needs a gain of at least `gain`, which a rate of about `rate_hz` allows.
+    AtLeast { gain: f64, rate_hz: f64 },
+    /// The condition's margin does not grow with the gain: no rate makes it hold.
+    NoGain,
+}
+
 impl std::fmt::Display for Infeasible {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{} cannot hold: ", self.condition.statement())?;
+        match self.gain {
+            GainNeed::AtLeast { gain, rate_hz } => write!(
+                f,
+                "it needs a gain of at least {gain:.4} but the rate allows at most {:.4}; it \
+                 would hold at a rate of about {rate_hz:.0} Hz (--rate) or",
+                self.allowed
+            )?,
+            GainNeed::NoGain => write!(
+                f,
+                "it fails at the largest gain the rate allows ({:.4}), and a larger gain (a \
+                 higher --rate) would not help; it would hold",
+                self.allowed
+            )?,
+        }
         write!(
             f,
-            "{} cannot hold: it needs a gain of at least {:.4} but the rate allows at most {:.4}; \
-             it would hold at a rate of about {:.0} Hz (--rate) or with every velocity limit \
-             scaled by {:.3} (--qd-max)",
-            self.condition.statement(),
-            self.needed,
-            self.allowed,
-            self.rate_needed_hz,
+            " with every velocity limit scaled by {:.3} (--qd-max)",
             self.velocity_scale
         )?;
         if self.try_weighted {

@@ -8,7 +8,7 @@
 //! λ = max(position_speed/h, 1) > ½ for (27a); K2 = ¼(αL)²/MM, stage 2 critically damped on
 //! the heaviest inertia.
 
-use super::{Infeasible, SynthesisSettings};
+use super::{GainNeed, Infeasible, SynthesisSettings};
 use crate::bounds::certified::RegionBounds;
 use crate::certificate::ConditionName;
 use crate::controller::{GainValues, Gains, GainsError, Structure};
@@ -39,9 +39,11 @@ pub fn synthesize(
     let infeasible = |condition, needed: f64| {
         PaperError::Infeasible(Infeasible {
             condition,
-            needed,
             allowed,
-            rate_needed_hz: settings.rate_hz * needed / allowed,
+            gain: GainNeed::AtLeast {
+                gain: needed,
+                rate_hz: settings.rate_hz * needed / allowed,
+            },
             velocity_scale: allowed / needed,
             try_weighted: true,
         })

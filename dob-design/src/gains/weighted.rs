@@ -23,7 +23,7 @@
 //!    min(p/ε, p/(γMM)), p = λmin of the tracking block.
 
 use super::pencil::{self, Lower, PencilError};
-use super::{Infeasible, SynthesisSettings};
+use super::{GainNeed, Infeasible, SynthesisSettings};
 use crate::bounds::certified::RegionBounds;
 use crate::bounds::sampled::{sample_extremum, Objective, SamplingSettings, Sense, VelocityShape};
 use crate::certificate::{eigen_range, ConditionName};
@@ -167,22 +167,29 @@ pub fn synthesize(
         raises: 0,
     };
     let mut cuts = 0;
+    // The cap and ρ_o of the last programme with the same constraints, for needed_cap.
+    let mut previous = None;
+    let observer = |lower: &[Lower], omega: f64| {
+        let upper: Vec<DMatrix<f64>> = masses.iter().map(|m| m * omega).collect();
+        pencil::solve(settings.gain_form, n, lower, &upper)
+    };
     loop {
-        let observer_upper: Vec<DMatrix<f64>> = masses.iter().map(|m| m * cap.omega).collect();
-        let l = pencil::solve(settings.gain_form, n, &observer_lower, &observer_upper)?;
-        let needed = cap.omega - l.rho;
+        let l = observer(&observer_lower, cap.omega)?;
+        let solved = (cap.omega, l.rho);
         if l.rho <= 0.0 {
-            if cap.raise(1.5 * needed / cap.omega) {
+            let raised = needed_cap(previous, cap.omega, l.rho)
+                .is_some_and(|needed| cap.raise(1.5 * needed / cap.omega));
+            if raised {
+                previous = Some(solved);
                 continue;
             }
-            return Err(WeightedError::Infeasible(Infeasible {
-                condition: ConditionName::ObserverLmi,
-                needed,
-                allowed: cap.omega,
-                rate_needed_hz: needed / OBSERVER_CEILING,
-                velocity_scale: cap.omega / needed,
-                try_weighted: false,
-            }));
+            return Err(WeightedError::Infeasible(infeasible(
+                &observer_lower,
+                observer,
+                previous,
+                cap.omega,
+                l.rho,
+            )?));
         }
         let k2 = pencil::sym(&(&l.x * &heaviest_inv * &l.x * 0.25));
         let gains = scalars(&lambda, &k1.x, &l.x, &k2, bounds)?;
@@ -201,9 +208,11 @@ pub fn synthesize(
         if worst.value < 0.5 * MARGIN_TARGET && cuts < MAX_CUTS {
             observer_lower.extend(worst_corners(robot, &worst.q, &qd_max));
             cuts += 1;
+            previous = None;
             continue;
         }
         if worst.value < MARGIN_TARGET && cap.raise((1.0 - worst.value) / (1.0 - MARGIN_TARGET)) {
+            previous = Some(solved);
             continue;
         }
         let info = WeightedInfo {
@@ -212,10 +221,71 @@ pub fn synthesize(
             observer_cap: cap.omega,
             sampled_margin: worst.value,
             cuts,
-            observer_lmis: observer_lower.len() + observer_upper.len(),
+            observer_lmis: observer_lower.len() + masses.len(),
         };
         return Ok((gains, info));
     }
+}
+
+/// The cap at which the observer programme's optimum ρ_o(ω) would reach 0, from its value
+/// `rho` at the cap `omega` and, when there is one, at a `previous` lower cap with the same
+/// constraints; `None` when ρ_o does not grow with the cap. ρ_o is concave in ω (the
+/// programme's constraints are jointly linear in ω, L and ρ_o), so the secant through two caps
+/// reaches 0 no later than ρ_o does: its root is a lower bound of the cap needed, and a secant
+/// that does not rise means no cap is enough. With one programme, the estimate takes ρ_o to
+/// grow as fast as the cap (L = ωM would).
+fn needed_cap(previous: Option<(f64, f64)>, omega: f64, rho: f64) -> Option<f64> {
+    match previous {
+        Some((w, r)) if w < omega => (rho > r).then(|| omega - rho * (omega - w) / (rho - r)),
+        _ => Some(omega - rho),
+    }
+}
+
+/// Why the observer programme has no L at the last cap `omega`, where its optimum is
+/// `rho` ≤ 0: the cap needed, by [`needed_cap`]'s secant (through `previous`, or a programme
+/// at [`SECANT_CAP`]·ω), and a velocity scale s that is enough at the samples. Ṁ is linear in
+/// q̇, so scaling the velocity box by s scales the F of the lower constraints by s, and ρ_o(s)
+/// is concave in s like ρ_o(ω) in ω: above the chord from ρ_o(0) (the programme without Ṁ) to
+/// ρ_o(1) = `rho`, so positive for s < ρ_o(0)/(ρ_o(0) − `rho`).
+fn infeasible<P>(
+    lower: &[Lower],
+    observer: P,
+    previous: Option<(f64, f64)>,
+    omega: f64,
+    rho: f64,
+) -> Result<Infeasible, PencilError>
+where
+    P: Fn(&[Lower], f64) -> Result<pencil::Pencil, PencilError>,
+{
+    let second = match previous {
+        Some(p) if p.0 < omega => p,
+        _ => {
+            let lower_cap = SECANT_CAP * omega;
+            (lower_cap, observer(lower, lower_cap)?.rho)
+        }
+    };
+    let gain = match needed_cap(Some(second), omega, rho) {
+        Some(cap) => GainNeed::AtLeast {
+            gain: cap,
+            rate_hz: cap / OBSERVER_CEILING,
+        },
+        None => GainNeed::NoGain,
+    };
+    let still: Vec<Lower> = lower
+        .iter()
+        .map(|c| Lower {
+            f: DMatrix::zeros(c.f.nrows(), c.f.ncols()),
+            g: c.g.clone(),
+        })
+        .collect();
+    let rho_still = observer(&still, omega)?.rho;
+    Ok(Infeasible {
+        condition: ConditionName::ObserverLmi,
+        allowed: omega,
+        gain,
+        velocity_scale: (rho_still / (rho_still - rho)).max(0.0),
+        try_weighted: false,
+    })
 }
 
 /// The cap ω of the observer's rates, raised at most [`MAX_RAISES`] times (see
@@ -239,6 +309,9 @@ impl Cap {
         can
     }
 }
+
+/// The second cap of [`needed_cap`]'s secant at the ceiling, as a fraction of it.
+const SECANT_CAP: f64 = 0.8;
 
 /// Raises of the cap at most: a raise by the estimated factor can fall just short when the
 /// samples of the next programme are less favourable.
