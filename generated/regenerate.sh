@@ -13,5 +13,6 @@ crate() {
 }
 crate planar_2link dob-planar-2link
 crate scara dob-scara --qd-max 2
-# The 7-joint arm's certificate does not hold yet (exit status 1; see README.md).
-crate arm_7dof dob-arm-7dof || [ $? -eq 1 ]
+# The 7-joint arm (the Panda): its certificate holds at 0.3 rad/s per joint with five minutes
+# of certified-bound search, not at its URDF limits (README.md, "Where it holds").
+crate arm_7dof dob-arm-7dof --qd-max 0.3 --budget 300
