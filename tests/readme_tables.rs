@@ -146,3 +146,41 @@ fn the_quick_start_prints_what_the_readme_quotes() {
         );
     }
 }
+
+/// "Where it holds": every row measured in under a second is designed again and gives the
+/// published result, decay rate and r0 (the others take minutes; their commands are in the
+/// table).
+#[test]
+fn the_fast_rows_of_where_it_holds_match_their_designs() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let rows = table(&readme, "| robot | file |");
+    let fast: Vec<&Vec<String>> = rows
+        .iter()
+        .filter(|r| {
+            r[6].strip_suffix(" s")
+                .and_then(|t| t.parse::<f64>().ok())
+                .is_some_and(|t| t < 1.0)
+        })
+        .collect();
+    assert!(fast.len() >= 3, "the 2-link arm and the SCARA twice");
+    let dir = common::scratch("where-it-holds");
+    for (k, row) in fast.into_iter().enumerate() {
+        let record = dir.join(format!("{k}.json"));
+        let mut args = vec!["design", row[1].trim_matches('`')];
+        args.extend(row[2].trim_matches('`').split_whitespace());
+        args.extend(["-o", record.to_str().unwrap()]);
+        stdout(&dob(&args));
+        let record: Value =
+            serde_json::from_str(&std::fs::read_to_string(&record).unwrap()).unwrap();
+        let c = &record["certificate"];
+        assert_eq!(row[3], "holds", "{row:?}");
+        assert_eq!(c["holds"].as_bool(), Some(true), "{row:?}");
+        let decay = format!("{:.3e}", c["decay_rate"].as_f64().unwrap());
+        let r0 = format!("{:.3e}", c["r0"].as_f64().unwrap());
+        assert_eq!(
+            (decay.as_str(), r0.as_str()),
+            (row[4].as_str(), row[5].as_str()),
+            "{row:?}"
+        );
+    }
+}
