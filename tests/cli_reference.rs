@@ -1,4 +1,4 @@
-//! `dob model --eval` against Pinocchio (issue 2 and 3, "Done when"): for every fixture of
+//! `dob model --eval` against Pinocchio (the closed forms and the numeric reference both): for every fixture of
 //! `tests/data/reference/` (Pinocchio 4.1 on the example robots, on real robots' own URDF files
 //! and on random robots of `tests/data/random/`, see `tests/reference/README.md`), both the
 //! closed forms (the default) and the numeric reference agree with it to 1e-9 relative, M, C, G

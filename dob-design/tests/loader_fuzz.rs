@@ -1,4 +1,4 @@
-//! Property test (issue 2 §3): mutated URDF text never makes the loader panic; it returns either
+//! Property test: mutated URDF text never makes the loader panic; it returns either
 //! a robot satisfying the model's invariants or a one-line error naming the file.
 //! 300 cases by default; `PROPTEST_CASES` overrides.
 

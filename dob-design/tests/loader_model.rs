@@ -1,4 +1,4 @@
-//! The loader's positive cases (issue 2 §2): fixed-joint merging against a hand computation of
+//! The loader's positive cases: fixed-joint merging against a hand computation of
 //! the parallel-axis theorem, rotated inertial frames, massless links, depth-first order on a
 //! tree, limits and axes, and the elements that must be ignored.
 

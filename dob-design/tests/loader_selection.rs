@@ -1,4 +1,4 @@
-//! Chain selection, locks and mimic reduction (issue 2 §2), against hand-computed lumped
+//! Chain selection, locks and mimic reduction, against hand-computed lumped
 //! masses, centres of mass and origins, and the selection errors (§3).
 
 use dob_design::robot::{load_str, Coord, LoadError, Robot, Selection};

@@ -1,4 +1,4 @@
-//! Energy conservation of unactuated RK4 simulations driven by forward dynamics (issue 2 §4).
+//! Energy conservation of unactuated RK4 simulations driven by forward dynamics.
 //!
 //! With τ = 0 the total energy T + V is a constant of the exact motion, so any drift of the
 //! simulated energy is integration error plus any inconsistency between ABA and the energies.

@@ -1,4 +1,4 @@
-//! Identities between the numeric reference algorithms (issue 2 §4) on random robots: random
+//! Identities between the numeric reference algorithms on random robots: random
 //! trees and chains of revolute, continuous and prismatic joints, some with mimic bodies.
 
 mod common;

@@ -1,4 +1,4 @@
-//! The energies against forward kinematics written from the definitions (issue 2 §4), so the
+//! The energies against forward kinematics written from the definitions, so the
 //! frame conventions (body frame = origin ∘ motion(axis, x), URDF rpy origins, mimic maps) are
 //! checked independently of the spatial algebra. With the identities of `rbd_identities.rs`
 //! (q̇ᵀMq̇ = 2T, G = ∂V/∂q, C from ∂M, RNEA = Mq̈ + Cq̇ + G, ABA inverts RNEA) this pins every

@@ -1,4 +1,4 @@
-//! Mimic reduction against an explicit projection of the full model (issue 2 §2, §4): the robot
+//! Mimic reduction against an explicit projection of the full model: the robot
 //! with every mimic body made an independent coordinate gives M, C, G, τ and ∂M/∂x in body
 //! coordinates x = S q + c; projected with an explicit S they must equal the reduced results.
 

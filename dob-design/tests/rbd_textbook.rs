@@ -1,4 +1,4 @@
-//! The numeric reference dynamics against published closed forms (issue 2 §4): Spong's planar
+//! The numeric reference dynamics against published closed forms: Spong's planar
 //! two-link arm and the SCARA of controller.md §9.
 
 mod common;

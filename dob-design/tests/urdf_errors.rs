@@ -1,4 +1,4 @@
-//! The broken-URDF corpus (issue 2 §3): every `tests/urdf_errors/NAME.urdf` must fail to load
+//! The broken-URDF corpus: every `tests/urdf_errors/NAME.urdf` must fail to load
 //! with exactly the sentence in `NAME.expected` (written by hand, with the file label `NAME.urdf`;
 //! `load_file` labels messages with the path as given, which replaces it here).
 

@@ -105,7 +105,7 @@ pub fn items() -> TokenStream {
 }
 
 /// The `Controller` with its step, from the whole-step lowered form `step` (blocks τ_ref,
-/// M·z2 and â) and the acceleration-only form `accel` (for [`Controller::applied_torque`]).
+/// M·z2 and â) and the acceleration-only form `accel` (for the emitted `Controller::applied_torque`).
 pub fn controller(step: &Ir, accel: &Ir) -> TokenStream {
     let late = step.depends_on(|v| v.symbol() == TAU || v.symbol() == TAU_HAT);
     let torque_phase = statements(step, (0..late.len()).filter(|&k| !late[k]), &state_input);

@@ -408,7 +408,7 @@ impl BoundForms {
 }
 
 /// The pivots d_k of A = LDLᵀ (L unit lower triangular), eliminating from the first index
-/// (the root) to the last, for the lower triangle `a` (a[i][j], j ≤ i):
+/// (the root) to the last, for the lower triangle `a` (a\[i\]\[j\], j ≤ i):
 /// d_k = a_kk − Σ_{j<k} l_kj² d_j with l_ij = (a_ij − Σ_{m<j} l_im l_jm d_m) / d_j. Root
 /// first, so that a robot's heavy proximal joints are eliminated before its light distal ones
 /// and each light pivot is its own small inertia less small corrections.

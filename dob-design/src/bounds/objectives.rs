@@ -1,5 +1,5 @@
 //! The quantities the certificate bounds over R (controller.md §5, §6b), as branch-and-bound
-//! [`BoxObjective`](super::search::BoxObjective)s over boxes of joint positions.
+//! [`super::search::BoxObjective`]s over boxes of joint positions.
 //!
 //! * [`MassEigen`]: λmin(M) (for Mm) or λmax(M) (for MM).
 //! * [`VelocityNorm`]: the largest spectral norm over the velocity box of a matrix linear in
@@ -13,7 +13,7 @@
 //!   which the design leaves a wide margin to.
 //!
 //! Each box is evaluated in [`Centred`] forms; the combinations at a vertex are done in that
-//! domain (exact linear operations). Eigenvalues are bounded by [`extreme_eigenvalue`], which
+//! domain (exact linear operations). Eigenvalues are bounded by `extreme_eigenvalue`, which
 //! stays tight for the separated eigenvalues of badly scaled matrices; a norm is the largest
 //! |eigenvalue| of a symmetric matrix, and ‖C‖₂ the largest eigenvalue of the symmetric
 //! [[0, C], [Cᵀ, 0]]. At each vertex a cheap bound (the interval matrix of the entries,

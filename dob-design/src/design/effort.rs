@@ -4,7 +4,7 @@
 //! On the tracking manifold (z1 = z2 = 0, no disturbance) the control law (2) applies
 //! τ = M(q)q̈d + C(q, q̇d)q̇d + G(q). Per joint i, with ‖q̇d‖ ≤ V and ‖q̈d‖ ≤ A,
 //! |τ_i| ≤ ‖M_i,:‖₂·A + V²·ρ(Γ_i) + |G_i|, where (C(q, q̇)q̇)_i = q̇ᵀΓ_iq̇ and
-//! Γ_i[j][k] = ½(∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i) is the symmetric Christoffel matrix of
+//! Γ_i\[j\]\[k\] = ½(∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i) is the symmetric Christoffel matrix of
 //! joint i (so the quadratic term's extreme over the velocity ball is V² times its spectral
 //! radius). The maximum over sampled positions is the estimate.
 

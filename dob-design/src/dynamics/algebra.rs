@@ -242,7 +242,7 @@ impl RigidInertia {
 /// A general symmetric spatial inertia (an articulated-body inertia, Featherstone RBDA §7.2),
 /// about the frame origin, in the block form `[[A, B], [Bᵀ, C]]` acting on (ω, u): the
 /// symmetric angular block A, the general coupling block B and the symmetric linear block C.
-/// A rigid body is the special case A = Ī, B = [h]×, C = m 1.
+/// A rigid body is the special case A = Ī, B = \[h\]×, C = m 1.
 #[derive(Clone, Copy)]
 pub struct ArticulatedInertia {
     pub ang: Sym3,
@@ -395,7 +395,7 @@ impl Transform {
     }
 
     /// A child-frame inertia in parent coordinates: with R = Eᵀ and y = R h,
-    /// h_λ = y + m r and Ī_λ = R Ī Rᵀ − ([y]×[r]× + [r]×[y]× + m [r]×²).
+    /// h_λ = y + m r and Ī_λ = R Ī Rᵀ − (\[y\]×\[r\]× + \[r\]×\[y\]× + m \[r\]×²).
     pub fn inertia_back(&self, g: &mut Graph, inertia: &RigidInertia) -> RigidInertia {
         let y = mat_t_vec(g, &self.e, &inertia.moment);
         let mr = scale3(g, inertia.mass, &self.r);
@@ -416,8 +416,8 @@ impl Transform {
     }
 
     /// A child-frame articulated inertia in parent coordinates, Xᵀ I X with X the motion
-    /// transform: with A', B', C' the blocks rotated by Eᵀ (·) E, T = [r]× C' and
-    /// P = [r]× B'ᵀ, the blocks become A' + P + Pᵀ − T [r]×, B' + T and C'.
+    /// transform: with A', B', C' the blocks rotated by Eᵀ (·) E, T = \[r\]× C' and
+    /// P = \[r\]× B'ᵀ, the blocks become A' + P + Pᵀ − T \[r\]×, B' + T and C'.
     pub fn articulated_back(
         &self,
         g: &mut Graph,

@@ -216,7 +216,7 @@ fn axis_rotation(g: &mut Graph, a: &Vector3<f64>, q: Id) -> Mat3 {
     out
 }
 
-/// The body's inertia about its frame origin: Ī = Ī_c + m([c]ᵀ[c]) = Ī_c + m(|c|² 1 − c cᵀ).
+/// The body's inertia about its frame origin: Ī = Ī_c + m(\[c\]ᵀ\[c\]) = Ī_c + m(|c|² 1 − c cᵀ).
 fn rigid_inertia(g: &mut Graph, inertia: &crate::robot::Inertia, tol: f64) -> RigidInertia {
     let com = constants::position(&inertia.com, tol);
     let m = inertia.mass;

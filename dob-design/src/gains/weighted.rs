@@ -7,9 +7,9 @@
 //!    q̇ for fixed q is a vertex); ρ_o ≤ 0 means no L exists under the cap. Then the worst
 //!    state of R is sought by sampling the numeric reference: while the condition's margin
 //!    there (in the metric of αL, where 1 means Ṁ is negligible) is below half of
-//!    [`MARGIN_TARGET`], that state becomes a new constraint and L is solved again (cutting
+//!    the target (`MARGIN_TARGET`, 0.85), that state becomes a new constraint and L is solved again (cutting
 //!    planes). When there is no L, or the margin stays below the target, the cap ω is raised
-//!    (at most [`MAX_RAISES`] times), up to h·ω = [`OBSERVER_CEILING`]; with no L at the ceiling the design is
+//!    (at most three times), up to h·ω = 0.4 (`OBSERVER_CEILING`); with no L at the ceiling the design is
 //!    infeasible at this rate. The certificate then proves the condition on all of R, or not.
 //! 3. **Λ** = λI with λ = position_speed/h.
 //! 4. **K2** = ¼ L D⁻¹ L with D = diag(max over the samples of M_ii): stage 2 critically damped

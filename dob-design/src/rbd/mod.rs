@@ -1,4 +1,4 @@
-//! Numeric reference rigid-body dynamics of a fixed-base tree (issue 2 §4): the independent
+//! Numeric reference rigid-body dynamics of a fixed-base tree: the independent
 //! oracle the closed-form path is tested against, and the simulation plant.
 //!
 //! Written on [`crate::spatial`] alone, one algorithm per file: RNEA ([`inverse_dynamics`],

@@ -1,5 +1,5 @@
-//! From the checked URDF tree and the joint roles to the bodies of a [`Robot`](super::Robot)
-//! (issue 2 §2): one body per moving joint in depth-first order; every link reached through
+//! From the checked URDF tree and the joint roles to the bodies of a [`Robot`](super::Robot):
+//! one body per moving joint in depth-first order; every link reached through
 //! held joints (fixed, locked, off the chain) is lumped into the body it hangs from, with the
 //! composed origin, the rotation of its inertia and the parallel-axis theorem.
 

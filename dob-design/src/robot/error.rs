@@ -1,5 +1,5 @@
 //! Why a URDF file cannot become a [`Robot`](super::Robot): one sentence naming the file, the
-//! element and the value at fault (issue 2 §3).
+//! element and the value at fault.
 
 use std::fmt;
 

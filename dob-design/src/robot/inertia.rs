@@ -1,5 +1,5 @@
 //! Frames and mass properties: URDF origins as [`Pose`]s, inertias moved between frames and
-//! lumped together (fixed-joint merging, issue 2 §2), and the physical-validity checks (§3).
+//! lumped together (fixed-joint merging), and the physical-validity checks.
 
 use nalgebra::{Matrix3, Rotation3, SymmetricEigen, Unit, Vector3};
 

@@ -1,8 +1,9 @@
-//! `load_file` / `load_str`: URDF text → checked [`Robot`] (issue 2 §2–3).
+//! `load_file` / `load_str`: URDF text → checked [`Robot`].
 //!
 //! Steps: the XML pre-pass ([`xml_check`]), urdf-rs on the reduced text, the tree checks
 //! ([`tree`]), the per-link and per-joint value checks (here), mimic resolution ([`mimic`]), the
-//! selection ([`selection`]), body assembly ([`assemble`]) and the mass check ([`mass_check`]).
+//! selection ([`selection`]), body assembly ([`super::assemble`]) and the mass check
+//! ([`super::mass_check`]).
 
 use std::path::Path;
 

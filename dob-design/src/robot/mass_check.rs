@@ -1,4 +1,4 @@
-//! Does every coordinate move some mass? (issue 2 §3: otherwise M is singular.)
+//! Does every coordinate move some mass? (Otherwise M is singular.)
 //!
 //! The kinetic energy of unit motion of coordinate i at q = 0 is the diagonal entry M_ii / 2.
 //! It is computed here directly from the joint axes in 3D, independently of the dynamics

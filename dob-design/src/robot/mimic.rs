@@ -1,4 +1,4 @@
-//! `<mimic>` resolution (issue 2 §2): `q_dep = multiplier · q_master + offset`, followed through
+//! `<mimic>` resolution: `q_dep = multiplier · q_master + offset`, followed through
 //! mimics of mimics to the independent root master.
 
 use std::collections::HashMap;

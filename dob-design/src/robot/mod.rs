@@ -1,4 +1,4 @@
-//! URDF loading and validation: a URDF file becomes a [`Robot`] (issue 2 §2–3).
+//! URDF loading and validation: a URDF file becomes a [`Robot`].
 
 mod assemble;
 mod error;

@@ -1,6 +1,6 @@
 //! The kinematic-tree model every later step consumes: a fixed base and one rigid body per
 //! movable joint, after fixed joints are merged, the selection (`--base/--tip/--lock`) is
-//! applied and mimic joints are reduced (issue 2 §2).
+//! applied and mimic joints are reduced.
 
 use nalgebra::{Matrix3, Vector3};
 

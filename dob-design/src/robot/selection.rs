@@ -1,4 +1,4 @@
-//! Chain selection and locking (issue 2 §2): `--base LINK --tip LINK --lock JOINT=VALUE`.
+//! Chain selection and locking: `--base LINK --tip LINK --lock JOINT=VALUE`.
 //!
 //! The base link becomes the fixed base. With a tip, only the joints on the chain from base to
 //! tip move; every other joint below the base (beyond the tip, or on a side branch) is held at

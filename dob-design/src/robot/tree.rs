@@ -1,5 +1,5 @@
-//! The link–joint graph of a URDF: checked to be one tree with a single root (issue 2 §3), with
-//! each link's child joints in document order (the depth-first order of issue 2 §2).
+//! The link–joint graph of a URDF: checked to be one tree with a single root, with each link's
+//! child joints in document order (the depth-first joint order of architecture.md).
 
 use std::collections::HashMap;
 

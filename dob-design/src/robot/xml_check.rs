@@ -1,4 +1,4 @@
-//! The pre-validation pass over the XML (issue 2 §3), run before urdf-rs sees the text.
+//! The pre-validation pass over the XML, run before urdf-rs sees the text.
 //!
 //! urdf-rs reads numbers leniently (a vector `1 x 2 3` becomes `[1, 2, 3]`, `nan` is a number),
 //! fails with messages that name no element, and parses parts dob ignores (visuals, materials,

@@ -5,11 +5,11 @@
 //! * [`plant`]: the true robot (mass scale, payloads, another URDF) and its RK4 integration;
 //! * [`disturbance`]: additive τd with the sign of controller.md (1);
 //! * [`noise`]: seeded sensor noise and quantisation;
-//! * [`reference`]: the trajectories tracked; [`model`]: the controllers' numeric model;
+//! * [`reference`](mod@reference): the trajectories tracked; [`model`]: the controllers' numeric model;
 //! * [`controllers`]: the [`SampledController`] seam and the controllers of a comparison,
 //!   [`baselines`] (CTC, NDO, exosystem DOB) and [`matching`] (their bandwidth);
 //! * [`scenario`]: the scenario file, checked;
-//! * [`run`]: the loop, with zero-order hold; [`metrics`]: the summary numbers;
+//! * [`run`](mod@run): the loop, with zero-order hold; [`metrics`]: the summary numbers;
 //! * [`comparison`]: every controller of a scenario from one design, side by side.
 
 pub mod baselines;

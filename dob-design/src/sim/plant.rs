@@ -60,7 +60,7 @@ pub fn scaled(robot: &Robot, factor: f64) -> Robot {
 
 /// `robot` carrying `payload`: the point mass is added to the body that starts at the link, by
 /// summing spatial inertias in the body frame and returning to centre-of-mass form,
-/// c = h/m and I_c = Ī + m [c]×² (the inverse of [`SpatialInertia::from_com`]).
+/// c = h/m and I_c = Ī + m \[c\]×² (the inverse of [`SpatialInertia::from_com`]).
 pub fn with_payload(robot: &Robot, payload: &Payload) -> Result<Robot, PlantError> {
     let mut out = robot.clone();
     let body = out

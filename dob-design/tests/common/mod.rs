@@ -279,7 +279,7 @@ pub fn max_diff(a: &[f64], b: &[f64]) -> f64 {
         .fold(0.0, f64::max)
 }
 
-/// The agreement asked of a closed form with the numeric reference (issue 3 §3), in the
+/// The agreement asked of a closed form with the numeric reference, in the
 /// measure of [`relative`].
 pub const TOL: f64 = 1e-10;
 

@@ -2,7 +2,7 @@
 //! behind Mm ≤ λmin(M) and λmax(M) ≤ MM of controller.md §5.
 //!
 //! On a box X, with the Taylor models of the lower triangle of M evaluated once:
-//! 1. a first certified bound from the rotated trailing-Schur bound of [`crate::bounds::eigen`]
+//! 1. a first certified bound from the rotated trailing-Schur bound of `bounds::eigen`
 //!    on the models (with the inertia floor under it for λmin), and the centre's eigenvalue
 //!    λ_c, which bounds the extremum from the other side (a sampled value);
 //! 2. Sylvester's test ([`super::pivots`], tip first: [`super::order`]) on M − sI (λmin(M) > s on X when its pivots are

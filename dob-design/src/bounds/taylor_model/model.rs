@@ -10,7 +10,7 @@
 //!   P_a(X)·R_b + R_a·P_b(X) + R_a·R_b and the rounding of the inner products (γ_P·W_a·W_b,
 //!   P the most products summed into one coefficient, W the weights of
 //!   [`super::frame`]).
-//! * a/b, √a, sin a, cos a: by the series of [`super::series`].
+//! * a/b, √a, sin a, cos a: by the series of `taylor_model::series`.
 //!
 //! Constants (the graph's, and every value that does not depend on the box) carry no box and
 //! a single coefficient, so that [`Domain::constant`] needs none. A result whose
@@ -36,7 +36,7 @@ pub struct TaylorModel<'b> {
     remainder: Interval,
 }
 
-/// The degree parts of a polynomial over its box: part p lies in [−lower[p], upper[p]]
+/// The degree parts of a polynomial over its box: part p lies in \[−lower\[p\], upper\[p\]\]
 /// (p ≥ 1), and `weight` ≥ Σ_α |c_α|·m_α (the constant included).
 struct Spread {
     lower: [f64; MAX_ORDER + 1],
