@@ -6,11 +6,12 @@
 //!    vertices where ½Ṁ is most negative in the inertia metric (Ṁ is linear in q̇, so the worst
 //!    q̇ for fixed q is a vertex); ρ_o ≤ 0 means no L exists under the cap. Then the worst
 //!    state of R is sought by sampling the numeric reference: while the condition's margin
-//!    there (in the metric of αL, where 1 means Ṁ is negligible) is below half of
-//!    the target (`MARGIN_TARGET`, 0.85), that state becomes a new constraint and L is solved again (cutting
-//!    planes). When there is no L, or the margin stays below the target, the cap ω is raised
-//!    (at most three times), up to h·ω = 0.4 (`OBSERVER_CEILING`); with no L at the ceiling the design is
-//!    infeasible at this rate. The certificate then proves the condition on all of R, or not.
+//!    there (in the metric of αL, where 1 means Ṁ is negligible) is below half of the target
+//!    (`MARGIN_TARGET`, 0.85), that state becomes a new constraint and L is solved again
+//!    (cutting planes). When there is no L, or the margin stays below the target, the cap ω is
+//!    raised (at most three times), up to h·ω = 0.4 (`OBSERVER_CEILING`); with no L at the
+//!    ceiling, or when the optimum does not grow with the cap, the design is infeasible at
+//!    this rate. The certificate then proves the condition on all of R, or not.
 //! 3. **Λ** = λI with λ = position_speed/h.
 //! 4. **K2** = ¼ L D⁻¹ L with D = diag(max over the samples of M_ii): stage 2 critically damped
 //!    on each joint's heaviest inertia (overdamped elsewhere), the fastest stage-2 rates
@@ -177,8 +178,11 @@ pub fn synthesize(
         let l = observer(&observer_lower, cap.omega)?;
         let solved = (cap.omega, l.rho);
         if l.rho <= 0.0 {
-            let raised = needed_cap(previous, cap.omega, l.rho)
-                .is_some_and(|needed| cap.raise(1.5 * needed / cap.omega));
+            // With the raises spent below the ceiling, the ceiling itself is tried: no L is
+            // only ever the ceiling's answer (where infeasible's remedies are computed).
+            let raised = needed_cap(previous, cap.omega, l.rho).is_some_and(|needed| {
+                cap.raise(1.5 * needed / cap.omega) || cap.raise_to_ceiling()
+            });
             if raised {
                 previous = Some(solved);
                 continue;
@@ -307,6 +311,13 @@ impl Cap {
             self.omega = (factor * self.omega).min(self.ceiling);
         }
         can
+    }
+
+    /// Sets the cap to the ceiling, unless it is there.
+    fn raise_to_ceiling(&mut self) -> bool {
+        let below = self.omega < self.ceiling;
+        self.omega = self.ceiling;
+        below
     }
 }
 
