@@ -43,7 +43,7 @@ fn bench_comparison(c: &mut Criterion, robot: &str, settings: DesignSettings, sc
 }
 
 fn sim(c: &mut Criterion) {
-    // The 7-DOF design's certificate does not hold yet; its gains are simulated all the same
+    // The 7-DOF design at its URDF limits does not certify; its gains are simulated all the same
     // (as `dob simulate` does). 10 s of certified-bound search is plenty for the gains.
     let arm = DesignSettings {
         budget: Duration::from_secs(10),
