@@ -31,15 +31,6 @@ fn norm2(a: &DMatrix<f64>) -> f64 {
     a.clone().singular_values().max()
 }
 
-/// Ṁ(q, q̇) = Σᵢ ∂M/∂qᵢ q̇ᵢ from the numeric reference.
-fn mass_rate(robot: &Robot, q: &[f64], qd: &[f64]) -> DMatrix<f64> {
-    let n = robot.dof();
-    rbd::mass_matrix_derivatives(robot, q)
-        .iter()
-        .zip(qd)
-        .fold(DMatrix::zeros(n, n), |acc, (d, v)| acc + d * *v)
-}
-
 /// The five quantities the bounds bound, at one state.
 struct Values {
     m_min: f64,
@@ -52,7 +43,7 @@ struct Values {
 fn values_at(robot: &Robot, q: &[f64], qd: &[f64]) -> Values {
     let m = rbd::mass_matrix(robot, q);
     let eig = m.clone().symmetric_eigenvalues();
-    let mdot = mass_rate(robot, q, qd);
+    let mdot = rbd::mass_matrix_rate(robot, q, qd);
     let m_inv = m.lu().try_inverse().expect("M is invertible");
     Values {
         m_min: eig.min(),

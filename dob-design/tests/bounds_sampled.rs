@@ -281,21 +281,13 @@ fn coriolis_norm(robot: &Robot, q: &[f64], qd: &[f64]) -> f64 {
     rbd::coriolis_matrix(robot, q, qd).singular_values().max()
 }
 
-fn mass_rate(robot: &Robot, q: &[f64], qd: &[f64]) -> DMatrix<f64> {
-    rbd::mass_matrix_derivatives(robot, q)
-        .iter()
-        .zip(qd)
-        .map(|(d, v)| d * *v)
-        .fold(DMatrix::zeros(q.len(), q.len()), |s, t| s + t)
-}
-
 fn mass_rate_norm(robot: &Robot, q: &[f64], qd: &[f64]) -> f64 {
-    sym_norm(&mass_rate(robot, q, qd))
+    sym_norm(&rbd::mass_matrix_rate(robot, q, qd))
 }
 
 fn inverse_mass_rate_norm(robot: &Robot, q: &[f64], qd: &[f64]) -> f64 {
     let m_inv = rbd::mass_matrix(robot, q).try_inverse().unwrap();
-    sym_norm(&(&m_inv * mass_rate(robot, q, qd) * &m_inv))
+    sym_norm(&(&m_inv * rbd::mass_matrix_rate(robot, q, qd) * &m_inv))
 }
 
 /// controller.md §6b: for ‖q̇‖ ≤ 2 rad/s, sampled Mm ≈ 0.057, MM ≈ 15.0, CM ≈ 7.9, δ ≈ 2.7,
@@ -403,7 +395,7 @@ fn estimates_are_values_at_their_points_of_r_on_random_robots() {
             .zip(qd)
             .map(|(d, v)| v.abs() * d.norm())
             .sum();
-        let mdot = norm2(&mass_rate(&robot, q, qd));
+        let mdot = norm2(&rbd::mass_matrix_rate(&robot, q, qd));
         assert!(
             (got.mdot_norm_max.value - mdot).abs() <= 64.0 * n as f64 * eps * scale,
             "seed {seed}: Ṁ"
@@ -420,7 +412,7 @@ fn estimates_are_values_at_their_points_of_r_on_random_robots() {
             .map(|(d, v)| v.abs() * d.norm())
             .sum::<f64>()
             / (eig.min() * eig.min());
-        let delta = norm2(&(&m_inv * mass_rate(&robot, q, qd) * &m_inv));
+        let delta = norm2(&(&m_inv * rbd::mass_matrix_rate(&robot, q, qd) * &m_inv));
         assert!(
             (got.minv_dot_norm_max.value - delta).abs() <= 64.0 * n as f64 * eps * kappa * scale,
             "seed {seed}: δ {} vs {delta}",

@@ -14,15 +14,6 @@ use dob_design::region::{Region, RegionSettings, SpeedLimits};
 use dob_design::robot::Robot;
 use nalgebra::DMatrix;
 
-/// Ṁ(q, q̇) = Σᵢ ∂M/∂qᵢ q̇ᵢ.
-fn mass_rate(robot: &Robot, q: &[f64], qd: &[f64]) -> DMatrix<f64> {
-    let n = robot.dof();
-    rbd::mass_matrix_derivatives(robot, q)
-        .iter()
-        .zip(qd)
-        .fold(DMatrix::zeros(n, n), |acc, (d, v)| acc + d * *v)
-}
-
 fn lambda_min(a: &DMatrix<f64>) -> f64 {
     ((a + a.transpose()) * 0.5).symmetric_eigenvalues().min()
 }
@@ -84,7 +75,7 @@ fn weighted_scara_gains_satisfy_6w_at_dense_states() {
     let al = g.l() * g.alpha();
     for (q, qd) in states(&region, 3000, 11) {
         assert!(region.contains(&q, &qd));
-        let m = &al + mass_rate(&robot, &q, &qd) * 0.5;
+        let m = &al + rbd::mass_matrix_rate(&robot, &q, &qd) * 0.5;
         let low = lambda_min(&m);
         assert!(low > 0.0, "λmin(αL + ½Ṁ) = {low} at q = {q:?}, q̇ = {qd:?}");
     }
@@ -111,7 +102,7 @@ fn paper_two_link_gains_make_the_form_of_6_negative_at_dense_states() {
             _ if i.abs_diff(j) == n => -0.5 * eps,
             _ => 0.0,
         });
-        let inverse_rate = -(&m_inv * mass_rate(&robot, &q, &qd) * &m_inv);
+        let inverse_rate = -(&m_inv * rbd::mass_matrix_rate(&robot, &q, &qd) * &m_inv);
         let second = &m_inv * g.l() * &m_inv * (alpha * alpha) - inverse_rate * (0.5 * alpha);
         let state = format!("q = {q:?}, q̇ = {qd:?}");
         assert!(lambda_min(&first) > 0.0, "tracking part at {state}");

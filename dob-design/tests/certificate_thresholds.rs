@@ -12,7 +12,7 @@ use common::examples::example;
 use common::Rng;
 use dob_design::certificate::{Certificate, ConditionName};
 use dob_design::controller::{GainValues, Gains, Structure};
-use dob_design::design::{design, Analysis, DesignSettings};
+use dob_design::design::{design, Analysis, Design, DesignSettings};
 use dob_design::rbd;
 use dob_design::region::{Region, RegionSettings, SpeedLimits};
 use dob_design::robot::Robot;
@@ -69,15 +69,6 @@ fn corners(n: usize, speed: f64) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// Ṁ(q, q̇) = Σᵢ ∂M/∂qᵢ q̇ᵢ from the numeric reference.
-fn mass_rate(robot: &Robot, q: &[f64], qd: &[f64]) -> DMatrix<f64> {
-    let n = robot.dof();
-    rbd::mass_matrix_derivatives(robot, q)
-        .iter()
-        .zip(qd)
-        .fold(DMatrix::zeros(n, n), |acc, (d, v)| acc + d * *v)
-}
-
 /// Uniformly random positions inside each joint's range.
 fn positions(region: &Region, count: usize, seed: u64) -> Vec<Vec<f64>> {
     let mut rng = Rng::new(seed);
@@ -92,16 +83,10 @@ fn positions(region: &Region, count: usize, seed: u64) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// (6w)'s observer LMI αL + ½Ṁ ≻ 0 on the SCARA: with T = (αL)^{-1/2}, scaling L by s holds
-/// exactly when s > s* = sup over R of λmax(−½ TṀT). Dense scans give s_lo ≤ s*: at 0.98 s_lo
-/// some state of R violates the LMI, and at 1.1 s_lo the certificate's ν must be within 10 %
-/// of the truth to accept.
-#[test]
-fn the_observer_lmi_is_refused_below_its_threshold_and_accepted_just_above() {
-    let robot = example("scara");
-    let analysis = analysis(&robot, 2.0);
-    let gains = design(
-        &robot,
+/// The SCARA's weighted design at ‖q̇ᵢ‖ ≤ 2 rad/s (controller.md §6b).
+fn scara_design(robot: &Robot) -> Design {
+    design(
+        robot,
         &DesignSettings {
             region: RegionSettings {
                 qd_max: SpeedLimits::All(2.0),
@@ -113,7 +98,17 @@ fn the_observer_lmi_is_refused_below_its_threshold_and_accepted_just_above() {
         &|_| {},
     )
     .expect("the SCARA has a weighted design")
-    .gains;
+}
+
+/// (6w)'s observer LMI αL + ½Ṁ ≻ 0 on the SCARA: with T = (αL)^{-1/2}, scaling L by s holds
+/// exactly when s > s* = sup over R of λmax(−½ TṀT). Dense scans give s_lo ≤ s*: at 0.98 s_lo
+/// some state of R violates the LMI, and at 1.1 s_lo the certificate's ν must be within 10 %
+/// of the truth to accept.
+#[test]
+fn the_observer_lmi_is_refused_below_its_threshold_and_accepted_just_above() {
+    let robot = example("scara");
+    let analysis = analysis(&robot, 2.0);
+    let gains = scara_design(&robot).gains;
     let al = gains.l() * gains.alpha();
     let e = al.clone().symmetric_eigen();
     let t = &e.eigenvectors
@@ -124,7 +119,7 @@ fn the_observer_lmi_is_refused_below_its_threshold_and_accepted_just_above() {
         .iter()
         .flat_map(|q| corners(n, 2.0).into_iter().map(move |qd| (q.clone(), qd)))
         .map(|(q, qd)| {
-            let w = &t * mass_rate(&robot, &q, &qd) * &t * -0.5;
+            let w = &t * rbd::mass_matrix_rate(&robot, &q, &qd) * &t * -0.5;
             ((&w + w.transpose()) * 0.5).symmetric_eigenvalues().max()
         })
         .fold(f64::NEG_INFINITY, f64::max);
@@ -180,7 +175,7 @@ fn scan_two_link(robot: &Robot, speed: f64) -> Scanned {
         let m_inv = m.try_inverse().expect("M is invertible");
         for qd in corners(2, speed) {
             s.c_max = s.c_max.max(rbd::coriolis_matrix(robot, &q, &qd).norm_two());
-            let rate = &m_inv * mass_rate(robot, &q, &qd) * &m_inv;
+            let rate = &m_inv * rbd::mass_matrix_rate(robot, &q, &qd) * &m_inv;
             s.delta = s.delta.max(rate.norm_two());
         }
     }
@@ -280,19 +275,7 @@ fn the_paper_certificate_refuses_a_non_scalar_velocity_gain() {
 #[test]
 fn gains_too_fast_for_the_rate_are_refused() {
     let robot = example("scara");
-    let designed = design(
-        &robot,
-        &DesignSettings {
-            region: RegionSettings {
-                qd_max: SpeedLimits::All(2.0),
-                ..RegionSettings::default()
-            },
-            budget: BUDGET,
-            ..DesignSettings::default()
-        },
-        &|_| {},
-    )
-    .expect("the SCARA has a weighted design");
+    let designed = scara_design(&robot);
     assert!(designed.certificate.holds);
     let slow = designed.analysis.certify(&designed.gains, 100.0, BUDGET);
     assert!(!holds(&slow, ConditionName::GainPeriod));

@@ -12,7 +12,7 @@ use dob_design::design::{design, report, DesignError, DesignSettings};
 use dob_design::gains::form::GainForm;
 use dob_design::gains::SynthesisSettings;
 use dob_design::robot::{self, Robot};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 pub fn run(args: &DesignArgs) -> Result<Outcome, CliError> {
     let (designed, times) = designed(&args.urdf, &args.flags)?;
@@ -94,6 +94,64 @@ pub fn designed(urdf: &Path, flags: &DesignFlags) -> Result<(Designed, StepTimes
     record.robot.path = urdf.display().to_string();
     record.robot.selection = selection_record(&flags.region.selection);
     Ok((Designed::Record(Box::new(record)), times))
+}
+
+/// The design `dob generate` and `dob simulate` act on, with the robot it was made for.
+pub struct DesignInput {
+    pub record: DesignRecord,
+    /// The URDF the record names (or was given).
+    pub urdf: PathBuf,
+    pub robot: Robot,
+    /// The record's `--base/--tip/--lock`.
+    pub selection: SelectionArgs,
+}
+
+/// The input of `dob generate` and `dob simulate`: a design record (`.json`), whose URDF is
+/// loaded and checked against its SHA-256, or a URDF, designed first with `flags`. `Ok(Err)`
+/// is the sentence of a design without gains (exit status 1).
+pub fn design_input(
+    input: &Path,
+    flags: &DesignFlags,
+) -> Result<Result<DesignInput, String>, CliError> {
+    let is_record = input.extension().is_some_and(|e| e == "json");
+    let (record, urdf) = if is_record {
+        let record = read_record(input)?;
+        let urdf = PathBuf::from(&record.robot.path);
+        (record, urdf)
+    } else {
+        match designed(input, flags)?.0 {
+            Designed::Record(record) => (*record, input.to_path_buf()),
+            Designed::Infeasible(why) => return Ok(Err(why)),
+        }
+    };
+    let selection = SelectionArgs {
+        base: record.robot.selection.base.clone(),
+        tip: record.robot.selection.tip.clone(),
+        locks: record.robot.selection.locks.clone(),
+    };
+    let (robot, bytes) = load(&urdf, &selection)?;
+    if sha256_hex(&bytes) != record.robot.sha256 {
+        return Err(CliError::new(format!(
+            "{}: the design was made for another file (SHA-256 {}), not {}",
+            input.display(),
+            record.robot.sha256,
+            urdf.display()
+        )));
+    }
+    Ok(Ok(DesignInput {
+        record,
+        urdf,
+        robot,
+        selection,
+    }))
+}
+
+/// A design record read back.
+fn read_record(path: &Path) -> Result<DesignRecord, CliError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| CliError::new(format!("{}: cannot read ({e})", path.display())))?;
+    serde_json::from_str(&text)
+        .map_err(|e| CliError::new(format!("{}: not a design record ({e})", path.display())))
 }
 
 /// The `--base/--tip/--lock` of the command line, as the record keeps them.

@@ -5,14 +5,12 @@
 //! (`tracking_error`, `disturbance`, `estimation_error`, `torque`, each as PNG and SVG). A design whose certificate
 //! does not hold is still simulated, with its designed gains, and stderr says so.
 
-use super::design::{designed, failed, load, Designed};
-use super::generate::read_record;
+use super::design::{design_input, failed, load, DesignInput};
 use crate::args::{SelectionArgs, SimulateArgs};
 use crate::error::CliError;
 use crate::output::emit;
 use crate::plots;
 use crate::Outcome;
-use dob_design::design::record::sha256_hex;
 use dob_design::design::DesignRecord;
 use dob_design::robot::{JointKind, Robot};
 use dob_design::sim::matching::Matched;
@@ -20,34 +18,18 @@ use dob_design::sim::{parse, Comparison, ControllerSummary, Run, Scenario};
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use std::fmt::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 pub fn run(args: &SimulateArgs) -> Result<Outcome, CliError> {
-    let is_record = args.input.extension().is_some_and(|e| e == "json");
-    let (record, urdf) = if is_record {
-        let record = read_record(&args.input)?;
-        let urdf = PathBuf::from(&record.robot.path);
-        (record, urdf)
-    } else {
-        match designed(&args.input, &args.flags)?.0 {
-            Designed::Record(record) => (*record, args.input.clone()),
-            Designed::Infeasible(why) => return Ok(Outcome::Failed(why)),
-        }
+    let DesignInput {
+        record,
+        urdf,
+        robot,
+        selection,
+    } = match design_input(&args.input, &args.flags)? {
+        Ok(input) => input,
+        Err(why) => return Ok(Outcome::Failed(why)),
     };
-    let selection = SelectionArgs {
-        base: record.robot.selection.base.clone(),
-        tip: record.robot.selection.tip.clone(),
-        locks: record.robot.selection.locks.clone(),
-    };
-    let (robot, bytes) = load(&urdf, &selection)?;
-    if sha256_hex(&bytes) != record.robot.sha256 {
-        return Err(CliError::new(format!(
-            "{}: the design was made for another file (SHA-256 {}), not {}",
-            args.input.display(),
-            record.robot.sha256,
-            urdf.display()
-        )));
-    }
     if !record.certificate.holds {
         eprintln!(
             "warning: {}; simulating with the designed gains all the same",

@@ -17,6 +17,29 @@ pub struct Reference<'a> {
     pub qdd: &'a [f64],
 }
 
+impl<'a> Reference<'a> {
+    /// The measurement (`q`, `qd`) and this reference as the named signals of one step, each
+    /// checked to have the `n` entries of the robot's joints.
+    pub fn signals(
+        &self,
+        q: &'a [f64],
+        qd: &'a [f64],
+        n: usize,
+    ) -> Result<[(Signal, &'a [f64]); 5], ControllerError> {
+        let signals = [
+            (Signal::Position, q),
+            (Signal::Velocity, qd),
+            (Signal::ReferencePosition, self.q),
+            (Signal::ReferenceVelocity, self.qd),
+            (Signal::ReferenceAcceleration, self.qdd),
+        ];
+        for (signal, values) in signals {
+            signal.check(n, values.len())?;
+        }
+        Ok(signals)
+    }
+}
+
 /// A vector the controller is given, to name it in a [`ControllerError`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Signal {
@@ -28,6 +51,21 @@ pub enum Signal {
     AppliedTorque,
     Zeta,
     Chi,
+}
+
+impl Signal {
+    /// Ok when the signal has the `expected` length; otherwise the error naming it.
+    pub fn check(self, expected: usize, got: usize) -> Result<(), ControllerError> {
+        if got == expected {
+            Ok(())
+        } else {
+            Err(ControllerError::Length {
+                signal: self,
+                expected,
+                got,
+            })
+        }
+    }
 }
 
 /// Why a step held its torque instead of running (see "Faults" in [`super`]).
@@ -185,16 +223,7 @@ impl<D: Dynamics> Controller<D> {
         qd: &[f64],
         reference: &Reference,
     ) -> Result<DVector<f64>, ControllerError> {
-        let signals = [
-            (Signal::Position, q),
-            (Signal::Velocity, qd),
-            (Signal::ReferencePosition, reference.q),
-            (Signal::ReferenceVelocity, reference.qd),
-            (Signal::ReferenceAcceleration, reference.qdd),
-        ];
-        for (signal, values) in signals {
-            self.check_length(signal, values.len())?;
-        }
+        let signals = reference.signals(q, qd, self.dynamics.dof())?;
         if signals
             .iter()
             .any(|(_, v)| v.iter().any(|x| !x.is_finite()))
@@ -346,16 +375,7 @@ impl<D: Dynamics> Controller<D> {
     }
 
     fn check_length(&self, signal: Signal, got: usize) -> Result<(), ControllerError> {
-        let expected = self.dynamics.dof();
-        if got == expected {
-            Ok(())
-        } else {
-            Err(ControllerError::Length {
-                signal,
-                expected,
-                got,
-            })
-        }
+        signal.check(self.dynamics.dof(), got)
     }
 }
 

@@ -20,6 +20,17 @@ use super::{check_lengths, reduce_matrix, selection_matrix};
 use crate::robot::Robot;
 use crate::spatial::SpatialInertia;
 
+/// Ṁ(q, q̇) = Σ_k ∂M/∂q_k q̇_k from [`mass_matrix_derivatives`]; `q`, `qd` of length
+/// `robot.dof()`.
+pub fn mass_matrix_rate(robot: &Robot, q: &[f64], qd: &[f64]) -> DMatrix<f64> {
+    check_lengths(robot, &[("qd", qd.len())]);
+    let n = robot.dof();
+    mass_matrix_derivatives(robot, q)
+        .iter()
+        .zip(qd)
+        .fold(DMatrix::zeros(n, n), |acc, (d, v)| acc + d * *v)
+}
+
 /// The exact ∂M/∂q_k for k = 0..n (element k is the n×n matrix ∂M/∂q_k), analytic to rounding.
 /// `q` of length `robot.dof()`.
 pub fn mass_matrix_derivatives(robot: &Robot, q: &[f64]) -> Vec<DMatrix<f64>> {

@@ -25,7 +25,7 @@ pub use aba::forward_dynamics;
 pub use coriolis::coriolis_matrix;
 pub use crba::mass_matrix;
 pub use energy::{kinetic_energy, potential_energy};
-pub use mass_derivatives::mass_matrix_derivatives;
+pub use mass_derivatives::{mass_matrix_derivatives, mass_matrix_rate};
 pub use rnea::{gravity_torques, inverse_dynamics};
 
 use nalgebra::DMatrix;

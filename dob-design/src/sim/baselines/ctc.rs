@@ -5,7 +5,7 @@ use nalgebra::DVector;
 
 use super::super::controllers::SampledController;
 use super::super::matching::CtcGains;
-use crate::controller::{ControllerError, Dynamics, EffortLimits, Reference, Signal};
+use crate::controller::{ControllerError, Dynamics, EffortLimits, Reference};
 
 /// The computed-torque law over a model, saturated to the effort limits.
 #[derive(Clone, Debug)]
@@ -36,23 +36,7 @@ impl<D: Dynamics> ComputedTorque<D> {
         qd: &[f64],
         reference: &Reference,
     ) -> Result<DVector<f64>, ControllerError> {
-        let n = self.dynamics.dof();
-        let signals = [
-            (Signal::Position, q),
-            (Signal::Velocity, qd),
-            (Signal::ReferencePosition, reference.q),
-            (Signal::ReferenceVelocity, reference.qd),
-            (Signal::ReferenceAcceleration, reference.qdd),
-        ];
-        for (signal, values) in signals {
-            if values.len() != n {
-                return Err(ControllerError::Length {
-                    signal,
-                    expected: n,
-                    got: values.len(),
-                });
-            }
-        }
+        reference.signals(q, qd, self.dynamics.dof())?;
         let e = DVector::from_column_slice(q) - DVector::from_column_slice(reference.q);
         let e_dot = DVector::from_column_slice(qd) - DVector::from_column_slice(reference.qd);
         let v =
