@@ -9,7 +9,7 @@
 use crate::commands::simulate::Units;
 use crate::error::CliError;
 use dob_design::robot::Robot;
-use dob_design::sim::{ControllerKind, Outcome};
+use dob_design::sim::{ControllerKind, Outcome, Sample};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -90,6 +90,19 @@ fn figures(
 ) -> Vec<(String, Figure)> {
     let joint = |i: usize| format!("joint {} ({})", i + 1, robot.joints[i].name);
     let times = |o: &Outcome| o.run.samples.iter().map(|s| s.t).collect::<Vec<f64>>();
+    // One controller's line, in its colour, of `value` at each (thinned) sample.
+    let line = |o: &Outcome, label: String, value: &dyn Fn(&Sample) -> Option<f64>| Line {
+        label,
+        color: color(o.kind),
+        width: 2,
+        points: thinned(&times(o), |k| value(&o.run.samples[k])),
+    };
+    let log = |e: f64| (e > 0.0).then(|| e.log10());
+    let observed = || {
+        outcomes
+            .iter()
+            .filter(|o| o.run.samples.iter().any(|s| s.tau_d_hat.is_some()))
+    };
     let n = robot.dof();
     let error_panels = (0..n)
         .map(|i| Panel {
@@ -98,35 +111,20 @@ fn figures(
             lines: outcomes
                 .iter()
                 .map(|o| {
-                    let samples = &o.run.samples;
-                    Line {
-                        label: o.kind.name().to_string(),
-                        color: color(o.kind),
-                        width: 2,
-                        points: thinned(&times(o), |k| {
-                            let e = (samples[k].q[i] - samples[k].q_ref[i]).abs();
-                            (e > 0.0).then(|| e.log10())
-                        }),
-                    }
+                    line(o, o.kind.name().to_string(), &|s| {
+                        log((s.q[i] - s.q_ref[i]).abs())
+                    })
                 })
                 .collect(),
         })
         .collect();
     let disturbance_panels = (0..n)
         .map(|i| {
-            let mut lines: Vec<Line> = outcomes
-                .iter()
-                .filter(|o| o.run.samples.iter().any(|s| s.tau_d_hat.is_some()))
+            let mut lines: Vec<Line> = observed()
                 .map(|o| {
-                    let samples = &o.run.samples;
-                    Line {
-                        label: format!("τ̂d, {}", o.kind.name()),
-                        color: color(o.kind),
-                        width: 2,
-                        points: thinned(&times(o), |k| {
-                            samples[k].tau_d_hat.as_ref().map(|hat| hat[i])
-                        }),
-                    }
+                    line(o, format!("τ̂d, {}", o.kind.name()), &|s| {
+                        s.tau_d_hat.as_ref().map(|hat| hat[i])
+                    })
                 })
                 .collect();
             if let Some(first) = outcomes.first() {
@@ -152,21 +150,12 @@ fn figures(
         .map(|i| Panel {
             title: joint(i),
             y_label: format!("|τd − τ̂d| ({}), log scale", units[i].torque),
-            lines: outcomes
-                .iter()
-                .filter(|o| o.run.samples.iter().any(|s| s.tau_d_hat.is_some()))
+            lines: observed()
                 .map(|o| {
-                    let samples = &o.run.samples;
-                    Line {
-                        label: o.kind.name().to_string(),
-                        color: color(o.kind),
-                        width: 2,
-                        points: thinned(&times(o), |k| {
-                            let hat = samples[k].tau_d_hat.as_ref()?;
-                            let miss = (samples[k].tau_d[i] - hat[i]).abs();
-                            (miss > 0.0).then(|| miss.log10())
-                        }),
-                    }
+                    line(o, o.kind.name().to_string(), &|s| {
+                        let hat = s.tau_d_hat.as_ref()?;
+                        log((s.tau_d[i] - hat[i]).abs())
+                    })
                 })
                 .collect(),
         })
@@ -177,15 +166,7 @@ fn figures(
             y_label: format!("τ ({})", units[i].torque),
             lines: outcomes
                 .iter()
-                .map(|o| {
-                    let samples = &o.run.samples;
-                    Line {
-                        label: o.kind.name().to_string(),
-                        color: color(o.kind),
-                        width: 2,
-                        points: thinned(&times(o), |k| Some(samples[k].tau[i])),
-                    }
-                })
+                .map(|o| line(o, o.kind.name().to_string(), &|s| Some(s.tau[i])))
                 .collect(),
         })
         .collect();
