@@ -136,55 +136,25 @@ fn two_link_estimates_match_dense_scans_of_the_closed_forms() {
     );
 }
 
-/// The SCARA's M of controller.md §9 from its grouped parameters p1…p5.
+/// The SCARA's M, Ṁ and C of controller.md §9 from its grouped parameters p1…p5.
 struct ScaraForms {
+    scara: Scara,
     p: [f64; 5],
 }
 
 impl ScaraForms {
     fn paper() -> ScaraForms {
-        let s = Scara::paper();
-        let (m, i) = (s.m, s.i);
-        let m34 = m[2] + m[3];
-        let p1 = i.iter().sum::<f64>()
-            + m[0] * s.x1 * s.x1
-            + m[1] * (s.x2 * s.x2 + s.a1 * s.a1)
-            + m34 * (s.a1 * s.a1 + s.a2 * s.a2);
-        let p2 = 2.0 * s.a1 * (s.x2 * m[1] + s.a2 * m34);
-        let p3 = m[1] * s.x2 * s.x2 + s.a2 * s.a2 * m34 + i[1] + i[2] + i[3];
+        let scara = Scara::paper();
         ScaraForms {
-            p: [p1, p2, p3, m34, i[3]],
+            scara,
+            p: scara.grouped(),
         }
     }
 
     fn mass(&self, q2: f64) -> DMatrix<f64> {
-        let [p1, p2, p3, p4, p5] = self.p;
-        let c2 = q2.cos();
-        DMatrix::from_row_slice(
-            4,
-            4,
-            &[
-                p1 + p2 * c2,
-                p3 + 0.5 * p2 * c2,
-                0.0,
-                -p5,
-                p3 + 0.5 * p2 * c2,
-                p3,
-                0.0,
-                -p5,
-                0.0,
-                0.0,
-                p4,
-                0.0,
-                -p5,
-                -p5,
-                0.0,
-                p5,
-            ],
-        )
+        self.scara.mass(q2)
     }
 
-    /// Ṁ = q̇2 ∂M/∂q2 = −p2 s2 q̇2 [[1, ½], [½, 0]] in the upper block.
     fn mass_rate(&self, q2: f64, qd2: f64) -> DMatrix<f64> {
         let k = -self.p[1] * q2.sin() * qd2;
         let mut m = DMatrix::zeros(4, 4);

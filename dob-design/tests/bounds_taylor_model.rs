@@ -434,46 +434,10 @@ fn two_link_eigenvalues_are_certified_within_one_percent() {
     assert_eigen_bounds(&forms_of(&p.robot()), &|q2| two_link_mass(&p, q2));
 }
 
-/// The SCARA's M(q2) of controller.md §9 with the grouped parameters p1…p5.
-fn scara_mass(s: &Scara, q2: f64) -> DMatrix<f64> {
-    let [m1, m2, m3, m4] = s.m;
-    let (a1, a2, x1, x2) = (s.a1, s.a2, s.x1, s.x2);
-    let p1 = s.i.iter().sum::<f64>()
-        + m1 * x1 * x1
-        + m2 * (x2 * x2 + a1 * a1)
-        + (m3 + m4) * (a1 * a1 + a2 * a2);
-    let p2 = 2.0 * a1 * (x2 * m2 + a2 * (m3 + m4));
-    let p3 = m2 * x2 * x2 + a2 * a2 * (m3 + m4) + s.i[1] + s.i[2] + s.i[3];
-    let (p4, p5) = (m3 + m4, s.i[3]);
-    let c2 = q2.cos();
-    DMatrix::from_row_slice(
-        4,
-        4,
-        &[
-            p1 + p2 * c2,
-            p3 + 0.5 * p2 * c2,
-            0.0,
-            -p5,
-            p3 + 0.5 * p2 * c2,
-            p3,
-            0.0,
-            -p5,
-            0.0,
-            0.0,
-            p4,
-            0.0,
-            -p5,
-            -p5,
-            0.0,
-            p5,
-        ],
-    )
-}
-
 #[test]
 fn scara_eigenvalues_are_certified_within_one_percent() {
     let s = Scara::paper();
-    assert_eigen_bounds(&forms_of(&s.robot()), &|q2| scara_mass(&s, q2));
+    assert_eigen_bounds(&forms_of(&s.robot()), &|q2| s.mass(q2));
 }
 
 /// The weighted observer condition on the 2-link arm, |q̇_i| ≤ 2: with αL = κ·diag(1, 0.2) the

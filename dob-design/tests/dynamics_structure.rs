@@ -5,6 +5,7 @@
 mod common;
 
 use common::examples::{example, example_path, EXAMPLES};
+use common::textbook::Scara;
 use common::{proptest_config, random_state, robot_and_state, Rng};
 use dob_design::dynamics::symbols::{StateInputs, Q, QD};
 use dob_design::dynamics::{ClosedForm, Quantity};
@@ -19,24 +20,11 @@ fn gravity() -> Vector3<f64> {
     Vector3::new(0.0, 0.0, -9.81)
 }
 
-/// p1…p5 of controller.md §9 from the parameter values stated there.
-fn scara_parameters() -> [f64; 5] {
-    let m = [15.0, 12.0, 3.0, 3.0];
-    let (a1, a2, x1, x2) = (0.5, 0.4, 0.25, 0.2);
-    let i = [0.02087 * m[0], 0.08 * m[1], 0.05, 0.02 * m[3]];
-    let p1 = i.iter().sum::<f64>()
-        + m[0] * x1 * x1
-        + m[1] * (x2 * x2 + a1 * a1)
-        + (m[2] + m[3]) * (a1 * a1 + a2 * a2);
-    let p2 = 2.0 * a1 * (x2 * m[1] + a2 * (m[2] + m[3]));
-    let p3 = m[1] * x2 * x2 + a2 * a2 * (m[2] + m[3]) + i[1] + i[2] + i[3];
-    [p1, p2, p3, m[2] + m[3], i[3]]
-}
-
 #[test]
 fn scara_mass_matrix_is_the_p1_to_p5_matrix() {
     let closed = ClosedForm::derive(&example("scara"), &gravity());
-    let [p1, p2, p3, p4, p5] = scara_parameters();
+    // p1…p5 of controller.md §9 from the parameter values stated there.
+    let [p1, p2, p3, p4, p5] = Scara::paper().grouped();
     let m = &closed.mass;
     let g = &closed.graph;
     let close = |id: Id, want: f64| {

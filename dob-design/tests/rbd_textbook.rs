@@ -123,29 +123,15 @@ fn two_link_arm_matches_spong() {
 fn scara_matches_the_grouped_parameter_model() {
     let p = Scara::paper();
     let robot = p.robot();
-    let [m1, m2, m3, m4] = p.m;
-    let (a1, a2, x1, x2) = (p.a1, p.a2, p.x1, p.x2);
-    let p1 = p.i.iter().sum::<f64>()
-        + m1 * x1 * x1
-        + m2 * (x2 * x2 + a1 * a1)
-        + (m3 + m4) * (a1 * a1 + a2 * a2);
-    let p2 = 2.0 * a1 * (x2 * m2 + a2 * (m3 + m4));
-    let p3 = m2 * x2 * x2 + a2 * a2 * (m3 + m4) + p.i[1] + p.i[2] + p.i[3];
-    let (p4, p5) = (m3 + m4, p.i[3]);
+    let [_, p2, _, p4, _] = p.grouped();
     let gravity = Vector3::new(0.0, 0.0, -G);
     let mut rng = Rng::new(11);
     for _ in 0..20 {
         let mut q = rng.values(4, 3.0);
         q[2] = rng.uniform(-0.2, 0.2);
         let (qd, qdd) = (rng.values(4, 2.0), rng.values(4, 4.0));
-        let (c2, s2) = (q[1].cos(), q[1].sin());
-        #[rustfmt::skip]
-        let m = DMatrix::from_row_slice(4, 4, &[
-            p1 + p2 * c2,       p3 + 0.5 * p2 * c2, 0.0, -p5,
-            p3 + 0.5 * p2 * c2, p3,                 0.0, -p5,
-            0.0,                0.0,                p4,  0.0,
-            -p5,                -p5,                0.0, p5,
-        ]);
+        let s2 = q[1].sin();
+        let m = p.mass(q[1]);
         let c = planar_coriolis(4, -0.5 * p2 * s2, &qd);
         let g = DVector::from_vec(vec![0.0, 0.0, p4 * G, 0.0]);
 

@@ -1,7 +1,7 @@
 //! Robots with published closed-form dynamics, built programmatically.
 
 use dob_design::robot::{Body, Coord, Inertia, JointKind, Pose, Robot};
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{DMatrix, Matrix3, Vector3};
 
 use super::robot_from_bodies;
 
@@ -111,6 +111,33 @@ impl Scara {
             x2: 0.2,
             i: [0.02087 * m[0], 0.08 * m[1], 0.05, 0.02 * m[3]],
         }
+    }
+
+    /// The grouped parameters p1…p5 of controller.md §9.
+    pub fn grouped(&self) -> [f64; 5] {
+        let [m1, m2, m3, m4] = self.m;
+        let (a1, a2, x1, x2) = (self.a1, self.a2, self.x1, self.x2);
+        let p1 = self.i.iter().sum::<f64>()
+            + m1 * x1 * x1
+            + m2 * (x2 * x2 + a1 * a1)
+            + (m3 + m4) * (a1 * a1 + a2 * a2);
+        let p2 = 2.0 * a1 * (x2 * m2 + a2 * (m3 + m4));
+        let p3 = m2 * x2 * x2 + a2 * a2 * (m3 + m4) + self.i[1] + self.i[2] + self.i[3];
+        [p1, p2, p3, m3 + m4, self.i[3]]
+    }
+
+    /// M(q2) of controller.md §9 from the grouped parameters (M depends on q2 alone).
+    pub fn mass(&self, q2: f64) -> DMatrix<f64> {
+        let [p1, p2, p3, p4, p5] = self.grouped();
+        let c2 = q2.cos();
+        #[rustfmt::skip]
+        let m = DMatrix::from_row_slice(4, 4, &[
+            p1 + p2 * c2,       p3 + 0.5 * p2 * c2, 0.0, -p5,
+            p3 + 0.5 * p2 * c2, p3,                 0.0, -p5,
+            0.0,                0.0,                p4,  0.0,
+            -p5,                -p5,                0.0, p5,
+        ]);
+        m
     }
 
     /// Joints 1, 2 revolute about +z, joint 3 prismatic along +z at the end of link 2, joint 4
