@@ -2,6 +2,8 @@
 //! a robot satisfying the model's invariants or a one-line error naming the file.
 //! 300 cases by default; `PROPTEST_CASES` overrides.
 
+mod common;
+
 use dob_design::robot::{load_str, Coord, Robot, Selection};
 use proptest::prelude::*;
 
@@ -178,16 +180,9 @@ fn check_invariants(robot: &Robot) {
     }
 }
 
-fn cases() -> u32 {
-    std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(300)
-}
-
 proptest! {
     #![proptest_config(ProptestConfig {
-        cases: cases(),
+        cases: common::fuzz_cases(),
         failure_persistence: None,
         ..ProptestConfig::default()
     })]

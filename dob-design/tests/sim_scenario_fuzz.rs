@@ -3,15 +3,15 @@
 //! promises (positive duration, settle in [0, duration), one entry per joint) or one sentence
 //! naming a line and a key. 300 cases by default; `PROPTEST_CASES` overrides.
 
-mod sim_support;
+mod common;
 
 use std::path::PathBuf;
 
+use common::examples::example;
 use dob_design::sim::disturbance::Disturbance;
 use dob_design::sim::parse;
 use dob_design::sim::reference::Trajectory;
 use proptest::prelude::*;
-use sim_support::example;
 
 /// The example scenarios of the 2-link arm and the SCARA, and the robots they are for.
 fn seeds() -> Vec<(String, &'static str)> {
@@ -94,16 +94,9 @@ fn mutate(seed: &str, mutations: &[Mutation]) -> String {
     text
 }
 
-fn cases() -> u32 {
-    std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(300)
-}
-
 proptest! {
     #![proptest_config(ProptestConfig {
-        cases: cases(),
+        cases: common::fuzz_cases(),
         failure_persistence: None,
         ..ProptestConfig::default()
     })]

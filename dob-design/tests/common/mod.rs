@@ -260,6 +260,14 @@ pub fn robot_and_state(
     })
 }
 
+/// The cases of a fuzz test: 300, or `PROPTEST_CASES` from the environment for a longer run.
+pub fn fuzz_cases() -> u32 {
+    std::env::var("PROPTEST_CASES")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(300)
+}
+
 /// A reproducible proptest configuration: fixed seed, no regression files.
 pub fn proptest_config(cases: u32) -> Config {
     Config {

@@ -2,19 +2,15 @@
 //! `dob_design::design::design` (deterministic), and comparisons run on them.
 #![allow(dead_code)]
 
-use std::path::PathBuf;
-
 use dob_design::design::{design, DesignSettings};
 use dob_design::region::SpeedLimits;
-use dob_design::robot::{load_file, Robot, Selection};
+use dob_design::robot::Robot;
 use dob_design::sim::{parse, Comparison, ControllerKind, ControllerSummary, Outcome};
 
-/// An example robot of `examples/urdf/`.
-pub fn example(name: &str) -> Robot {
-    let path =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../examples/urdf/{name}.urdf"));
-    load_file(&path, &Selection::default()).expect("example loads")
-}
+#[path = "../common/examples.rs"]
+mod examples;
+
+pub use examples::example;
 
 /// The weighted design of `robot` (URDF velocity limits unless `qd_max` is given), and the
 /// comparison it gives.
