@@ -71,6 +71,13 @@ impl Interval {
         self.lo <= x && x <= self.hi
     }
 
+    /// An upper bound of the exact result of one floating-point operation (on finite
+    /// operands, rounded to nearest) whose result is `x`: the next f64 up. The one-sided
+    /// counterpart of an interval operation, for bounds that need no lower end.
+    pub fn up(x: f64) -> f64 {
+        next_up(x)
+    }
+
     /// `hi − lo` (rounded up).
     pub fn width(self) -> f64 {
         next_up(self.hi - self.lo)

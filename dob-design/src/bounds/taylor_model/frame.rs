@@ -16,6 +16,15 @@
 //! is rounded by a factor within 1 ± u (plus η/2), and a floating-point sum of N non-negative
 //! terms is within a factor 1 ± γ_(N−1) of the exact one, so the exact weight is at most the
 //! computed one plus Nη, times 1 + 2(N + 1)u (for Nu ≤ ¼).
+//!
+//! *No subnormal arithmetic.* These bounds run for every operation on every model, so they
+//! are kept off subnormal numbers, on which each x86 operation takes a microcode assist of
+//! about a hundred cycles: the allowance Nη is replaced by the normal [`UNDERFLOW`] ≥ Nη, the
+//! bounds are rounded up one-sidedly ([`Interval::up`]) instead of as intervals (whose lower
+//! end, next below a bound as small as [`UNDERFLOW`], is subnormal), and a product with a
+//! weight that small is bounded by the weight itself. Measured on the UR5's observer
+//! decision (`dob-design/benches/README.md`), this evaluates about 2.7 times as many boxes in
+//! the same time.
 
 use super::monomials::Monomials;
 use crate::bounds::forms::QBox;
@@ -24,18 +33,24 @@ use crate::expr::Interval;
 /// The unit roundoff of f64, 2⁻⁵³.
 pub(super) const UNIT_ROUNDOFF: f64 = f64::EPSILON / 2.0;
 
-/// The smallest positive subnormal f64, 2⁻¹⁰⁷⁴.
-pub(super) const ETA: f64 = 5e-324;
+/// The underflow allowance: 2⁻¹⁰²² (the smallest normal f64) = 2⁵²·η with η = 2⁻¹⁰⁷⁴ the
+/// smallest subnormal, so it covers Nη, and N·η/2, for every count N ≤ 2⁵² (module
+/// documentation).
+pub(super) const UNDERFLOW: f64 = f64::MIN_POSITIVE;
+
+/// Weights below this are not multiplied by a rounding factor (≤ 1) but taken whole, so that
+/// the product cannot underflow.
+const SMALL_WEIGHT: f64 = 1e-270;
 
 /// An upper bound of the real Σ_k t_k from `sum`, the f64 sum of `n` non-negative f64
-/// products t_k (module documentation); +∞ when `sum` is not finite.
+/// products t_k (module documentation, for n ≤ 2⁵¹); +∞ when `sum` is not finite.
 pub(super) fn inflate(sum: f64, n: usize) -> f64 {
     if !sum.is_finite() {
         return f64::INFINITY;
     }
-    let n = n as f64;
-    let slack = Interval::point(1.0) + Interval::point(2.0 * (n + 1.0) * UNIT_ROUNDOFF);
-    ((Interval::point(sum) + Interval::point(n * ETA)) * slack).hi
+    // 2(n + 1)u is exact: an integer below 2⁵³ times a power of two.
+    let slack = Interval::up(1.0 + 2.0 * (n as f64 + 1.0) * UNIT_ROUNDOFF);
+    Interval::up(Interval::up(sum + UNDERFLOW) * slack)
 }
 
 /// γ_p = pu/(1 − pu), rounded up.
@@ -44,12 +59,19 @@ pub(super) fn gamma(p: usize) -> f64 {
     (pu / (Interval::point(1.0) - pu)).hi
 }
 
-/// [−e, e] with e ≥ `factor`·`weight` + `tiny`: the rounding errors of one operation.
+/// [−e, e] with e ≥ `factor`·`weight` + `tiny`, for 0 ≤ `factor` ≤ 1 and non-negative
+/// `weight` and `tiny`: the rounding errors of one operation.
 pub(super) fn rounding(factor: f64, weight: f64, tiny: f64) -> Interval {
+    debug_assert!((0.0..=1.0).contains(&factor), "rounding factor {factor}");
     if !weight.is_finite() {
         return Interval::ENTIRE;
     }
-    let e = (Interval::point(factor) * Interval::point(weight) + Interval::point(tiny)).hi;
+    let scaled = if weight < SMALL_WEIGHT {
+        weight
+    } else {
+        Interval::up(factor * weight)
+    };
+    let e = Interval::up(scaled + tiny);
     Interval { lo: -e, hi: e }
 }
 
@@ -95,10 +117,11 @@ impl<'m> ModelBox<'m> {
             })
             .collect::<Vec<f64>>();
         // One η per product of the product table and per coefficient, times the largest
-        // monomial magnitude, covers the underflow of any one operation.
+        // monomial magnitude, covers the underflow of any one operation; UNDERFLOW ≥ 2⁵²η
+        // for each, and count·largest ≥ 1 keeps the allowance normal.
         let count = (monomials.table_len() + monomials.count()) as f64;
         let largest = magnitude.iter().copied().fold(1.0, f64::max);
-        let tiny = (Interval::point(count * ETA) * Interval::point(largest)).hi;
+        let tiny = Interval::up(Interval::up(count * largest) * UNDERFLOW);
         ModelBox {
             monomials,
             centre,
@@ -141,5 +164,47 @@ impl<'m> ModelBox<'m> {
     /// The allowance for gradual underflow of any one operation.
     pub(super) fn tiny(&self) -> f64 {
         self.tiny
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The smallest positive subnormal f64, η = 2⁻¹⁰⁷⁴.
+    const ETA: f64 = 5e-324;
+
+    #[test]
+    fn the_underflow_allowance_covers_n_eta_and_stays_normal() {
+        for n in [1usize, 100, 1 << 20, 1 << 51] {
+            let w = inflate(0.0, n);
+            assert!(
+                w.is_normal() && w >= n as f64 * ETA,
+                "inflate(0, {n}) = {w:e}"
+            );
+        }
+        // A sum far above the allowance is inflated by the relative slack only.
+        let w = inflate(1.0, 100);
+        assert!(w > 1.0 + 200.0 * UNIT_ROUNDOFF && w < 1.0 + 210.0 * UNIT_ROUNDOFF);
+    }
+
+    #[test]
+    fn rounding_bounds_the_product_even_where_it_would_underflow() {
+        for (factor, weight, tiny) in [
+            (2.0 * UNIT_ROUNDOFF, 1e-300, 0.0),
+            (2.0 * UNIT_ROUNDOFF, UNDERFLOW, UNDERFLOW),
+            (3.0 * UNIT_ROUNDOFF, 2.5, 0.0),
+            (gamma(40), 1e-200, 1e-305),
+        ] {
+            let e = rounding(factor, weight, tiny);
+            // factor·weight + tiny in f64, here allowed to go subnormal: e must be above it.
+            let exact_enough = factor * weight + tiny;
+            assert!(
+                e.hi > exact_enough && e.lo == -e.hi,
+                "{factor:e}·{weight:e} + {tiny:e}"
+            );
+            assert!(e.hi.is_normal(), "{e:?}");
+        }
+        assert_eq!(rounding(0.5, f64::INFINITY, 0.0), Interval::ENTIRE);
     }
 }

@@ -21,7 +21,7 @@
 //! parts c_l Δ_l + c_ll Δ_l² and bounds the other monomials by their ranges: the constant
 //! plus R plus Σ_l range(c_l Δ_l + c_ll Δ_l²) plus the degree parts of the rest.
 
-use super::frame::{gamma, inflate, rounding, ModelBox, ETA, UNIT_ROUNDOFF};
+use super::frame::{gamma, inflate, rounding, ModelBox, UNDERFLOW, UNIT_ROUNDOFF};
 use super::monomials::MAX_ORDER;
 use crate::bounds::eigen::Enclosure;
 use crate::expr::{Domain, Interval};
@@ -199,8 +199,8 @@ impl<'b> TaylorModel<'b> {
             sum += x.abs() * m;
             *x *= c;
         }
-        let weight =
-            (Interval::point(c.abs()) * Interval::point(inflate(sum, magnitudes.len()))).hi;
+        // |c|·w ≤ max(|c|, 1)·w, a product that cannot underflow.
+        let weight = Interval::up(c.abs().max(1.0) * inflate(sum, magnitudes.len()));
         let err = rounding(2.0 * UNIT_ROUNDOFF, weight, tiny);
         self.remainder = Interval::point(c) * self.remainder + err;
         self.settled()
@@ -258,7 +258,7 @@ impl<'b> TaylorModel<'b> {
     fn magnitudes(&self) -> (&'b [f64], f64) {
         match self.frame {
             Some(f) => (f.magnitudes(), f.tiny()),
-            None => (&[1.0], ETA),
+            None => (&[1.0], UNDERFLOW),
         }
     }
 
@@ -366,10 +366,12 @@ fn spread(frame: &ModelBox, c: &[f64], univariate_apart: bool) -> Spread {
     let mut total = c[0].abs();
     for p in 1..=m.order() {
         let (mut negative, mut positive, mut symmetric) = (0.0, 0.0, 0.0);
+        let mut any = false;
         for k in m.of_degree(p) {
-            if univariate_apart && (p == 1 || m.is_square(k)) {
+            if c[k] == 0.0 || univariate_apart && (p == 1 || m.is_square(k)) {
                 continue;
             }
+            any = true;
             let t = c[k].abs() * magnitudes[k];
             if !m.is_even(k) {
                 symmetric += t;
@@ -379,9 +381,12 @@ fn spread(frame: &ModelBox, c: &[f64], univariate_apart: bool) -> Spread {
                 negative += t;
             }
         }
-        lower[p] = inflate(negative + symmetric, n);
-        upper[p] = inflate(positive + symmetric, n);
-        total += negative + positive + symmetric;
+        // A degree whose coefficients are all zero is exactly zero: nothing to round.
+        if any {
+            lower[p] = inflate(negative + symmetric, n);
+            upper[p] = inflate(positive + symmetric, n);
+            total += negative + positive + symmetric;
+        }
     }
     Spread {
         lower,
