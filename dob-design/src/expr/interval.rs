@@ -45,6 +45,19 @@ fn next_down(x: f64) -> f64 {
     -next_up(-x)
 }
 
+/// The rounded product or quotient `r` of non-zero finite operands whose exact result is
+/// negative when `negative`, with an underflow to 0 replaced by ±η (the smallest subnormal,
+/// which the exact result lies within): a corner of [`Interval::hull`] is then 0 only when
+/// exact.
+fn underflow_apart(r: f64, negative: bool) -> f64 {
+    const ETA: f64 = 5e-324;
+    match (r == 0.0, negative) {
+        (false, _) => r,
+        (true, false) => ETA,
+        (true, true) => -ETA,
+    }
+}
+
 impl Interval {
     /// The whole real line, the result whenever nothing better is known.
     pub const ENTIRE: Interval = Interval {
@@ -92,12 +105,30 @@ impl Interval {
         Interval { lo, hi }
     }
 
-    /// Hull of four corner values, widened by one ulp. `f64::min`/`max` skip NaN corners
-    /// (∞/∞), whose values are limits covered by the other corners.
+    /// `[lo, hi]` computed in round-to-nearest, widened by one ulp on each side except where
+    /// an endpoint is exactly 0, which the callers guarantee to be exact: a sum or difference
+    /// of two f64 that rounds to 0 is 0 (with gradual underflow every sum that small is
+    /// representable), and a product or quotient corner is 0 only for a 0 operand (an
+    /// underflow to 0 becomes ±η first, [`underflow_apart`]). Keeping exact zeros exact keeps
+    /// the many [0, 0] slopes and entries of the enclosures off subnormal numbers, on which
+    /// each x86 operation takes a microcode assist of about a hundred cycles.
+    fn outward_keeping_zero(lo: f64, hi: f64) -> Interval {
+        if lo.is_nan() || hi.is_nan() {
+            return Interval::ENTIRE;
+        }
+        Interval {
+            lo: if lo == 0.0 { 0.0 } else { next_down(lo) },
+            hi: if hi == 0.0 { 0.0 } else { next_up(hi) },
+        }
+    }
+
+    /// Hull of four corner values, widened by one ulp (but exact zeros kept,
+    /// [`Interval::outward_keeping_zero`]). `f64::min`/`max` skip NaN corners (∞/∞), whose
+    /// values are limits covered by the other corners.
     fn hull(corners: [f64; 4]) -> Interval {
         let lo = corners.iter().copied().fold(f64::NAN, f64::min);
         let hi = corners.iter().copied().fold(f64::NAN, f64::max);
-        Interval::outward(lo, hi, 1)
+        Interval::outward_keeping_zero(lo, hi)
     }
 
     /// √x over the part of the interval inside the domain `x ≥ 0`; an interval entirely below 0
@@ -178,14 +209,14 @@ impl Domain for Interval {
 impl Add for Interval {
     type Output = Interval;
     fn add(self, o: Interval) -> Interval {
-        Interval::outward(self.lo + o.lo, self.hi + o.hi, 1)
+        Interval::outward_keeping_zero(self.lo + o.lo, self.hi + o.hi)
     }
 }
 
 impl Sub for Interval {
     type Output = Interval;
     fn sub(self, o: Interval) -> Interval {
-        Interval::outward(self.lo - o.hi, self.hi - o.lo, 1)
+        Interval::outward_keeping_zero(self.lo - o.hi, self.hi - o.lo)
     }
 }
 
@@ -204,7 +235,13 @@ impl Mul for Interval {
     type Output = Interval;
     fn mul(self, o: Interval) -> Interval {
         // 0·∞ = 0 at the corners: the endpoint 0 is attained, the infinite one never is.
-        let p = |x: f64, y: f64| if x == 0.0 || y == 0.0 { 0.0 } else { x * y };
+        let p = |x: f64, y: f64| {
+            if x == 0.0 || y == 0.0 {
+                0.0
+            } else {
+                underflow_apart(x * y, (x < 0.0) != (y < 0.0))
+            }
+        };
         Interval::hull([
             p(self.lo, o.lo),
             p(self.lo, o.hi),
@@ -221,11 +258,19 @@ impl Div for Interval {
         if o.contains(0.0) {
             return Interval::ENTIRE;
         }
+        // x/±∞ = 0 is a limit, never attained: a bound of the closure, exact as it stands.
+        let q = |x: f64, y: f64| {
+            if x == 0.0 || y.is_infinite() {
+                x / y
+            } else {
+                underflow_apart(x / y, (x < 0.0) != (y < 0.0))
+            }
+        };
         Interval::hull([
-            self.lo / o.lo,
-            self.lo / o.hi,
-            self.hi / o.lo,
-            self.hi / o.hi,
+            q(self.lo, o.lo),
+            q(self.lo, o.hi),
+            q(self.hi, o.lo),
+            q(self.hi, o.hi),
         ])
     }
 }
@@ -234,6 +279,27 @@ impl Div for Interval {
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    #[test]
+    fn exact_zeros_stay_exact_and_underflows_stay_enclosed() {
+        let p = Interval::point;
+        // Sums that round to 0 are exactly 0: no subnormal ends.
+        assert_eq!(p(0.0) + p(0.0), p(0.0));
+        assert_eq!(p(0.3) - p(0.3), p(0.0));
+        assert_eq!(p(0.0) * Interval::new(-2.0, 3.0), p(0.0));
+        assert_eq!(p(0.0) / Interval::new(1.0, 3.0), p(0.0));
+        // Products and quotients that underflow to 0 are not exact: the enclosure keeps the
+        // sign of the exact result, and contains it.
+        let tiny = p(1e-200) * p(1e-200);
+        assert!(tiny.lo <= 0.0 && tiny.hi > 0.0, "{tiny:?}");
+        let negative = p(-1e-200) * p(1e-200);
+        assert!(negative.lo < 0.0 && negative.hi >= 0.0, "{negative:?}");
+        let quotient = p(1e-300) / p(1e100);
+        assert!(quotient.lo <= 0.0 && quotient.hi > 0.0, "{quotient:?}");
+        // A non-zero result is widened on both sides.
+        let s = p(0.1) + p(0.2);
+        assert!(s.lo < 0.1 + 0.2 && 0.1 + 0.2 < s.hi);
+    }
 
     /// Intervals with centres in ±20 and widths up to 10 (so sin/cos see every case), plus
     /// points inside them.
