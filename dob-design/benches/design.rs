@@ -35,6 +35,7 @@ fn bench_robot(c: &mut Criterion, robot: &str, settings: DesignSettings) {
                 &model,
                 region,
                 &settings.gravity,
+                settings.structure,
                 settings.budget,
                 settings.check_samples,
                 &|_| {},

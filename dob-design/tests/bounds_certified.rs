@@ -12,6 +12,7 @@ use common::examples::example;
 use common::{limited_random_robot, Rng};
 use dob_design::bounds::certified::RegionBounds;
 use dob_design::bounds::Sense;
+use dob_design::controller::Structure;
 use dob_design::design::Analysis;
 use dob_design::rbd;
 use dob_design::region::{Region, RegionSettings, SpeedLimits};
@@ -24,7 +25,18 @@ fn gravity() -> Vector3<f64> {
 }
 
 fn bounds(robot: &Robot, region: Region, budget: Duration) -> RegionBounds {
-    Analysis::new(robot, region, &gravity(), budget, 4, &|_| {}).bounds
+    // Planned for the paper structure, whose certificate searches nothing: the whole budget goes
+    // to the bounds.
+    Analysis::new(
+        robot,
+        region,
+        &gravity(),
+        Structure::Paper,
+        budget,
+        4,
+        &|_| {},
+    )
+    .bounds
 }
 
 fn norm2(a: &DMatrix<f64>) -> f64 {

@@ -33,7 +33,15 @@ fn analysis(robot: &Robot, speed: f64) -> Analysis {
         ..RegionSettings::default()
     };
     let region = Region::new(robot, &settings).expect("region");
-    Analysis::new(robot, region, &gravity(), BUDGET, 24, &|_| {})
+    Analysis::new(
+        robot,
+        region,
+        &gravity(),
+        Structure::Weighted,
+        BUDGET,
+        24,
+        &|_| {},
+    )
 }
 
 fn holds(certificate: &Certificate, name: ConditionName) -> bool {

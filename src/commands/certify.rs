@@ -51,7 +51,15 @@ pub fn run(args: &CertifyArgs) -> Result<Outcome, CliError> {
     let gravity = parse_gravity(&args.region.gravity)?;
     let budget = budget(args.region.budget)?;
     let display = Display::new();
-    let analysis = Analysis::new(&robot, region, &gravity, budget, 24, &|p| display.show(p));
+    let analysis = Analysis::new(
+        &robot,
+        region,
+        &gravity,
+        file.gains.structure(),
+        budget,
+        24,
+        &|p| display.show(p),
+    );
     display.show(dob_design::design::Progress::Step("certificate"));
     let certificate = analysis.certify(&file.gains, rate, budget);
     display.finish();

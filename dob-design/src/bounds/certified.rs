@@ -2,9 +2,11 @@
 //! beside their sampled estimates.
 //!
 //! Each bound runs its own [`search`] to a relative tolerance; all of them share one time
-//! budget, handed out in equal shares of what is left. A bound whose search stopped on the
-//! budget is still sound (the worst bound over a cover of R), only further from its sampled
-//! value; the [`Bound`] says so.
+//! budget, handed out by [`BudgetWeights`]: each search gets the part of what is left that its
+//! weight is of the weights still to come (its own, the later bounds' and the work after the
+//! bounds that the same budget must leave time for), so time one search does not use goes to
+//! the later ones. A bound whose search stopped on the budget is still sound (the worst bound
+//! over a cover of R), only further from its sampled value; the [`Bound`] says so.
 //!
 //! The sampled value of each bound is the better of the estimate of [`super::sampled`]
 //! (quasi-random samples of the numeric reference dynamics, locally refined) and the values
@@ -64,6 +66,34 @@ pub struct RegionBounds {
     pub minv_dot_norm_max: Bound,
 }
 
+/// How one time budget is shared between the five searches and the work after them (module
+/// documentation): non-negative weights, not all zero.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BudgetWeights {
+    /// Mm, MM, CM, max ‖Ṁ‖₂ and δ, in the order the searches run.
+    pub bounds: [f64; 5],
+    /// The work after the bounds that the budget must leave time for.
+    pub after: f64,
+}
+
+impl BudgetWeights {
+    /// Equal weights for the five bounds, nothing after them.
+    pub const EQUAL: BudgetWeights = BudgetWeights {
+        bounds: [1.0; 5],
+        after: 0.0,
+    };
+
+    /// The part of what is left that search `k` gets.
+    fn share(&self, k: usize) -> f64 {
+        let still: f64 = self.bounds[k..].iter().sum::<f64>() + self.after;
+        if still > 0.0 {
+            self.bounds[k] / still
+        } else {
+            0.0
+        }
+    }
+}
+
 /// How far the searches go.
 #[derive(Clone, Copy, Debug)]
 pub struct BoundSettings {
@@ -71,17 +101,20 @@ pub struct BoundSettings {
     pub tolerance: f64,
     /// Boxes per search at most.
     pub max_boxes: usize,
-    /// Time for all five searches together.
+    /// Time for the five searches and the work after them together.
     pub budget: Duration,
+    /// How the budget is shared.
+    pub weights: BudgetWeights,
 }
 
 impl Default for BoundSettings {
-    /// 1 % gap, 200 000 boxes per bound, 60 s in all.
+    /// 1 % gap, 200 000 boxes per bound, 60 s in all, in equal shares.
     fn default() -> BoundSettings {
         BoundSettings {
             tolerance: 0.01,
             max_boxes: 200_000,
             budget: Duration::from_secs(60),
+            weights: BudgetWeights::EQUAL,
         }
     }
 }
@@ -217,11 +250,10 @@ pub fn certified_bounds(
         ),
     ];
     let start = Instant::now();
-    let count = jobs.len() as u32;
     let mut results: Vec<Bound> = Vec::with_capacity(jobs.len());
     for (k, (name, objective, sense, estimate)) in jobs.into_iter().enumerate() {
         let left = settings.budget.saturating_sub(start.elapsed());
-        let share = left / (count - k as u32);
+        let share = left.mul_f64(settings.weights.share(k));
         let search_settings = SearchSettings {
             tolerance: settings.tolerance,
             absolute: 0.0,

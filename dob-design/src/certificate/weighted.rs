@@ -104,9 +104,12 @@ pub fn observer_terms(inputs: &Inputs) -> ObserverTerms {
     }
 }
 
-/// Share of the certificate's budget for the norm search of ν; the rest goes to the
-/// Taylor-model decision when the norm bound does not prove the condition.
-const NORM_SHARE: f64 = 1.0 / 3.0;
+/// Share of the certificate's budget for the norm search of ν; the rest, and what the norm
+/// search leaves, goes to the Taylor-model decision when the norm bound does not prove the
+/// condition. The norm bound decides the robots it can decide within a few boxes; where it
+/// cannot, more boxes rarely help (it adds up the worst velocity directions one by one), so
+/// it gets a small share.
+const NORM_SHARE: f64 = 0.1;
 
 /// The observer condition's certified value, a lower bound of min over R of
 /// f = λmin(T(αL + ½Ṁ)T): (1 − η) − ν from the norm search, and when that does not prove

@@ -14,7 +14,7 @@ pub use record::DesignRecord;
 pub use report::report;
 
 use crate::bounds::certified::{
-    certified_bounds, mass_floor, BoundName, BoundSettings, RegionBounds,
+    certified_bounds, mass_floor, BoundName, BoundSettings, BudgetWeights, RegionBounds,
 };
 use crate::bounds::forms::BoundForms;
 use crate::bounds::sampled::{sampled_bounds, SamplingSettings};
@@ -29,7 +29,7 @@ use crate::gains::{Infeasible, SynthesisSettings};
 use crate::region::{Region, RegionError, RegionSettings};
 use crate::robot::Robot;
 use nalgebra::Vector3;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 /// Everything a design is asked for.
 #[derive(Clone, Debug)]
@@ -106,17 +106,37 @@ pub struct Analysis {
     pub bounds: RegionBounds,
     pub states: Vec<SampledState>,
     pub requirements: Requirements,
+    /// The time the certified bounds took, which the certificate's search has less.
+    pub bounds_time: Duration,
 }
 
-/// Share of the budget for the certified bounds; the rest is the certificate's search.
-const BOUND_SHARE: f64 = 0.7;
+/// How the budget is shared between the certified bounds and the certificate's search, for
+/// the structure to be certified: by what its certificate needs. Weighted (§6b): the
+/// observer LMI of (6w), which the certificate's search decides, is what makes it hold; Mm
+/// and MM enter r0 and ρ; CM, ‖Ṁ‖ and δ only the report of what the other structure would
+/// need. Paper (§5): (27a–c) need Mm, MM, CM and δ, ‖Ṁ‖ only the report, and the certificate
+/// searches nothing.
+fn budget_weights(structure: Structure) -> BudgetWeights {
+    match structure {
+        Structure::Weighted => BudgetWeights {
+            bounds: [2.0, 2.0, 1.0, 1.0, 1.0],
+            after: 8.0,
+        },
+        Structure::Paper => BudgetWeights {
+            bounds: [2.0, 2.0, 2.0, 1.0, 2.0],
+            after: 0.0,
+        },
+    }
+}
 
 impl Analysis {
-    /// Forms R and bounds the dynamics on it.
+    /// Forms R and bounds the dynamics on it, sharing `budget` for a certificate of
+    /// `structure` ([`budget_weights`]).
     pub fn new(
         robot: &Robot,
         region: Region,
         gravity: &Vector3<f64>,
+        structure: Structure,
         budget: Duration,
         check_samples: usize,
         progress: &dyn Fn(Progress),
@@ -128,13 +148,16 @@ impl Analysis {
         let sampled = sampled_bounds(robot, &region, &SamplingSettings::default());
         progress(Progress::Step("certified bounds"));
         let settings = BoundSettings {
-            budget: budget.mul_f64(BOUND_SHARE),
+            budget,
+            weights: budget_weights(structure),
             ..BoundSettings::default()
         };
         let floor = mass_floor(robot, &region);
+        let start = Instant::now();
         let bounds = certified_bounds(&forms, floor, &region, &sampled, &settings, &|n, r| {
             progress(Progress::Bound(n, r))
         });
+        let bounds_time = start.elapsed();
         let states = SampledState::sample(robot, &region, check_samples);
         Analysis {
             requirements: requirements(&bounds),
@@ -142,14 +165,15 @@ impl Analysis {
             forms,
             bounds,
             states,
+            bounds_time,
         }
     }
 
-    /// The certificate of `gains` at `rate_hz` on this analysis, with the share of `budget`
-    /// (the whole analysis's) that the bounds leave.
+    /// The certificate of `gains` at `rate_hz` on this analysis, with what the bounds left of
+    /// `budget` (the whole analysis's).
     pub fn certify(&self, gains: &Gains, rate_hz: f64, budget: Duration) -> Certificate {
         let settings = CertificateSettings {
-            budget: budget.mul_f64(1.0 - BOUND_SHARE),
+            budget: budget.saturating_sub(self.bounds_time),
             ..CertificateSettings::default()
         };
         let inputs = Inputs {
@@ -183,6 +207,7 @@ pub fn design(
         robot,
         region,
         &settings.gravity,
+        settings.structure,
         settings.budget,
         settings.check_samples,
         progress,
