@@ -9,6 +9,11 @@
 //!   revolute and m is an integer (or m = 0); a non-integer multiplier or a prismatic follower
 //!   is an error. A prismatic joint without limits is an error: its range is unbounded and no
 //!   period covers it.
+//! * The box the bounds search ([`Region::bound_box`]): the position box, except that a side
+//!   wider than a turn, of a coordinate the dynamics are 2π-periodic in (by the rule above), is
+//!   cut to one turn about its midpoint. Every angle of the range has an equal there, so the
+//!   bounds of M, C, Ṁ and d/dt M⁻¹ (functions of q times q̇) over the cut box hold over R: a
+//!   UR5's ±2π joints make four sides of half the width.
 //! * Velocity box |q̇ᵢ| ≤ vᵢ, from the URDF's `<limit velocity>` or the `--qd-max` override.
 //!   §5 states R with the velocity ball ‖q̇‖₂ ≤ v̄; the ball of radius v̄ = minᵢ vᵢ lies inside
 //!   the box, so bounds over the box hold on the ball.
@@ -100,6 +105,9 @@ pub struct JointRegion {
     name: String,
     range: JointRange,
     qd_max: f64,
+    /// Whether the dynamics are 2π-periodic in this coordinate (module documentation).
+    #[serde(skip)]
+    periodic: bool,
 }
 
 impl JointRegion {
@@ -120,6 +128,21 @@ impl JointRegion {
     /// vᵢ: |q̇ᵢ| ≤ vᵢ on R, positive and finite.
     pub fn qd_max(&self) -> f64 {
         self.qd_max
+    }
+
+    /// The side of [`Region::bound_box`]: [lo, hi], or one turn [c − π, c + π] about its
+    /// midpoint c (rounded outward), as the full turn is [−π, π], when the dynamics are
+    /// 2π-periodic in q and hi − lo is wider.
+    pub fn bound_interval(&self) -> Interval {
+        let q = self.q_interval();
+        let pi_up = Interval::point(f64::from_bits(PI.to_bits() + 1));
+        let c = Interval::point(q.lo + (q.hi - q.lo) / 2.0);
+        let turn = Interval::new((c - pi_up).lo, (c + pi_up).hi);
+        if self.periodic && turn.width() < q.hi - q.lo {
+            turn
+        } else {
+            q
+        }
     }
 }
 
@@ -150,6 +173,8 @@ impl Region {
                 name: joint.name.clone(),
                 range: range(robot, i)?,
                 qd_max,
+                periodic: matches!(joint.kind, JointKind::Revolute { .. })
+                    && aperiodic_follower(robot, i).is_none(),
             });
         }
         let (slowest, v_bar) = joints
@@ -202,6 +227,16 @@ impl Region {
     /// The position box, one interval per coordinate.
     pub fn q_box(&self) -> Vec<Interval> {
         self.joints.iter().map(JointRegion::q_interval).collect()
+    }
+
+    /// The position box with each side wider than a turn cut to one turn where the dynamics
+    /// are 2π-periodic in the coordinate (module documentation): the box the certified bounds
+    /// search.
+    pub fn bound_box(&self) -> Vec<Interval> {
+        self.joints
+            .iter()
+            .map(JointRegion::bound_interval)
+            .collect()
     }
 
     /// The velocity box [−vᵢ, vᵢ], one interval per coordinate.
@@ -323,37 +358,43 @@ fn range(robot: &Robot, i: usize) -> Result<JointRange, RegionError> {
         (None, JointKind::Prismatic) => Err(RegionError::UnlimitedPrismatic {
             joint: joint.name.clone(),
         }),
-        (None, JointKind::Revolute { .. }) => {
-            for body in &robot.bodies {
-                let Coord::Mimic {
-                    master, multiplier, ..
-                } = body.coord
-                else {
-                    continue;
-                };
-                if master != i || multiplier == 0.0 {
-                    continue;
-                }
-                let error = match body.kind {
-                    JointKind::Prismatic => RegionError::FullTurnDrivesPrismatic {
-                        joint: joint.name.clone(),
-                        follower: body.joint.clone(),
-                        multiplier,
-                    },
-                    JointKind::Revolute { .. } if multiplier.fract() != 0.0 => {
-                        RegionError::FullTurnNonIntegerMimic {
-                            joint: joint.name.clone(),
-                            follower: body.joint.clone(),
-                            multiplier,
-                        }
-                    }
-                    JointKind::Revolute { .. } => continue,
-                };
-                return Err(error);
-            }
-            Ok(JointRange::FullTurn)
-        }
+        (None, JointKind::Revolute { .. }) => match aperiodic_follower(robot, i) {
+            Some(error) => Err(error),
+            None => Ok(JointRange::FullTurn),
+        },
     }
+}
+
+/// The first `<mimic>` follower of coordinate `i` that is not 2π-periodic in it (module
+/// documentation), as the error a full turn of `i` gives; `None` when every follower is.
+fn aperiodic_follower(robot: &Robot, i: usize) -> Option<RegionError> {
+    let joint = &robot.joints[i];
+    robot.bodies.iter().find_map(|body| {
+        let Coord::Mimic {
+            master, multiplier, ..
+        } = body.coord
+        else {
+            return None;
+        };
+        if master != i || multiplier == 0.0 {
+            return None;
+        }
+        match body.kind {
+            JointKind::Prismatic => Some(RegionError::FullTurnDrivesPrismatic {
+                joint: joint.name.clone(),
+                follower: body.joint.clone(),
+                multiplier,
+            }),
+            JointKind::Revolute { .. } if multiplier.fract() != 0.0 => {
+                Some(RegionError::FullTurnNonIntegerMimic {
+                    joint: joint.name.clone(),
+                    follower: body.joint.clone(),
+                    multiplier,
+                })
+            }
+            JointKind::Revolute { .. } => None,
+        }
+    })
 }
 
 /// Why R cannot be built: one sentence naming the joint, the value and the setting at fault.

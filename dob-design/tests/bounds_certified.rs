@@ -16,7 +16,7 @@ use dob_design::controller::Structure;
 use dob_design::design::Analysis;
 use dob_design::rbd;
 use dob_design::region::{Region, RegionSettings, SpeedLimits};
-use dob_design::robot::Robot;
+use dob_design::robot::{JointKind, Robot};
 use nalgebra::{DMatrix, Vector3};
 use std::time::Duration;
 
@@ -154,6 +154,82 @@ fn certified_bounds_hold_at_random_states_of_random_robots() {
             );
         }
     }
+}
+
+/// Revolute ranges of one to three turns, which the searches cut to one turn where M is
+/// periodic in the coordinate (`Region::bound_box`): every bound still holds at 300 random
+/// states of the whole range of each of 8 random robots (mimic masters among them, periodic
+/// for integer multipliers only), with the allowances of the test above.
+#[test]
+fn certified_bounds_hold_over_ranges_of_several_turns() {
+    let eps = f64::EPSILON;
+    for seed in 0..8u64 {
+        let (mut robot, _) = limited_random_robot(9300 + seed, 1 + (seed as usize % 4));
+        let mut rng = Rng::new(77 + seed);
+        for joint in &mut robot.joints {
+            if let (JointKind::Revolute { .. }, Some(_)) = (joint.kind, joint.limits.position) {
+                joint.limits.position = Some((-rng.uniform(3.2, 9.5), rng.uniform(3.2, 9.5)));
+            }
+        }
+        let region = Region::new(&robot, &RegionSettings::default()).expect("a region");
+        let n = robot.dof() as f64;
+        let b = bounds(&robot, region.clone(), Duration::from_secs(2));
+        for _ in 0..300 {
+            let (q, qd) = random_state(&mut rng, &region);
+            let v = values_at(&robot, &q, &qd);
+            let tol = 64.0 * n * eps;
+            let kappa = v.m_max / v.m_min;
+            let state = format!("seed {seed} at q = {q:?}, q̇ = {qd:?}");
+            assert!(
+                v.m_min >= b.m_eig_min.certified - tol * v.m_max,
+                "{state}: λmin"
+            );
+            assert!(
+                v.m_max <= b.m_eig_max.certified + tol * v.m_max,
+                "{state}: λmax"
+            );
+            assert!(v.c <= b.c_norm_max.certified * (1.0 + tol), "{state}: ‖C‖");
+            assert!(
+                v.mdot <= b.mdot_norm_max.certified * (1.0 + tol),
+                "{state}: ‖Ṁ‖"
+            );
+            assert!(
+                v.minv_dot <= b.minv_dot_norm_max.certified * (1.0 + tol * kappa),
+                "{state}: ‖d/dt M⁻¹‖"
+            );
+        }
+    }
+}
+
+/// The 2-link arm with its elbow free over more than a turn, [−7.5, 2]: M depends on cos q2 alone,
+/// so the extremes of λmin(M) and λmax(M) are those of a dense scan of one turn. The searches,
+/// over a cut box of one turn, must contain them and, converged, come within their 1 %
+/// tolerance of them (a cut shorter than a turn misses cos q2 = −1 or +1).
+#[test]
+fn a_range_of_more_than_a_turn_gives_the_extremes_of_one() {
+    let mut robot = example("planar_2link");
+    robot.joints[1].limits.position = Some((-7.5, 2.0));
+    let region = Region::new(&robot, &RegionSettings::default()).expect("a region");
+    let b = bounds(&robot, region, Duration::from_secs(20));
+    let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
+    for k in 0..=20_000 {
+        let q2 = -std::f64::consts::PI + std::f64::consts::TAU * k as f64 / 20_000.0;
+        let eig = rbd::mass_matrix(&robot, &[0.0, q2]).symmetric_eigenvalues();
+        lo = lo.min(eig.min());
+        hi = hi.max(eig.max());
+    }
+    let (mm, m_max) = (b.m_eig_min, b.m_eig_max);
+    assert!(mm.converged && m_max.converged, "{mm:?} {m_max:?}");
+    assert!(
+        mm.certified <= lo && mm.certified >= 0.98 * lo,
+        "Mm {} vs {lo}",
+        mm.certified
+    );
+    assert!(
+        m_max.certified >= hi && m_max.certified <= 1.02 * hi,
+        "MM {} vs {hi}",
+        m_max.certified
+    );
 }
 
 /// The five values over a scan of q2 (the only coordinate M depends on) with every corner of

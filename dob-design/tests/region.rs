@@ -350,3 +350,36 @@ fn invalid_position_margin() {
         "--ref-q-margin 0.5 is not a fraction of each joint's range in [0, 0.5)"
     );
 }
+
+/// The box the bounds search cuts a side wider than a turn to one turn where M is 2π-periodic
+/// in the coordinate (checked on the numeric M), and keeps every other side: a narrow
+/// revolute joint, a wide prismatic one and a wide master of a non-integer mimic, in which M
+/// is not periodic.
+#[test]
+fn the_bound_box_cuts_sides_wider_than_a_turn_where_the_dynamics_are_periodic() {
+    let wide = r#"<limit lower="-6.5" upper="6.3" velocity="3" effort="1"/>"#;
+    let robot = chain(&[
+        ("revolute", wide),
+        ("revolute", LIMITED),
+        (
+            "prismatic",
+            r#"<limit lower="-8" upper="8" velocity="1" effort="1"/>"#,
+        ),
+        ("revolute", wide),
+        ("revolute", r#"<mimic joint="j4" multiplier="0.5"/>"#),
+    ]);
+    let r = region(&robot, &RegionSettings::default());
+    let (full, cut) = (r.q_box(), r.bound_box());
+    assert_eq!(cut.len(), 4);
+    assert!(periodic_in(&robot, 0) && !periodic_in(&robot, 3));
+    // One turn about the midpoint −0.1 of [−6.5, 6.3].
+    assert!(
+        cut[0].lo <= -0.1 - PI && cut[0].hi >= -0.1 + PI,
+        "{:?}",
+        cut[0]
+    );
+    assert!(cut[0].hi - cut[0].lo <= TAU + 1e-14, "{:?}", cut[0]);
+    for k in 1..4 {
+        assert_eq!(cut[k], full[k], "side {k}");
+    }
+}

@@ -108,11 +108,11 @@ pub struct BoundSettings {
 }
 
 impl Default for BoundSettings {
-    /// 1 % gap, 200 000 boxes per bound, 60 s in all, in equal shares.
+    /// 1 % gap, 1 000 000 boxes per bound, 60 s in all, in equal shares.
     fn default() -> BoundSettings {
         BoundSettings {
             tolerance: 0.01,
-            max_boxes: 200_000,
+            max_boxes: 1_000_000,
             budget: Duration::from_secs(60),
             weights: BudgetWeights::EQUAL,
         }
@@ -160,9 +160,10 @@ pub fn mass_floor(robot: &Robot, region: &Region) -> f64 {
     inertia_floor(robot, &reach)
 }
 
-/// The root box of the searches: the position box of R over the joints M depends on.
+/// The root box of the searches: [`Region::bound_box`] (the position box of R, sides wider
+/// than a turn cut to one where the dynamics are periodic) over the joints M depends on.
 pub fn root_box(forms: &BoundForms, region: &Region) -> QBox {
-    let sides = region.q_box();
+    let sides = region.bound_box();
     let (lo, hi) = forms
         .joints()
         .iter()

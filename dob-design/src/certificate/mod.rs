@@ -43,11 +43,11 @@ pub struct CertificateSettings {
 }
 
 impl Default for CertificateSettings {
-    /// 30 s and 200 000 boxes.
+    /// 30 s and 1 000 000 boxes.
     fn default() -> CertificateSettings {
         CertificateSettings {
             budget: Duration::from_secs(30),
-            max_boxes: 200_000,
+            max_boxes: 1_000_000,
         }
     }
 }

@@ -113,10 +113,15 @@ const NORM_SHARE: f64 = 0.1;
 
 /// The observer condition's certified value, a lower bound of min over R of
 /// f = λmin(T(αL + ½Ṁ)T): (1 − η) − ν from the norm search, and when that does not prove
-/// f > 0 while the sampled states do not refute it, the better of that and the Taylor-model
-/// decision of f > θ with θ half the sampled minimum
-/// ([`crate::bounds::taylor_model::observer`]): the norm bound adds up the worst cases of the
-/// velocity directions, the models keep their cancellations. Also the sampled minimum.
+/// f > 0 while the sampled states do not refute it, the best of that and the Taylor-model
+/// decisions of f > θ ([`crate::bounds::taylor_model::observer`]): the norm bound adds up the
+/// worst cases of the velocity directions, the models keep their cancellations. Also the
+/// sampled minimum.
+///
+/// The decisions run at [`THRESHOLDS`] of the sampled minimum in turn, the lowest first: a low
+/// θ needs the fewest boxes, so the condition is proven as soon as it can be, and what time
+/// is left raises the value (and with it ρ). A decision stopped by the deadline still gives a
+/// lower bound (the worst box of its cover), so the value is the largest of them all.
 fn observer_value(inputs: &Inputs, terms: &ObserverTerms, deadline: Instant) -> (f64, f64) {
     let p = Interval::point;
     let by_norm = (p(terms.one_minus_eta) - p(terms.nu)).lo;
@@ -126,33 +131,45 @@ fn observer_value(inputs: &Inputs, terms: &ObserverTerms, deadline: Instant) -> 
     }
     let g = inputs.gains;
     let qd_max: Vec<f64> = inputs.region.joints().iter().map(|j| j.qd_max()).collect();
-    let Ok(objective) = ObserverCondition::new(
-        inputs.forms,
-        &(g.l() * g.alpha()),
-        &observer_scaling(inputs),
-        &qd_max,
-        0.5 * sampled,
-        MODEL_ORDER,
-    ) else {
-        return (by_norm, sampled);
-    };
-    let settings = SearchSettings {
-        tolerance: 0.0,
-        absolute: 0.0,
-        max_boxes: inputs.settings.max_boxes,
-        deadline: Some(deadline),
-        seed: None,
-        decide: Some(0.5 * sampled),
-    };
-    let r = search(
-        &objective,
-        root_box(inputs.forms, inputs.region),
-        Sense::Min,
-        &settings,
-        &|_| {},
-    );
-    (by_norm.max(r.certified), sampled.min(r.sampled))
+    let (mut value, mut worst) = (by_norm, sampled);
+    for fraction in THRESHOLDS {
+        let theta = fraction * sampled;
+        let Ok(objective) = ObserverCondition::new(
+            inputs.forms,
+            &(g.l() * g.alpha()),
+            &observer_scaling(inputs),
+            &qd_max,
+            theta,
+            MODEL_ORDER,
+        ) else {
+            break;
+        };
+        let settings = SearchSettings {
+            tolerance: 0.0,
+            absolute: 0.0,
+            max_boxes: inputs.settings.max_boxes,
+            deadline: Some(deadline),
+            seed: None,
+            decide: Some(theta),
+        };
+        let r = search(
+            &objective,
+            root_box(inputs.forms, inputs.region),
+            Sense::Min,
+            &settings,
+            &|_| {},
+        );
+        value = value.max(r.certified);
+        worst = worst.min(r.sampled);
+        if !r.converged || Instant::now() >= deadline {
+            break;
+        }
+    }
+    (value, worst)
 }
+
+/// The thresholds θ of the observer decisions, as fractions of the sampled minimum of f.
+const THRESHOLDS: [f64; 2] = [0.125, 0.5];
 
 /// Order of the Taylor models of the observer decision.
 const MODEL_ORDER: usize = 4;
