@@ -92,15 +92,11 @@ fn random_state(rng: &mut Rng, region: &Region) -> (Vec<f64>, Vec<f64>) {
 
 /// Every bound holds at 300 random states of each of 16 random robots (1 to 4 bodies, trees,
 /// mimic bodies, prismatic and continuous joints), and the certified value is on the safe side
-/// of the sampled one. The comparison allows the rounding of the numeric reference's value:
-/// a few n ulps of the scale of the quantity (64 n ε, the allowance of `bounds_sampled`), and
-/// κ(M) times that for d/dt M⁻¹.
+/// of the sampled one ([`holds_at_random_states`] for the allowance).
 #[test]
 fn certified_bounds_hold_at_random_states_of_random_robots() {
-    let eps = f64::EPSILON;
     for seed in 0..16u64 {
         let (robot, region) = limited_random_robot(9100 + seed, 1 + (seed as usize % 4));
-        let n = robot.dof() as f64;
         let b = bounds(&robot, region.clone(), Duration::from_secs(4));
         let all = [
             ("Mm", &b.m_eig_min),
@@ -120,49 +116,66 @@ fn certified_bounds_hold_at_random_states_of_random_robots() {
                 bound.certified, bound.sampled
             );
         }
-        let mut rng = Rng::new(seed);
-        for _ in 0..300 {
-            let (q, qd) = random_state(&mut rng, &region);
-            let v = values_at(&robot, &q, &qd);
-            let tol = 64.0 * n * eps;
-            let kappa = v.m_max / v.m_min;
-            let state = format!("seed {seed} at q = {q:?}, q̇ = {qd:?}");
-            assert!(
-                v.m_min >= b.m_eig_min.certified - tol * v.m_max,
-                "{state}: λmin(M) {}",
-                v.m_min
-            );
-            assert!(
-                v.m_max <= b.m_eig_max.certified + tol * v.m_max,
-                "{state}: λmax(M) {}",
-                v.m_max
-            );
-            assert!(
-                v.c <= b.c_norm_max.certified * (1.0 + tol),
-                "{state}: ‖C‖ {}",
-                v.c
-            );
-            assert!(
-                v.mdot <= b.mdot_norm_max.certified * (1.0 + tol),
-                "{state}: ‖Ṁ‖ {}",
-                v.mdot
-            );
-            assert!(
-                v.minv_dot <= b.minv_dot_norm_max.certified * (1.0 + tol * kappa),
-                "{state}: ‖d/dt M⁻¹‖ {}",
-                v.minv_dot
-            );
-        }
+        holds_at_random_states(
+            &robot,
+            &region,
+            &b,
+            &mut Rng::new(seed),
+            &format!("seed {seed}"),
+        );
+    }
+}
+
+/// Every bound of `b` holds at 300 random states of `region`, allowing the rounding of the
+/// numeric reference's value: 64 n ε of the scale of the quantity (the allowance of
+/// `bounds_sampled`), and κ(M) times that for d/dt M⁻¹.
+fn holds_at_random_states(
+    robot: &Robot,
+    region: &Region,
+    b: &RegionBounds,
+    rng: &mut Rng,
+    what: &str,
+) {
+    let tol = 64.0 * robot.dof() as f64 * f64::EPSILON;
+    for _ in 0..300 {
+        let (q, qd) = random_state(rng, region);
+        let v = values_at(robot, &q, &qd);
+        let kappa = v.m_max / v.m_min;
+        let state = format!("{what} at q = {q:?}, q̇ = {qd:?}");
+        assert!(
+            v.m_min >= b.m_eig_min.certified - tol * v.m_max,
+            "{state}: λmin(M) {}",
+            v.m_min
+        );
+        assert!(
+            v.m_max <= b.m_eig_max.certified + tol * v.m_max,
+            "{state}: λmax(M) {}",
+            v.m_max
+        );
+        assert!(
+            v.c <= b.c_norm_max.certified * (1.0 + tol),
+            "{state}: ‖C‖ {}",
+            v.c
+        );
+        assert!(
+            v.mdot <= b.mdot_norm_max.certified * (1.0 + tol),
+            "{state}: ‖Ṁ‖ {}",
+            v.mdot
+        );
+        assert!(
+            v.minv_dot <= b.minv_dot_norm_max.certified * (1.0 + tol * kappa),
+            "{state}: ‖d/dt M⁻¹‖ {}",
+            v.minv_dot
+        );
     }
 }
 
 /// Revolute ranges of one to three turns, which the searches cut to one turn where M is
 /// periodic in the coordinate (`Region::bound_box`): every bound still holds at 300 random
 /// states of the whole range of each of 8 random robots (mimic masters among them, periodic
-/// for integer multipliers only), with the allowances of the test above.
+/// for integer multipliers only).
 #[test]
 fn certified_bounds_hold_over_ranges_of_several_turns() {
-    let eps = f64::EPSILON;
     for seed in 0..8u64 {
         let (mut robot, _) = limited_random_robot(9300 + seed, 1 + (seed as usize % 4));
         let mut rng = Rng::new(77 + seed);
@@ -172,32 +185,8 @@ fn certified_bounds_hold_over_ranges_of_several_turns() {
             }
         }
         let region = Region::new(&robot, &RegionSettings::default()).expect("a region");
-        let n = robot.dof() as f64;
         let b = bounds(&robot, region.clone(), Duration::from_secs(2));
-        for _ in 0..300 {
-            let (q, qd) = random_state(&mut rng, &region);
-            let v = values_at(&robot, &q, &qd);
-            let tol = 64.0 * n * eps;
-            let kappa = v.m_max / v.m_min;
-            let state = format!("seed {seed} at q = {q:?}, q̇ = {qd:?}");
-            assert!(
-                v.m_min >= b.m_eig_min.certified - tol * v.m_max,
-                "{state}: λmin"
-            );
-            assert!(
-                v.m_max <= b.m_eig_max.certified + tol * v.m_max,
-                "{state}: λmax"
-            );
-            assert!(v.c <= b.c_norm_max.certified * (1.0 + tol), "{state}: ‖C‖");
-            assert!(
-                v.mdot <= b.mdot_norm_max.certified * (1.0 + tol),
-                "{state}: ‖Ṁ‖"
-            );
-            assert!(
-                v.minv_dot <= b.minv_dot_norm_max.certified * (1.0 + tol * kappa),
-                "{state}: ‖d/dt M⁻¹‖"
-            );
-        }
+        holds_at_random_states(&robot, &region, &b, &mut rng, &format!("seed {seed}"));
     }
 }
 
