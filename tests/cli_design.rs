@@ -151,6 +151,8 @@ fn hand_written_gains_certify_or_fail_naming_the_condition() {
         )) && why.contains("(6w) αL + ½Ṁ(q, q̇) ≻ 0 on R"),
         "{why}"
     );
+    // Its sampled value fails too (the gain is far too small): no budget would prove it.
+    assert!(why.contains("fails too, so no budget proves it"), "{why}");
     assert_eq!(why.lines().count(), 1, "{why}");
 }
 

@@ -77,11 +77,11 @@ pub fn run(args: &CertifyArgs) -> Result<Outcome, CliError> {
     if record.holds {
         Ok(Outcome::Success)
     } else {
-        let failed: Vec<&str> = record
+        let failed: Vec<String> = record
             .conditions
             .iter()
             .filter(|c| !c.holds)
-            .map(|c| c.statement.as_str())
+            .map(|c| c.failure())
             .collect();
         Ok(Outcome::Failed(format!(
             "{}: the certificate does not hold: {}",

@@ -170,12 +170,7 @@ pub fn failed(urdf: &Path, record: &DesignRecord) -> String {
         .conditions
         .iter()
         .filter(|c| !c.holds)
-        .map(|c| {
-            format!(
-                "{} ({} {} {:.4e})",
-                c.statement, c.value, c.relation, c.threshold
-            )
-        })
+        .map(|c| c.failure())
         .collect();
     format!(
         "{}: the certificate does not hold: {}",

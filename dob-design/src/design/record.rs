@@ -191,6 +191,35 @@ pub struct ConditionRecord {
     pub sampled: Option<f64>,
 }
 
+impl ConditionRecord {
+    /// The failed condition in words, for a one-sentence message: its statement, value and
+    /// threshold and, for a certified condition with a sampled value, what that value says.
+    /// When it holds, tighter bounds may still prove the condition (a larger `--budget`); when
+    /// it fails too, the condition fails at a state of R, so no bound can prove it.
+    pub fn failure(&self) -> String {
+        let at_sample = match self.sampled {
+            Some(s) if self.satisfied_by(s) => {
+                format!("; sampled {s:.4e} holds, so a larger --budget may prove it")
+            }
+            Some(s) => format!("; sampled {s:.4e} fails too, so no budget proves it"),
+            None => String::new(),
+        };
+        format!(
+            "{} ({:.4e} {} {:.4e}{at_sample})",
+            self.statement, self.value, self.relation, self.threshold
+        )
+    }
+
+    /// Whether `value` is on the good side of the threshold.
+    fn satisfied_by(&self, value: f64) -> bool {
+        if self.relation == "<" {
+            value < self.threshold
+        } else {
+            value > self.threshold
+        }
+    }
+}
+
 /// `certificate`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CertificateRecord {
@@ -474,5 +503,46 @@ impl DesignRecord {
                 "dob_design": env!("CARGO_PKG_VERSION"),
             }),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ConditionRecord;
+
+    fn observer(value: f64, sampled: Option<f64>) -> ConditionRecord {
+        ConditionRecord {
+            name: "observer_lmi".into(),
+            statement: "(6w) αL + ½Ṁ(q, q̇) ≻ 0 on R".into(),
+            value,
+            threshold: 0.0,
+            relation: ">".into(),
+            margin: value,
+            holds: value > 0.0,
+            evidence: "certified".into(),
+            sampled,
+        }
+    }
+
+    #[test]
+    fn a_failure_says_whether_a_larger_budget_may_prove_it() {
+        let loose = observer(-0.73, Some(0.62)).failure();
+        assert_eq!(
+            loose,
+            "(6w) αL + ½Ṁ(q, q̇) ≻ 0 on R (-7.3000e-1 > 0.0000e0; sampled 6.2000e-1 holds, \
+             so a larger --budget may prove it)"
+        );
+        let refuted = observer(-17.0, Some(-0.2)).failure();
+        assert!(refuted.ends_with("sampled -2.0000e-1 fails too, so no budget proves it)"));
+        let below = ConditionRecord {
+            relation: "<".into(),
+            threshold: 1.0,
+            ..observer(1.0002, Some(0.99))
+        };
+        assert!(below.failure().contains("holds, so a larger --budget"));
+        assert_eq!(
+            observer(-1.0, None).failure(),
+            "(6w) αL + ½Ṁ(q, q̇) ≻ 0 on R (-1.0000e0 > 0.0000e0)"
+        );
     }
 }
