@@ -10,13 +10,13 @@ mod common;
 
 use common::examples::example;
 use common::{limited_random_robot, Rng};
-use dob_design::bounds::certified::RegionBounds;
+use dob_design::bounds::certified::{mass_ceiling, mass_floor, RegionBounds};
 use dob_design::bounds::Sense;
 use dob_design::controller::Structure;
 use dob_design::design::Analysis;
 use dob_design::rbd;
 use dob_design::region::{Region, RegionSettings, SpeedLimits};
-use dob_design::robot::{JointKind, Robot};
+use dob_design::robot::{load_str, JointKind, Robot, Selection};
 use nalgebra::{DMatrix, Vector3};
 use std::time::Duration;
 
@@ -295,4 +295,57 @@ fn certified_bounds_of_the_scara_are_within_tolerance_of_a_scan() {
     let q2 = region.q_box()[1];
     let b = bounds(&robot, region, Duration::from_secs(20));
     assert_tight("SCARA", &b, &scan_q2(&robot, (q2.lo, q2.hi), 2.0, 2000));
+}
+
+/// The configuration-independent bounds of λmin(M) and λmax(M) hold at 300 random
+/// configurations of each of 16 random robots (trees, mimic bodies, prismatic joints), with
+/// the rounding allowance of [`holds_at_random_states`].
+#[test]
+fn the_inertia_floor_and_ceiling_hold_at_random_configurations() {
+    for seed in 0..16u64 {
+        let (robot, region) = limited_random_robot(9500 + seed, 1 + (seed as usize % 4));
+        let (floor, ceiling) = (mass_floor(&robot, &region), mass_ceiling(&robot, &region));
+        assert!(
+            floor >= 0.0 && floor <= ceiling,
+            "seed {seed}: {floor} {ceiling}"
+        );
+        let tol = 64.0 * robot.dof() as f64 * f64::EPSILON;
+        let mut rng = Rng::new(seed);
+        for _ in 0..300 {
+            let (q, _) = random_state(&mut rng, &region);
+            let eig = rbd::mass_matrix(&robot, &q).symmetric_eigenvalues();
+            let state = format!("seed {seed} at q = {q:?}");
+            assert!(
+                eig.min() >= floor - tol * eig.max(),
+                "{state}: λmin {}",
+                eig.min()
+            );
+            assert!(
+                eig.max() <= ceiling * (1.0 + tol),
+                "{state}: λmax {}",
+                eig.max()
+            );
+        }
+    }
+}
+
+/// The ceiling is exact for one body on a revolute joint whose centre of mass is off the
+/// axis at right angles and whose largest principal moment is about the axis:
+/// M = I_zz + m d² = 0.05 + 2·0.2² = 0.13.
+#[test]
+fn the_inertia_ceiling_is_exact_for_a_pendulum_about_its_largest_moment() {
+    let text = r#"<robot name="pendulum"><link name="base"/>
+        <link name="arm"><inertial><origin xyz="0.2 0 0"/><mass value="2"/>
+        <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.05"/></inertial></link>
+        <joint name="j" type="revolute"><parent link="base"/><child link="arm"/>
+        <axis xyz="0 0 1"/><limit lower="-1" upper="1" velocity="1" effort="1"/></joint></robot>"#;
+    let robot = load_str(text, "pendulum.urdf", &Selection::default()).expect("the pendulum");
+    let region = Region::new(&robot, &RegionSettings::default()).expect("a region");
+    let m = rbd::mass_matrix(&robot, &[0.3])[(0, 0)];
+    assert!((m - 0.13).abs() < 1e-15, "{m}");
+    let ceiling = mass_ceiling(&robot, &region);
+    assert!(
+        ceiling >= m && ceiling <= m * (1.0 + 1e-14),
+        "{ceiling} vs {m}"
+    );
 }

@@ -13,12 +13,14 @@
 //! the search met at box centres (the closed forms).
 
 use super::forms::{BoundForms, QBox};
+use super::inertia_ceiling::inertia_ceiling;
 use super::inertia_floor::inertia_floor;
 use super::objectives::{Extreme, MassEigen, RateMatrix, VelocityNorm};
 use super::sampled::SampledBounds;
 use super::search::{search, BoxObjective, SearchResult, SearchSettings, Tighter};
 use super::taylor_model::TaylorEigen;
 use super::Sense;
+use crate::expr::Interval;
 use crate::region::Region;
 use crate::robot::{Coord, Robot};
 use std::time::{Duration, Instant};
@@ -142,11 +144,21 @@ impl BoundName {
     }
 }
 
-/// The floor of λmin(M) of [`super::inertia_floor`] for the robot on `region`: each
-/// prismatic body's stroke is the largest |x| of its coordinate over the region.
+/// The floor of λmin(M) of [`super::inertia_floor`] for the robot on `region`.
 pub fn mass_floor(robot: &Robot, region: &Region) -> f64 {
+    inertia_floor(robot, &prismatic_reach(robot, region))
+}
+
+/// The ceiling of λmax(M) of [`super::inertia_ceiling`] for the robot on `region`.
+pub fn mass_ceiling(robot: &Robot, region: &Region) -> f64 {
+    inertia_ceiling(robot, &prismatic_reach(robot, region))
+}
+
+/// Each prismatic body's stroke on `region`: the largest |x| of its coordinate (body index →
+/// stroke), rounded up.
+fn prismatic_reach<'a>(robot: &'a Robot, region: &Region) -> impl Fn(usize) -> f64 + 'a {
     let sides = region.q_box();
-    let reach = |b: usize| {
+    move |b: usize| {
         let extent = |i: usize| sides[i].lo.abs().max(sides[i].hi.abs());
         match robot.bodies[b].coord {
             Coord::Independent(i) => extent(i),
@@ -154,10 +166,13 @@ pub fn mass_floor(robot: &Robot, region: &Region) -> f64 {
                 master,
                 multiplier,
                 offset,
-            } => multiplier.abs() * extent(master) + offset.abs(),
+            } => {
+                (Interval::point(multiplier.abs()) * Interval::point(extent(master))
+                    + Interval::point(offset.abs()))
+                .hi
+            }
         }
-    };
-    inertia_floor(robot, &reach)
+    }
 }
 
 /// The root box of the searches: [`Region::bound_box`] (the position box of R, sides wider
@@ -202,11 +217,14 @@ fn mass_eigen<'a>(
     }
 }
 
-/// The five bounds over `region`. `floor` is a lower bound of λmin(M) valid everywhere
-/// ([`super::inertia_floor`]). `progress(name, partial)` is called as each search goes.
+/// The five bounds over `region`. `floor` and `ceiling` are bounds of λmin(M) and λmax(M)
+/// valid everywhere ([`super::inertia_floor`], [`super::inertia_ceiling`]): the floor is under
+/// every box's bound of Mm, and MM is the smaller of the ceiling and its search.
+/// `progress(name, partial)` is called as each search goes.
 pub fn certified_bounds(
     forms: &BoundForms,
     floor: f64,
+    ceiling: f64,
     region: &Region,
     sampled: &SampledBounds,
     settings: &BoundSettings,
@@ -270,9 +288,13 @@ pub fn certified_bounds(
             &search_settings,
             &|partial| progress(name, partial),
         );
+        let certified = match name {
+            BoundName::MEigMax => r.certified.min(ceiling),
+            _ => r.certified,
+        };
         results.push(Bound {
             sense,
-            certified: r.certified,
+            certified,
             sampled: r.sampled,
             boxes: r.boxes,
             converged: r.converged,

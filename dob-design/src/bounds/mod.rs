@@ -7,7 +7,8 @@
 //!   closed forms behind the bounds ([`forms`]: M, ∂M/∂q, ∂M⁻¹/∂q) evaluated in mean-value
 //!   forms ([`centred`]) over boxes of joint positions, turned into guaranteed eigenvalue and
 //!   norm bounds ([`interval_matrix`]), and refined by branch and bound ([`objectives`],
-//!   [`search`]);
+//!   [`search`]), beside the configuration-independent [`inertia_floor`] and
+//!   [`inertia_ceiling`] of λmin(M) and λmax(M);
 //! * [`sampled`]: estimates from quasi-random samples with local refinement. They are values
 //!   attained at points of R, so an estimate of a maximum is a lower bound of it and an
 //!   estimate of a minimum an upper bound: never a proof, and the independent check that a
@@ -17,6 +18,7 @@ pub mod centred;
 pub mod certified;
 mod eigen;
 pub mod forms;
+pub mod inertia_ceiling;
 pub mod inertia_floor;
 pub mod interval_matrix;
 pub mod objectives;

@@ -14,7 +14,8 @@ pub use record::DesignRecord;
 pub use report::report;
 
 use crate::bounds::certified::{
-    certified_bounds, mass_floor, BoundName, BoundSettings, BudgetWeights, RegionBounds,
+    certified_bounds, mass_ceiling, mass_floor, BoundName, BoundSettings, BudgetWeights,
+    RegionBounds,
 };
 use crate::bounds::forms::BoundForms;
 use crate::bounds::sampled::{sampled_bounds, SamplingSettings};
@@ -153,10 +154,17 @@ impl Analysis {
             ..BoundSettings::default()
         };
         let floor = mass_floor(robot, &region);
+        let ceiling = mass_ceiling(robot, &region);
         let start = Instant::now();
-        let bounds = certified_bounds(&forms, floor, &region, &sampled, &settings, &|n, r| {
-            progress(Progress::Bound(n, r))
-        });
+        let bounds = certified_bounds(
+            &forms,
+            floor,
+            ceiling,
+            &region,
+            &sampled,
+            &settings,
+            &|n, r| progress(Progress::Bound(n, r)),
+        );
         let bounds_time = start.elapsed();
         let states = SampledState::sample(robot, &region, check_samples);
         Analysis {
