@@ -25,8 +25,8 @@
 //!
 //! Like the floor, it ignores how the axes align (every joint's contribution adds at full
 //! length), but it needs no search and holds on the whole configuration space. On the 7-DOF
-//! example arm it is about 14.5 against a sampled MM of 4.6, where the branch and bound over
-//! six joints' full ranges stays above 30 in a minute.
+//! example arm it is 14.3 against a sampled MM of 4.6, where the branch and bound over six
+//! joints' full ranges stays above 30 in a minute.
 
 use super::interval_matrix::{lambda_max_upper, SymmetricIntervalMatrix};
 use crate::expr::Interval;
