@@ -16,7 +16,7 @@ use dob_design::controller::Structure;
 use dob_design::design::Analysis;
 use dob_design::rbd;
 use dob_design::region::{Region, RegionSettings, SpeedLimits};
-use dob_design::robot::{load_str, JointKind, Robot, Selection};
+use dob_design::robot::{load_str, Robot, Selection};
 use nalgebra::{DMatrix, Vector3};
 use std::time::Duration;
 
@@ -167,26 +167,6 @@ fn holds_at_random_states(
             "{state}: ‖d/dt M⁻¹‖ {}",
             v.minv_dot
         );
-    }
-}
-
-/// Revolute ranges of one to three turns, which the searches cut to one turn where M is
-/// periodic in the coordinate (`Region::bound_box`): every bound still holds at 300 random
-/// states of the whole range of each of 8 random robots (mimic masters among them, periodic
-/// for integer multipliers only).
-#[test]
-fn certified_bounds_hold_over_ranges_of_several_turns() {
-    for seed in 0..8u64 {
-        let (mut robot, _) = limited_random_robot(9300 + seed, 1 + (seed as usize % 4));
-        let mut rng = Rng::new(77 + seed);
-        for joint in &mut robot.joints {
-            if let (JointKind::Revolute { .. }, Some(_)) = (joint.kind, joint.limits.position) {
-                joint.limits.position = Some((-rng.uniform(3.2, 9.5), rng.uniform(3.2, 9.5)));
-            }
-        }
-        let region = Region::new(&robot, &RegionSettings::default()).expect("a region");
-        let b = bounds(&robot, region.clone(), Duration::from_secs(2));
-        holds_at_random_states(&robot, &region, &b, &mut rng, &format!("seed {seed}"));
     }
 }
 

@@ -15,7 +15,7 @@
 //! K2 = [622.0, 118.0, 306.0, 7.2]
 //! ```
 
-use super::design::load;
+use super::design::{failed, load};
 use crate::args::{CertifyArgs, CertifyFormat};
 use crate::error::CliError;
 use crate::output::emit;
@@ -77,17 +77,7 @@ pub fn run(args: &CertifyArgs) -> Result<Outcome, CliError> {
     if record.holds {
         Ok(Outcome::Success)
     } else {
-        let failed: Vec<String> = record
-            .conditions
-            .iter()
-            .filter(|c| !c.holds)
-            .map(|c| c.failure())
-            .collect();
-        Ok(Outcome::Failed(format!(
-            "{}: the certificate does not hold: {}",
-            args.gains.display(),
-            failed.join("; ")
-        )))
+        Ok(Outcome::Failed(failed(&args.gains, &record)))
     }
 }
 

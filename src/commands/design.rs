@@ -7,7 +7,7 @@ use crate::parse::{budget, check_rate, parse_gravity, parse_selection, region_se
 use crate::progress::{Display, StepTimes};
 use crate::Outcome;
 use dob_design::controller::Structure;
-use dob_design::design::record::{sha256_hex, DesignRecord, SelectionRecord};
+use dob_design::design::record::{sha256_hex, CertificateRecord, DesignRecord, SelectionRecord};
 use dob_design::design::{design, report, DesignError, DesignSettings};
 use dob_design::gains::form::GainForm;
 use dob_design::gains::SynthesisSettings;
@@ -34,7 +34,7 @@ pub fn run(args: &DesignArgs) -> Result<Outcome, CliError> {
         eprintln!("{}; wrote {}", certified(&record), args.output.display());
         Ok(Outcome::Success)
     } else {
-        Ok(Outcome::Failed(failed(&args.urdf, &record)))
+        Ok(Outcome::Failed(failed(&args.urdf, &record.certificate)))
     }
 }
 
@@ -163,10 +163,10 @@ fn selection_record(s: &SelectionArgs) -> SelectionRecord {
     }
 }
 
-/// The sentence for a design whose certificate does not hold.
-pub fn failed(urdf: &Path, record: &DesignRecord) -> String {
-    let names: Vec<String> = record
-        .certificate
+/// The sentence for a certificate that does not hold, about `path` (the URDF of a design, or
+/// the gains file certified).
+pub fn failed(path: &Path, certificate: &CertificateRecord) -> String {
+    let names: Vec<String> = certificate
         .conditions
         .iter()
         .filter(|c| !c.holds)
@@ -174,7 +174,7 @@ pub fn failed(urdf: &Path, record: &DesignRecord) -> String {
         .collect();
     format!(
         "{}: the certificate does not hold: {}",
-        urdf.display(),
+        path.display(),
         names.join("; ")
     )
 }

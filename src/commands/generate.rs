@@ -37,6 +37,6 @@ pub fn run(args: &GenerateArgs) -> Result<Outcome, CliError> {
         );
         Ok(Outcome::Success)
     } else {
-        Ok(Outcome::Failed(failed(&urdf, &spec.record)))
+        Ok(Outcome::Failed(failed(&urdf, &spec.record.certificate)))
     }
 }

@@ -33,7 +33,7 @@ pub fn run(args: &SimulateArgs) -> Result<Outcome, CliError> {
     if !record.certificate.holds {
         eprintln!(
             "warning: {}; simulating with the designed gains all the same",
-            failed(&urdf, &record)
+            failed(&urdf, &record.certificate)
         );
     }
     let scenario_path = &args.scenario;

@@ -22,9 +22,9 @@
 //! about a hundred cycles: the allowance Nη is replaced by the normal [`UNDERFLOW`] ≥ Nη, the
 //! bounds are rounded up one-sidedly ([`Interval::up`]) instead of as intervals (whose lower
 //! end, next below a bound as small as [`UNDERFLOW`], is subnormal), and a product with a
-//! weight that small is bounded by the weight itself. Measured on the UR5's observer
-//! decision (`dob-design/benches/README.md`), this evaluates about 2.7 times as many boxes in
-//! the same time.
+//! weight that small is bounded by the weight itself, and a degree part without non-zero
+//! coefficients is exactly zero (`model.rs`). Measured on the UR5's observer decision
+//! (`dob-design/benches/README.md`), this evaluates 5.4 times as many boxes in the same time.
 
 use super::monomials::Monomials;
 use crate::bounds::forms::QBox;
