@@ -388,7 +388,8 @@ fn generate_writes_a_crate_and_refuses_to_overwrite() {
     );
 }
 
-/// `--stats`: every step of the design in order with its seconds, and their total.
+/// `--stats`: every step of the design in order with its seconds, and their total (the
+/// weighted synthesis before the certified bounds, which it does not need).
 #[test]
 fn design_stats_time_every_step() {
     let dir = scratch("design-stats");
@@ -409,8 +410,8 @@ fn design_stats_time_every_step() {
         [
             "closed forms",
             "sampled estimates",
-            "certified bounds",
             "gain synthesis",
+            "certified bounds",
             "certificate",
             "total"
         ]

@@ -7,10 +7,15 @@
 mod common;
 
 use common::examples::example;
+use dob_design::bounds::sampled::{sampled_bounds, SamplingSettings};
 use dob_design::certificate::ConditionName;
+use dob_design::controller::Gains;
 use dob_design::design::{design, Design, DesignError, DesignSettings};
-use dob_design::gains::GainNeed;
-use dob_design::region::{RegionSettings, SpeedLimits};
+use dob_design::gains::weighted::{self, WeightedError, WeightedInfo};
+use dob_design::gains::{GainNeed, InfeasibleBy, SynthesisSettings};
+use dob_design::region::{Region, RegionSettings, SpeedLimits};
+use dob_design::robot::{load_file, Selection};
+use std::path::PathBuf;
 use std::time::Duration;
 
 fn scara_at(rate_hz: f64, qd_max: f64) -> Result<Design, DesignError> {
@@ -56,4 +61,54 @@ fn the_reported_rate_and_velocity_scale_are_what_the_observer_needs() {
         "at the velocity scale {} there is still no L",
         why.velocity_scale
     );
+}
+
+/// The weighted synthesis of the xArm7 (its own URDF) with every joint at `qd_max` rad/s, at
+/// 1 kHz.
+fn xarm7_at(qd_max: f64) -> Result<(Gains, WeightedInfo), WeightedError> {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tests/data/real/xarm7.urdf");
+    let robot = load_file(&path, &Selection::default()).expect("the xArm7 loads");
+    let region = Region::new(
+        &robot,
+        &RegionSettings {
+            qd_max: SpeedLimits::All(qd_max),
+            ..RegionSettings::default()
+        },
+    )
+    .expect("a region");
+    let sampled = sampled_bounds(&robot, &region, &SamplingSettings::default());
+    weighted::synthesize(&robot, &region, &sampled, &SynthesisSettings::default())
+}
+
+/// The xArm7 at 1.9 rad/s: the observer programme has gains under the cap at its samples,
+/// but with every cut taken and the cap at its ceiling, the sampling of R still finds a
+/// state where they fail. The synthesis says so instead of returning gains that no
+/// certificate can prove, and the velocity scale that state needs, a little lower, gives
+/// gains whose sampled margin is positive.
+#[test]
+fn gains_that_a_sampled_state_refutes_are_not_returned() {
+    let Err(WeightedError::Infeasible(why)) = xarm7_at(1.9) else {
+        panic!("the xArm7 at 1.9 rad/s has gains that hold at every sampled state");
+    };
+    let InfeasibleBy::SampledState { margin } = why.shown_by else {
+        panic!("the observer programme of the xArm7 at 1.9 rad/s has gains: {why}");
+    };
+    assert!(margin <= 0.0, "{why}");
+    assert!(
+        why.velocity_scale > 0.0 && why.velocity_scale < 1.0,
+        "{why}"
+    );
+    let GainNeed::AtLeast { gain, rate_hz } = why.gain else {
+        panic!("a larger gain helps at the state: {why}");
+    };
+    assert!(gain > why.allowed && rate_hz > 1000.0, "{why}");
+    let slower = 0.95 * 1.9 * why.velocity_scale;
+    match xarm7_at(slower) {
+        Ok((_, info)) => assert!(
+            info.sampled_margin > 0.0,
+            "at {slower} rad/s the gains' sampled margin is {}",
+            info.sampled_margin
+        ),
+        Err(e) => panic!("at {slower} rad/s: {e}"),
+    }
 }

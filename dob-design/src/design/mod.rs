@@ -1,9 +1,11 @@
-//! The design: URDF → region R → certified bounds → gains → certificate, and the record that
-//! carries it (architecture.md: the pipeline's last step before code generation).
+//! The design: URDF → region R → sampled estimates → gains (weighted) → certified bounds →
+//! gains (paper) → certificate, and the record that carries it (architecture.md: the
+//! pipeline's last step before code generation).
 //!
 //! [`design`] synthesises gains for a structure and certifies them; [`Analysis::certify`] checks gains
 //! that a user brings, recomputing everything from the gains alone. Both share [`Analysis`]:
-//! the closed forms, the sampled and certified bounds of R and the sampled states of §7.
+//! the closed forms, the sampled and certified bounds of R and the sampled states of §7. The
+//! part before the certified bounds is [`Sampled`]: the weighted synthesis runs on it.
 
 mod effort;
 pub mod record;
@@ -18,7 +20,7 @@ use crate::bounds::certified::{
     RegionBounds,
 };
 use crate::bounds::forms::BoundForms;
-use crate::bounds::sampled::{sampled_bounds, SamplingSettings};
+use crate::bounds::sampled::{sampled_bounds, SampledBounds, SamplingSettings};
 use crate::bounds::search::SearchResult;
 use crate::certificate::{self, Certificate, CertificateSettings, Inputs, SampledState};
 use crate::controller::{Gains, Structure};
@@ -130,6 +132,77 @@ fn budget_weights(structure: Structure) -> BudgetWeights {
     }
 }
 
+/// The robot on its region before the certified bounds: the closed forms, the sampled
+/// estimates and the sampled states of §7. The weighted synthesis needs no more, so an
+/// infeasible weighted design ends here.
+pub struct Sampled {
+    pub region: Region,
+    pub forms: BoundForms,
+    pub sampled: SampledBounds,
+    pub states: Vec<SampledState>,
+}
+
+impl Sampled {
+    /// Derives the closed forms of `robot` and samples R with `check_samples` positions for §7.
+    pub fn new(
+        robot: &Robot,
+        region: Region,
+        gravity: &Vector3<f64>,
+        check_samples: usize,
+        progress: &dyn Fn(Progress),
+    ) -> Sampled {
+        progress(Progress::Step("closed forms"));
+        let mut closed = ClosedForm::derive(robot, gravity);
+        let forms = BoundForms::new(&mut closed);
+        progress(Progress::Step("sampled estimates"));
+        let sampled = sampled_bounds(robot, &region, &SamplingSettings::default());
+        let states = SampledState::sample(robot, &region, check_samples);
+        Sampled {
+            region,
+            forms,
+            sampled,
+            states,
+        }
+    }
+
+    /// Bounds the dynamics on R, sharing `budget` for a certificate of `structure`
+    /// ([`budget_weights`]).
+    pub fn certified(
+        self,
+        robot: &Robot,
+        structure: Structure,
+        budget: Duration,
+        progress: &dyn Fn(Progress),
+    ) -> Analysis {
+        progress(Progress::Step("certified bounds"));
+        let settings = BoundSettings {
+            budget,
+            weights: budget_weights(structure),
+            ..BoundSettings::default()
+        };
+        let floor = mass_floor(robot, &self.region);
+        let ceiling = mass_ceiling(robot, &self.region);
+        let start = Instant::now();
+        let bounds = certified_bounds(
+            &self.forms,
+            floor,
+            ceiling,
+            &self.region,
+            &self.sampled,
+            &settings,
+            &|n, r| progress(Progress::Bound(n, r)),
+        );
+        Analysis {
+            requirements: requirements(&bounds),
+            bounds_time: start.elapsed(),
+            region: self.region,
+            forms: self.forms,
+            bounds,
+            states: self.states,
+        }
+    }
+}
+
 impl Analysis {
     /// Forms R and bounds the dynamics on it, sharing `budget` for a certificate of
     /// `structure` ([`budget_weights`]).
@@ -142,39 +215,8 @@ impl Analysis {
         check_samples: usize,
         progress: &dyn Fn(Progress),
     ) -> Analysis {
-        progress(Progress::Step("closed forms"));
-        let mut closed = ClosedForm::derive(robot, gravity);
-        let forms = BoundForms::new(&mut closed);
-        progress(Progress::Step("sampled estimates"));
-        let sampled = sampled_bounds(robot, &region, &SamplingSettings::default());
-        progress(Progress::Step("certified bounds"));
-        let settings = BoundSettings {
-            budget,
-            weights: budget_weights(structure),
-            ..BoundSettings::default()
-        };
-        let floor = mass_floor(robot, &region);
-        let ceiling = mass_ceiling(robot, &region);
-        let start = Instant::now();
-        let bounds = certified_bounds(
-            &forms,
-            floor,
-            ceiling,
-            &region,
-            &sampled,
-            &settings,
-            &|n, r| progress(Progress::Bound(n, r)),
-        );
-        let bounds_time = start.elapsed();
-        let states = SampledState::sample(robot, &region, check_samples);
-        Analysis {
-            requirements: requirements(&bounds),
-            region,
-            forms,
-            bounds,
-            states,
-            bounds_time,
-        }
+        Sampled::new(robot, region, gravity, check_samples, progress)
+            .certified(robot, structure, budget, progress)
     }
 
     /// The certificate of `gains` at `rate_hz` on this analysis, with what the bounds left of
@@ -211,30 +253,37 @@ pub fn design(
     progress: &dyn Fn(Progress),
 ) -> Result<Design, DesignError> {
     let region = Region::new(robot, &settings.region)?;
-    let analysis = Analysis::new(
+    let sampled = Sampled::new(
         robot,
         region,
         &settings.gravity,
-        settings.structure,
-        settings.budget,
         settings.check_samples,
         progress,
     );
-    progress(Progress::Step("gain synthesis"));
-    let (gains, weighted) = match settings.structure {
+    // The weighted gains come from sampling alone, before the certified bounds; the paper's
+    // need the certified bounds (27a–c).
+    let weighted = match settings.structure {
         Structure::Weighted => {
-            let (g, info) = weighted::synthesize(
+            progress(Progress::Step("gain synthesis"));
+            Some(weighted::synthesize(
                 robot,
-                &analysis.region,
-                &analysis.bounds,
+                &sampled.region,
+                &sampled.sampled,
                 &settings.synthesis,
-            )?;
-            (g, Some(info))
+            )?)
         }
-        Structure::Paper => (
-            paper::synthesize(robot.dof(), &analysis.bounds, &settings.synthesis)?,
-            None,
-        ),
+        Structure::Paper => None,
+    };
+    let analysis = sampled.certified(robot, settings.structure, settings.budget, progress);
+    let (gains, weighted) = match weighted {
+        Some((g, info)) => (g, Some(info)),
+        None => {
+            progress(Progress::Step("gain synthesis"));
+            (
+                paper::synthesize(robot.dof(), &analysis.bounds, &settings.synthesis)?,
+                None,
+            )
+        }
     };
     progress(Progress::Step("certificate"));
     let certificate = analysis.certify(&gains, settings.synthesis.rate_hz, settings.budget);

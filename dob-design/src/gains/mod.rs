@@ -76,6 +76,20 @@ pub struct Infeasible {
     pub velocity_scale: f64,
     /// Whether the other structure (the weighted one, for the paper's) is the way out.
     pub try_weighted: bool,
+    /// What shows it: the constraints at the cap, or a sampled state where the best gains fail.
+    pub shown_by: InfeasibleBy,
+}
+
+/// What shows a condition infeasible at the rate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum InfeasibleBy {
+    /// No gain under the cap satisfies the condition's constraints: the bounds of §5 (paper
+    /// structure), or the observer programme of §6b at its sampled states.
+    Constraints,
+    /// The programme has gains under the cap, but at the cap every cut taken, the sampling
+    /// of R finds a state where they fail, with this margin (≤ 0, in the metric of αL). The
+    /// remedies are then what that state needs with those gains: estimates, not bounds.
+    SampledState { margin: f64 },
 }
 
 /// Whether a larger gain, allowed by a higher rate, would make an infeasible condition hold.
@@ -89,7 +103,16 @@ pub enum GainNeed {
 
 impl std::fmt::Display for Infeasible {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        write!(f, "{} cannot hold: ", self.condition.statement())?;
+        match self.shown_by {
+            InfeasibleBy::Constraints => write!(f, "{} cannot hold: ", self.condition.statement())?,
+            InfeasibleBy::SampledState { margin } => write!(
+                f,
+                "{} fails at a sampled state of R (margin {margin:.3} in the metric of αL) with \
+                 the observer programme's gains at the largest rates the rate allows, after \
+                 every cut, so no budget proves it; at that state ",
+                self.condition.statement()
+            )?,
+        }
         match self.gain {
             GainNeed::AtLeast { gain, rate_hz } => write!(
                 f,

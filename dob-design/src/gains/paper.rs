@@ -8,7 +8,7 @@
 //! λ = max(position_speed/h, 1) > ½ for (27a); K2 = ¼(αL)²/MM, stage 2 critically damped on
 //! the heaviest inertia.
 
-use super::{GainNeed, Infeasible, SynthesisSettings};
+use super::{GainNeed, Infeasible, InfeasibleBy, SynthesisSettings};
 use crate::bounds::certified::RegionBounds;
 use crate::certificate::ConditionName;
 use crate::controller::{GainValues, Gains, GainsError, Structure};
@@ -46,6 +46,7 @@ pub fn synthesize(
             },
             velocity_scale: allowed / needed,
             try_weighted: true,
+            shown_by: InfeasibleBy::Constraints,
         })
     };
     let k1_needed = m_max * cm / m_min;

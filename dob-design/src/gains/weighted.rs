@@ -11,7 +11,9 @@
 //!    (cutting planes). When there is no L, or the margin stays below the target, the cap ω is
 //!    raised (at most three times), up to h·ω = 0.4 (`OBSERVER_CEILING`); with no L at the
 //!    ceiling, or when the optimum does not grow with the cap, the design is infeasible at
-//!    this rate. The certificate then proves the condition on all of R, or not.
+//!    this rate; so it is when, with the cap at the ceiling and every cut taken, the margin
+//!    at the worst sampled state is still ≤ 0 (no certificate could prove those gains:
+//!    [`refuted`]). The certificate then proves the condition on all of R, or not.
 //! 3. **Λ** = λI with λ = position_speed/h.
 //! 4. **K2** = ¼ L D⁻¹ L with D = diag(max over the samples of M_ii): stage 2 critically damped
 //!    on each joint's heaviest inertia (overdamped elsewhere), the fastest stage-2 rates
@@ -24,9 +26,10 @@
 //!    min(p/ε, p/(γMM)), p = λmin of the tracking block.
 
 use super::pencil::{self, Lower, PencilError};
-use super::{GainNeed, Infeasible, SynthesisSettings};
-use crate::bounds::certified::RegionBounds;
-use crate::bounds::sampled::{sample_extremum, Objective, SamplingSettings, Sense, VelocityShape};
+use super::{GainNeed, Infeasible, InfeasibleBy, SynthesisSettings};
+use crate::bounds::sampled::{
+    sample_extremum, Objective, SampledBounds, SamplingSettings, Sense, VelocityShape,
+};
 use crate::certificate::{eigen_range, ConditionName};
 use crate::controller::{GainValues, Gains, GainsError, Structure};
 use crate::rbd;
@@ -126,12 +129,13 @@ fn worst_corners(robot: &Robot, q: &[f64], qd_max: &[f64]) -> Vec<Lower> {
         .collect()
 }
 
-/// Weighted gains for `robot` on `region` (module documentation). `bounds` are the certified
-/// bounds of R.
+/// Weighted gains for `robot` on `region` (module documentation), from the numeric reference
+/// and the `sampled` estimates of R alone: the certified bounds are the certificate's, so an
+/// infeasible design is known before they are computed.
 pub fn synthesize(
     robot: &Robot,
     region: &Region,
-    bounds: &RegionBounds,
+    sampled: &SampledBounds,
     settings: &SynthesisSettings,
 ) -> Result<(Gains, WeightedInfo), WeightedError> {
     let n = robot.dof();
@@ -196,7 +200,7 @@ pub fn synthesize(
             )?));
         }
         let k2 = pencil::sym(&(&l.x * &heaviest_inv * &l.x * 0.25));
-        let gains = scalars(&lambda, &k1.x, &l.x, &k2, bounds)?;
+        let gains = scalars(&lambda, &k1.x, &l.x, &k2, sampled)?;
         // The LMI holds at the programme's samples; the worst state of R by sampling the
         // numeric reference (with local refinement) becomes a new constraint while its
         // margin is below half the target.
@@ -215,9 +219,15 @@ pub fn synthesize(
             previous = None;
             continue;
         }
-        if worst.value < MARGIN_TARGET && cap.raise((1.0 - worst.value) / (1.0 - MARGIN_TARGET)) {
+        let raised = worst.value < MARGIN_TARGET
+            && (cap.raise((1.0 - worst.value) / (1.0 - MARGIN_TARGET))
+                || (worst.value <= 0.0 && cap.raise_to_ceiling()));
+        if raised {
             previous = Some(solved);
             continue;
+        }
+        if worst.value <= 0.0 {
+            return Err(WeightedError::Infeasible(refuted(worst.value, cap.omega)));
         }
         let info = WeightedInfo {
             velocity_rate: k1.rho,
@@ -289,7 +299,29 @@ where
         gain,
         velocity_scale: (rho_still / (rho_still - rho)).max(0.0),
         try_weighted: false,
+        shown_by: InfeasibleBy::Constraints,
     })
+}
+
+/// Why gains whose condition fails at a sampled state of R, with `margin` ≤ 0 in the metric
+/// of αL, are the best at the cap `omega`: what that state needs with them. There
+/// λmin(T(cαL + ½Ṁ)T) = c − (1 − margin), so L needs a factor c > 1 − margin (a cap of
+/// c·ω, a rate c times the rate at the ceiling); and λmin(I + s·T½ṀT) is concave in the
+/// velocity scale s, 1 at s = 0 and `margin` at s = 1, so it is positive for
+/// s < 1/(1 − margin).
+fn refuted(margin: f64, omega: f64) -> Infeasible {
+    let factor = 1.0 - margin;
+    Infeasible {
+        condition: ConditionName::ObserverLmi,
+        allowed: omega,
+        gain: GainNeed::AtLeast {
+            gain: factor * omega,
+            rate_hz: factor * omega / OBSERVER_CEILING,
+        },
+        velocity_scale: 1.0 / factor,
+        try_weighted: false,
+        shown_by: InfeasibleBy::SampledState { margin },
+    }
 }
 
 /// The cap ω of the observer's rates, raised at most [`MAX_RAISES`] times (see
@@ -397,13 +429,13 @@ fn scalars(
     k1: &DMatrix<f64>,
     l: &DMatrix<f64>,
     k2: &DMatrix<f64>,
-    bounds: &RegionBounds,
+    sampled: &SampledBounds,
 ) -> Result<Gains, GainsError> {
     // The scalars only shape V, so they come from the sampled extremes of M, the best
     // estimates of the true ones; the certificate recomputes everything from the certified
     // bounds. (A loose certified Mm would make γ = Bm'/Mm needlessly large, and with it the
     // coupling γM z2 of (4w), which the sampled loop then cannot bear.)
-    let (m_min, m_max) = (bounds.m_eig_min.sampled, bounds.m_eig_max.sampled);
+    let (m_min, m_max) = (sampled.m_eig_min.value, sampled.m_eig_max.value);
     let (k2_min, k2_max) = eigen_range(k2);
     let low = (1.0 / m_max).min(1.0 / k2_max);
     let high = (1.0 / m_min).max(1.0 / k2_min);
