@@ -4,7 +4,8 @@
 //! A [`BoxObjective`] gives, for one box, a certified bound of the quantity over the box (an
 //! upper bound when maximising) and a value it attains at a point of the box (a sampled
 //! value). The search keeps the boxes in a priority queue, worst certified bound first, and
-//! splits the worst one across its widest side (relative to the root box) until
+//! splits the worst one across its widest side (relative to the root box; among sides that
+//! wide, the one the objective suggests) until
 //! * the worst certified bound is within the relative `tolerance` of the best sampled value,
 //!   i.e. the certified extremum is known to that precision (`converged`);
 //! * or the box or time budget is spent: the certified bound is then the worst bound in the
@@ -31,7 +32,12 @@ pub struct BoxBound {
     /// The value at some point of the box (an estimate of the extremum from inside).
     pub sampled: f64,
     /// The side the objective suggests splitting next (the one that widens its enclosure
-    /// most); `None` lets the search split the widest side.
+    /// most). The search follows it only when no side is wider relative to the root box:
+    /// the suggestion reads a box's polynomial part, not its remainder, and followed alone it
+    /// split boxes into needles (the Kinova arm's observer decision cut one side to 7e-7 rad,
+    /// the others a full turn wide, and proved nothing in 300 s; the widest first proves it in
+    /// 120 s, and the gripper arm's Mm gap went from 100 % to 3 %, `dob-design/benches/README.md`).
+    /// `None` lets the search choose among the widest.
     pub split: Option<usize>,
 }
 
@@ -226,11 +232,13 @@ pub fn search(
         let children: Vec<QBox> = parents
             .iter()
             .flat_map(|p| {
+                let widest = widest(&p.boxed, &widths);
+                let relative = |i: usize| (p.boxed.hi[i] - p.boxed.lo[i]) / widths[i];
                 let side = p
                     .bounds
                     .split
-                    .filter(|&i| halvable(&p.boxed, i))
-                    .unwrap_or_else(|| widest(&p.boxed, &widths));
+                    .filter(|&i| halvable(&p.boxed, i) && relative(i) >= relative(widest))
+                    .unwrap_or(widest);
                 let (a, b) = p.boxed.split(side);
                 [a, b]
             })
@@ -356,6 +364,34 @@ mod tests {
                 split: p.split,
             }
         }
+    }
+
+    /// The paraboloid with a suggestion that is always side 0, whatever the box: a search
+    /// that followed it would narrow x to nothing while y stays as wide as the root, and the
+    /// bound, which needs both narrow, would never converge.
+    struct InsistsOnX;
+
+    impl BoxObjective for InsistsOnX {
+        fn bound(&self, b: &QBox) -> BoxBound {
+            BoxBound {
+                split: Some(0),
+                ..Paraboloid.bound(b)
+            }
+        }
+    }
+
+    #[test]
+    fn a_suggested_side_is_split_only_among_the_widest() {
+        let root = QBox::new(vec![-1.0, -1.0], vec![2.0, 1.0]);
+        let r = search(
+            &InsistsOnX,
+            root,
+            Sense::Max,
+            &settings(1e-6, 100_000),
+            &|_| {},
+        );
+        assert!(r.converged, "{r:?}");
+        assert!(r.certified - r.sampled <= 1e-6, "{r:?}");
     }
 
     #[test]
