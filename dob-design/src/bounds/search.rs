@@ -233,7 +233,7 @@ pub fn search(
             .iter()
             .flat_map(|p| {
                 let widest = widest(&p.boxed, &widths);
-                let relative = |i: usize| (p.boxed.hi[i] - p.boxed.lo[i]) / widths[i];
+                let relative = |i: usize| relative_width(&p.boxed, &widths, i);
                 let side = p
                     .bounds
                     .split
@@ -280,11 +280,16 @@ fn widest(b: &QBox, root_widths: &[f64]) -> usize {
     (0..b.dims())
         .filter(|&i| root_widths[i] > 0.0 && halvable(b, i))
         .max_by(|&i, &j| {
-            let wi = (b.hi[i] - b.lo[i]) / root_widths[i];
-            let wj = (b.hi[j] - b.lo[j]) / root_widths[j];
-            wi.total_cmp(&wj).then_with(|| j.cmp(&i))
+            relative_width(b, root_widths, i)
+                .total_cmp(&relative_width(b, root_widths, j))
+                .then_with(|| j.cmp(&i))
         })
         .unwrap_or(0)
+}
+
+/// Side `i`'s width as a fraction of the root box's (NaN for a side of width zero in the root).
+fn relative_width(b: &QBox, root_widths: &[f64], i: usize) -> f64 {
+    (b.hi[i] - b.lo[i]) / root_widths[i]
 }
 
 #[cfg(test)]

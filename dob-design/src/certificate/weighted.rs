@@ -131,13 +131,15 @@ fn observer_value(inputs: &Inputs, terms: &ObserverTerms, deadline: Instant) -> 
     }
     let g = inputs.gains;
     let qd_max: Vec<f64> = inputs.region.joints().iter().map(|j| j.qd_max()).collect();
+    let (alpha_l, scaling) = (g.l() * g.alpha(), observer_scaling(inputs));
+    let root = root_box(inputs.forms, inputs.region);
     let (mut value, mut worst) = (by_norm, sampled);
     for fraction in THRESHOLDS {
         let theta = fraction * sampled;
         let Ok(objective) = ObserverCondition::new(
             inputs.forms,
-            &(g.l() * g.alpha()),
-            &observer_scaling(inputs),
+            &alpha_l,
+            &scaling,
             &qd_max,
             theta,
             MODEL_ORDER,
@@ -152,13 +154,7 @@ fn observer_value(inputs: &Inputs, terms: &ObserverTerms, deadline: Instant) -> 
             seed: None,
             decide: Some(theta),
         };
-        let r = search(
-            &objective,
-            root_box(inputs.forms, inputs.region),
-            Sense::Min,
-            &settings,
-            &|_| {},
-        );
+        let r = search(&objective, root.clone(), Sense::Min, &settings, &|_| {});
         value = value.max(r.certified);
         worst = worst.min(r.sampled);
         if !r.converged || Instant::now() >= deadline {

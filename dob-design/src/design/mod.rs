@@ -138,7 +138,7 @@ fn budget_weights(structure: Structure) -> BudgetWeights {
 pub struct Sampled {
     pub region: Region,
     pub forms: BoundForms,
-    pub sampled: SampledBounds,
+    pub estimates: SampledBounds,
     pub states: Vec<SampledState>,
 }
 
@@ -155,12 +155,12 @@ impl Sampled {
         let mut closed = ClosedForm::derive(robot, gravity);
         let forms = BoundForms::new(&mut closed);
         progress(Progress::Step("sampled estimates"));
-        let sampled = sampled_bounds(robot, &region, &SamplingSettings::default());
+        let estimates = sampled_bounds(robot, &region, &SamplingSettings::default());
         let states = SampledState::sample(robot, &region, check_samples);
         Sampled {
             region,
             forms,
-            sampled,
+            estimates,
             states,
         }
     }
@@ -188,7 +188,7 @@ impl Sampled {
             floor,
             ceiling,
             &self.region,
-            &self.sampled,
+            &self.estimates,
             &settings,
             &|n, r| progress(Progress::Bound(n, r)),
         );
@@ -262,27 +262,23 @@ pub fn design(
     );
     // The weighted gains come from sampling alone, before the certified bounds; the paper's
     // need the certified bounds (27a–c).
-    let weighted = match settings.structure {
+    let (gains, weighted, analysis) = match settings.structure {
         Structure::Weighted => {
             progress(Progress::Step("gain synthesis"));
-            Some(weighted::synthesize(
+            let (gains, info) = weighted::synthesize(
                 robot,
                 &sampled.region,
-                &sampled.sampled,
+                &sampled.estimates,
                 &settings.synthesis,
-            )?)
+            )?;
+            let analysis = sampled.certified(robot, settings.structure, settings.budget, progress);
+            (gains, Some(info), analysis)
         }
-        Structure::Paper => None,
-    };
-    let analysis = sampled.certified(robot, settings.structure, settings.budget, progress);
-    let (gains, weighted) = match weighted {
-        Some((g, info)) => (g, Some(info)),
-        None => {
+        Structure::Paper => {
+            let analysis = sampled.certified(robot, settings.structure, settings.budget, progress);
             progress(Progress::Step("gain synthesis"));
-            (
-                paper::synthesize(robot.dof(), &analysis.bounds, &settings.synthesis)?,
-                None,
-            )
+            let gains = paper::synthesize(robot.dof(), &analysis.bounds, &settings.synthesis)?;
+            (gains, None, analysis)
         }
     };
     progress(Progress::Step("certificate"));
