@@ -329,3 +329,35 @@ fn the_inertia_ceiling_is_exact_for_a_pendulum_about_its_largest_moment() {
         "{ceiling} vs {m}"
     );
 }
+
+/// The floor is exact for one body on the base: the body moves about its axis only, so its
+/// inertia about the axis, M = I_zz + m d² = 0.13, is the floor (λmin of its 6×6 spatial
+/// inertia would be far below).
+#[test]
+fn the_inertia_floor_is_exact_for_a_pendulum() {
+    let text = r#"<robot name="pendulum"><link name="base"/>
+        <link name="arm"><inertial><origin xyz="0.2 0 0"/><mass value="2"/>
+        <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.05"/></inertial></link>
+        <joint name="j" type="revolute"><parent link="base"/><child link="arm"/>
+        <axis xyz="0 0 1"/><limit lower="-1" upper="1" velocity="1" effort="1"/></joint></robot>"#;
+    let robot = load_str(text, "pendulum.urdf", &Selection::default()).expect("the pendulum");
+    let region = Region::new(&robot, &RegionSettings::default()).expect("a region");
+    let m = rbd::mass_matrix(&robot, &[0.3])[(0, 0)];
+    let floor = mass_floor(&robot, &region);
+    assert!(floor <= m && floor >= m * (1.0 - 1e-14), "{floor} vs {m}");
+}
+
+/// The PUMA 560's first link is a pure rotor (no mass, 0.35 kg·m² about its axis): the floor
+/// is still positive, and below the smallest λmin(M) of a scan of R.
+#[test]
+fn the_inertia_floor_of_the_puma_is_positive_and_below_its_samples() {
+    let robot = example("industrial_6dof");
+    let region = Region::new(&robot, &RegionSettings::default()).expect("a region");
+    let floor = mass_floor(&robot, &region);
+    let lowest = region
+        .sample_positions(2000, 7)
+        .iter()
+        .map(|q| rbd::mass_matrix(&robot, q).symmetric_eigenvalues().min())
+        .fold(f64::INFINITY, f64::min);
+    assert!(floor > 0.0 && floor <= lowest, "{floor} vs {lowest}");
+}

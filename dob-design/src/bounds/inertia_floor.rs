@@ -19,14 +19,21 @@
 //! so Σ_b ẋ_b² ≤ max_c (w_c / μ_c) · q̇ᵀM q̇. Every independent coordinate is the joint
 //! coordinate of its own body, so ‖q̇‖² ≤ Σ_b ẋ_b², and λmin(M(q)) ≥ min_c μ_c / w_c.
 //!
+//! μ_c only has to bound v_cᵀ𝓘_c v_c / ‖v_c‖² over the velocities body c can have. A body on
+//! the fixed base moves along its own axis only, v_c = S_c ẋ_c with ‖v_c‖ = |ẋ_c|, so its μ_c
+//! is S_cᵀ𝓘_c S_c, the inertia about (or the mass along) its axis, ≥ λmin(𝓘_c). That is
+//! what a first link modelled as a pure rotor needs (the PUMA 560's link 1: no mass, an
+//! inertia about the axis), and it makes the bound exact for one body on the base.
+//!
 //! The bound is loose (it ignores how the transforms align), but it needs no search, holds on
 //! the whole configuration space and is positive whenever every body has a positive definite
-//! spatial inertia. A body without mass (an intermediate frame) makes it zero: the branch and
-//! bound must then prove positivity on its own.
+//! spatial inertia (on the base: a positive inertia along its axis). Any other body without
+//! mass (an intermediate frame) makes it zero: the branch and bound must then prove
+//! positivity on its own.
 
 use super::interval_matrix::{lambda_min_lower, SymmetricIntervalMatrix};
 use crate::expr::Interval;
-use crate::robot::{JointKind, Robot};
+use crate::robot::{Body, JointKind, Robot};
 use crate::spatial::SpatialInertia;
 
 /// The configuration-independent lower bound of λmin(M(q)) of the module documentation; the
@@ -73,7 +80,10 @@ pub fn inertia_floor(robot: &Robot, prismatic_reach: &dyn Fn(usize) -> f64) -> f
                 let (a, b) = (spatial[(r, c)], spatial[(c, r)]);
                 Interval::new(a.min(b), a.max(b))
             });
-            let mu = lambda_min_lower(&m);
+            let mu = match body.parent {
+                Some(_) => lambda_min_lower(&m),
+                None => along_axis(&m, &motion_axis(body)),
+            };
             if mu > 0.0 {
                 (Interval::point(mu) / *w).lo
             } else {
@@ -82,4 +92,29 @@ pub fn inertia_floor(robot: &Robot, prismatic_reach: &dyn Fn(usize) -> f64) -> f
         })
         .fold(f64::INFINITY, f64::min)
         .max(0.0)
+}
+
+/// The unit motion subspace S of a body's joint in its own frame: [axis; 0] for a revolute
+/// joint, [0; axis] for a prismatic one (the body frame moves along or about the axis, which
+/// it leaves unchanged).
+fn motion_axis(body: &Body) -> [f64; 6] {
+    let a = body.axis;
+    match body.kind {
+        JointKind::Revolute { .. } => [a.x, a.y, a.z, 0.0, 0.0, 0.0],
+        JointKind::Prismatic => [0.0, 0.0, 0.0, a.x, a.y, a.z],
+    }
+}
+
+/// A lower bound of Sᵀ𝓘S / ‖S‖² for the enclosed spatial inertia `m` (outward rounded).
+fn along_axis(m: &SymmetricIntervalMatrix, s: &[f64; 6]) -> f64 {
+    let point = |x: f64| Interval::point(x);
+    let mut energy = point(0.0);
+    let mut norm = point(0.0);
+    for (r, &sr) in s.iter().enumerate() {
+        norm = norm + point(sr) * point(sr);
+        for (c, &sc) in s.iter().enumerate() {
+            energy = energy + point(sr) * point(sc) * m.get(r, c);
+        }
+    }
+    (energy / norm).lo
 }
