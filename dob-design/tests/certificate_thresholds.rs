@@ -139,8 +139,8 @@ fn the_observer_lmi_is_refused_below_its_threshold_and_accepted_just_above() {
         v.k2 *= s * s;
         Gains::new(v).expect("scaled gains stay valid")
     };
-    let below = analysis.certify(&scaled(0.98 * s_lo), 1000.0, BUDGET);
-    let above = analysis.certify(&scaled(1.1 * s_lo), 1000.0, BUDGET);
+    let below = analysis.certify(&robot, &scaled(0.98 * s_lo), 1000.0, BUDGET);
+    let above = analysis.certify(&robot, &scaled(1.1 * s_lo), 1000.0, BUDGET);
     assert!(
         !holds(&below, ConditionName::ObserverLmi),
         "accepted L scaled by {} although a sampled state violates the LMI",
@@ -227,8 +227,9 @@ fn the_paper_conditions_are_refused_below_their_thresholds_and_accepted_just_abo
     let k1_star = s.m_max * (0.5 + s.c_max / s.m_min);
     let l_star = s.m_max * s.m_max * s.delta / 2.0;
     let (k1_ok, l_ok) = (1.05 * k1_star, 1.05 * l_star);
-    let check =
-        |lambda: f64, k1: f64, l: f64| analysis.certify(&paper_gains(lambda, k1, l), 1e6, BUDGET);
+    let check = |lambda: f64, k1: f64, l: f64| {
+        analysis.certify(&robot, &paper_gains(lambda, k1, l), 1e6, BUDGET)
+    };
 
     let c = check(0.49, k1_ok, l_ok);
     assert!(!holds(&c, ConditionName::PositionGain));
@@ -273,7 +274,7 @@ fn the_paper_certificate_refuses_a_non_scalar_velocity_gain() {
     let l = 2.0 * s.m_max * s.m_max * s.delta / 2.0;
     let mut v = values(&paper_gains(1.0, k1, l));
     v.k1[(1, 1)] *= 1.5;
-    let c = analysis.certify(&Gains::new(v).expect("valid"), 1e6, BUDGET);
+    let c = analysis.certify(&robot, &Gains::new(v).expect("valid"), 1e6, BUDGET);
     assert!(!holds(&c, ConditionName::ScalarVelocityGain));
     assert!(!c.holds);
 }
@@ -285,7 +286,9 @@ fn gains_too_fast_for_the_rate_are_refused() {
     let robot = example("scara");
     let designed = scara_design(&robot);
     assert!(designed.certificate.holds);
-    let slow = designed.analysis.certify(&designed.gains, 100.0, BUDGET);
+    let slow = designed
+        .analysis
+        .certify(&robot, &designed.gains, 100.0, BUDGET);
     assert!(!holds(&slow, ConditionName::GainPeriod));
     assert!(!holds(&slow, ConditionName::SampledDataStability));
     assert!(!slow.holds);

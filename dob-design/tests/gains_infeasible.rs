@@ -7,6 +7,7 @@
 mod common;
 
 use common::examples::example;
+use common::real;
 use dob_design::bounds::sampled::{sampled_bounds, SamplingSettings};
 use dob_design::certificate::ConditionName;
 use dob_design::controller::Gains;
@@ -14,8 +15,6 @@ use dob_design::design::{design, Design, DesignError, DesignSettings};
 use dob_design::gains::weighted::{self, WeightedError, WeightedInfo};
 use dob_design::gains::{GainNeed, InfeasibleBy, SynthesisSettings};
 use dob_design::region::{Region, RegionSettings, SpeedLimits};
-use dob_design::robot::{load_file, Selection};
-use std::path::PathBuf;
 use std::time::Duration;
 
 fn scara_at(rate_hz: f64, qd_max: f64) -> Result<Design, DesignError> {
@@ -66,8 +65,7 @@ fn the_reported_rate_and_velocity_scale_are_what_the_observer_needs() {
 /// The weighted synthesis of the xArm7 (its own URDF) with every joint at `qd_max` rad/s, at
 /// 1 kHz.
 fn xarm7_at(qd_max: f64) -> Result<(Gains, WeightedInfo), WeightedError> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../tests/data/real/xarm7.urdf");
-    let robot = load_file(&path, &Selection::default()).expect("the xArm7 loads");
+    let robot = real("xarm7");
     let region = Region::new(
         &robot,
         &RegionSettings {

@@ -61,7 +61,7 @@ pub fn run(args: &CertifyArgs) -> Result<Outcome, CliError> {
         &|p| display.show(p),
     );
     display.show(dob_design::design::Progress::Step("certificate"));
-    let certificate = analysis.certify(&file.gains, rate, budget);
+    let certificate = analysis.certify(&robot, &file.gains, rate, budget);
     display.finish();
     let record = CertificateRecord::new(&certificate, &analysis.region, settings.position_margin);
     let text = match args.format {

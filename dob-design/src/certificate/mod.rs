@@ -24,13 +24,17 @@ mod weighted;
 
 pub use attraction::{attraction, eigen_range, lyapunov_range, Attraction, LyapunovRange};
 pub use condition::{Condition, ConditionName, Evidence, Relation};
-pub use sampled_data::{sampled_data_conditions, SampledState};
+pub use sampled_data::{
+    fastest_mode, fastest_search, sampled_data_conditions, GainPeriod, SampledState,
+    GAIN_PERIOD_LIMIT,
+};
 pub use weighted::{observer_terms, ObserverTerms};
 
 use crate::bounds::certified::RegionBounds;
 use crate::bounds::forms::BoundForms;
 use crate::controller::{Gains, Structure};
 use crate::region::Region;
+use crate::robot::Robot;
 use std::time::Duration;
 
 /// How hard the certificate works on the conditions that need a search of R.
@@ -54,6 +58,8 @@ impl Default for CertificateSettings {
 
 /// What a structure's conditions need.
 pub struct Inputs<'a> {
+    /// For the sampled checks of §7, which evaluate M and C with the numeric reference.
+    pub robot: &'a Robot,
     pub gains: &'a Gains,
     pub bounds: &'a RegionBounds,
     pub forms: &'a BoundForms,
@@ -82,7 +88,8 @@ pub struct Certificate {
     pub attraction: Attraction,
     /// λ1, λ2, λ3 of (27a–c), for the paper structure.
     pub lambdas: Option<[f64; 3]>,
-    /// How many sampled states the §7 checks saw.
+    /// How many sampled states the §7 checks saw (the fixed ones and the two corners of the
+    /// fastest position found).
     pub sampled_states: usize,
 }
 
@@ -107,7 +114,14 @@ pub fn certify(inputs: &Inputs, rate_hz: f64, states: &[SampledState]) -> Certif
         0.0,
         Evidence::Certified,
     ));
-    conditions.extend(sampled_data_conditions(inputs.gains, 1.0 / rate_hz, states));
+    let (sampled_data, sampled_states) = sampled_data_conditions(
+        inputs.robot,
+        inputs.region,
+        inputs.gains,
+        1.0 / rate_hz,
+        states,
+    );
+    conditions.extend(sampled_data);
     let holds = conditions.iter().all(|c| c.holds);
     let decay_rate = structure.decay_rate(inputs, &conditions);
     let lambdas = match inputs.gains.structure() {
@@ -122,6 +136,6 @@ pub fn certify(inputs: &Inputs, rate_hz: f64, states: &[SampledState]) -> Certif
         lyapunov,
         attraction,
         lambdas,
-        sampled_states: states.len(),
+        sampled_states,
     }
 }

@@ -3,7 +3,9 @@
 //!
 //! * **Gain–period products.** Every continuous-time mode of the loop must be slow against the
 //!   period: h·max(λmax(Λ), λmax(M⁻¹K1), λmax(M⁻¹αL), √λmax(M⁻¹K2)) ≤ ½ at each state (the
-//!   generalised eigenvalues of the gains against the inertia M(q) are the mode rates).
+//!   generalised eigenvalues of the gains against the inertia M(q) are the mode rates). They
+//!   depend on q only, so besides the fixed states R is searched for the fastest position
+//!   ([`GainPeriod`]), whose velocity corners the spectral radius below sees too.
 //! * **Stability of the discretised loop.** The spectral radius of the linearised one-step map
 //!   of the reference controller's discretisation ([`crate::controller::one_step_map`]) must be
 //!   below 1. The map freezes M and C for one period; a frozen model keeps M constant, so it
@@ -12,11 +14,13 @@
 //!   energy between joints, is kept.
 
 use super::condition::{Condition, ConditionName, Evidence, Relation};
+use crate::bounds::sampled::{sample_extremum, Objective, SamplingSettings, Sense, VelocityShape};
 use crate::controller::{one_step_map, spectral_radius, Gains, Observer};
 use crate::rbd;
 use crate::region::Region;
 use crate::robot::Robot;
 use nalgebra::DMatrix;
+use std::num::NonZeroUsize;
 
 /// One sampled state with its frozen dynamics.
 #[derive(Clone, Debug)]
@@ -41,24 +45,73 @@ impl SampledState {
         }
     }
 
-    /// `count` sampled positions of `region`, each at two corners of the velocity box (all
-    /// speeds at their limit, with equal and with alternating signs): the states of the §7
-    /// checks.
+    /// `count` sampled positions of `region`, each at its two [`SampledState::corners`]: the
+    /// states of the §7 checks.
     pub fn sample(robot: &Robot, region: &Region, count: usize) -> Vec<SampledState> {
+        region
+            .sample_positions(count, SAMPLE_SEED)
+            .into_iter()
+            .flat_map(|q| SampledState::corners(robot, region, q))
+            .collect()
+    }
+
+    /// The position `q` at two corners of the velocity box of `region`: all speeds at their
+    /// limit, with equal and with alternating signs.
+    pub fn corners(robot: &Robot, region: &Region, q: Vec<f64>) -> [SampledState; 2] {
         let v: Vec<f64> = region.joints().iter().map(|j| j.qd_max()).collect();
         let alternating: Vec<f64> = v
             .iter()
             .enumerate()
             .map(|(i, x)| if i % 2 == 0 { *x } else { -x })
             .collect();
-        region
-            .sample_positions(count, SAMPLE_SEED)
-            .into_iter()
-            .flat_map(|q| [(q.clone(), v.clone()), (q, alternating.clone())])
-            .map(|(q, qd)| SampledState::at(robot, q, qd))
-            .collect()
+        [
+            SampledState::at(robot, q.clone(), v),
+            SampledState::at(robot, q, alternating),
+        ]
     }
 }
+
+/// h·(fastest mode) of the loop with `gains` at M(q) ([`fastest_mode`]), the gain–period
+/// product, from the numeric reference: maximised over R by sampling with local refinement,
+/// since the fastest position of a heavy-and-light arm is a narrow one that a fixed set of
+/// states misses.
+pub struct GainPeriod<'a> {
+    pub robot: &'a Robot,
+    pub gains: &'a Gains,
+    /// The sample period, s.
+    pub h: f64,
+}
+
+impl Objective for GainPeriod<'_> {
+    fn sense(&self) -> Sense {
+        Sense::Max
+    }
+
+    fn velocity_shape(&self) -> VelocityShape {
+        VelocityShape::Independent
+    }
+
+    fn at(&self, q: &[f64]) -> impl Fn(&[f64]) -> f64 {
+        let product = self.h * fastest_mode(self.gains, &rbd::mass_matrix(self.robot, q));
+        move |_: &[f64]| product
+    }
+}
+
+/// The search of R for the largest gain–period product: quasi-random positions from `seed`,
+/// each of the best refined four times.
+pub fn fastest_search(seed: u64) -> SamplingSettings {
+    SamplingSettings {
+        samples: FASTEST_SAMPLES,
+        refinements: 4,
+        seed,
+    }
+}
+
+/// Quasi-random positions of each search for the fastest mode.
+const FASTEST_SAMPLES: NonZeroUsize = match NonZeroUsize::new(4096) {
+    Some(n) => n,
+    None => unreachable!(),
+};
 
 /// The seed of the sampled states (fixed: certificates are deterministic).
 const SAMPLE_SEED: u64 = 0x5d0b;
@@ -77,8 +130,12 @@ fn generalised_max(k: &DMatrix<f64>, m: &DMatrix<f64>) -> f64 {
     s.symmetric_eigenvalues().max()
 }
 
-/// h times the fastest mode at one state.
-fn fastest_mode(gains: &Gains, m: &DMatrix<f64>) -> f64 {
+/// The limit of the gain–period products, h·ω ≤ ½ (module documentation).
+pub const GAIN_PERIOD_LIMIT: f64 = 0.5;
+
+/// The fastest mode of the loop with `gains` at the inertia `m`, s⁻¹ (times h: the gain–period
+/// product).
+pub fn fastest_mode(gains: &Gains, m: &DMatrix<f64>) -> f64 {
     let al = gains.l() * gains.alpha();
     [
         gains.lambda().symmetric_eigenvalues().max(),
@@ -90,14 +147,27 @@ fn fastest_mode(gains: &Gains, m: &DMatrix<f64>) -> f64 {
     .fold(0.0, f64::max)
 }
 
-/// The two conditions over `states` for period `h` (the two-stage observer).
-pub fn sampled_data_conditions(gains: &Gains, h: f64, states: &[SampledState]) -> Vec<Condition> {
-    let products = states
-        .iter()
+/// The two conditions for period `h` (the two-stage observer) over `states` and the two
+/// corners of the position of `region` where [`GainPeriod`] finds the fastest mode; also how
+/// many states that is.
+pub fn sampled_data_conditions(
+    robot: &Robot,
+    region: &Region,
+    gains: &Gains,
+    h: f64,
+    states: &[SampledState],
+) -> (Vec<Condition>, usize) {
+    let fastest = sample_extremum(
+        region,
+        &GainPeriod { robot, gains, h },
+        &fastest_search(SAMPLE_SEED),
+    );
+    let extra = SampledState::corners(robot, region, fastest.q);
+    let all = || states.iter().chain(&extra);
+    let products = all()
         .map(|s| h * fastest_mode(gains, &s.mass))
-        .fold(0.0, f64::max);
-    let radius = states
-        .iter()
+        .fold(fastest.value, f64::max);
+    let radius = all()
         .map(|s| {
             let skew = (&s.coriolis - s.coriolis.transpose()) * 0.5;
             one_step_map(&s.mass, &skew, gains, Observer::TwoStage, h)
@@ -105,12 +175,12 @@ pub fn sampled_data_conditions(gains: &Gains, h: f64, states: &[SampledState]) -
                 .unwrap_or(f64::INFINITY)
         })
         .fold(0.0, f64::max);
-    vec![
+    let conditions = vec![
         Condition::new(
             ConditionName::GainPeriod,
             products,
             Relation::Below,
-            0.5,
+            GAIN_PERIOD_LIMIT,
             Evidence::Sampled,
         ),
         Condition::new(
@@ -120,5 +190,6 @@ pub fn sampled_data_conditions(gains: &Gains, h: f64, states: &[SampledState]) -
             1.0,
             Evidence::Sampled,
         ),
-    ]
+    ];
+    (conditions, states.len() + extra.len())
 }

@@ -117,12 +117,13 @@ pub struct Analysis {
 /// the structure to be certified: by what its certificate needs. Weighted (§6b): the
 /// observer LMI of (6w), which the certificate's search decides, is what makes it hold; Mm
 /// and MM enter r0 and ρ; CM, ‖Ṁ‖ and δ only the report of what the other structure would
-/// need. Paper (§5): (27a–c) need Mm, MM, CM and δ, ‖Ṁ‖ only the report, and the certificate
-/// searches nothing.
+/// need, whose sampled values say it already, so they get a token share (a search that
+/// converges early leaves its time to the next). Paper (§5): (27a–c) need Mm, MM, CM and δ,
+/// ‖Ṁ‖ only the report, and the certificate searches nothing.
 fn budget_weights(structure: Structure) -> BudgetWeights {
     match structure {
         Structure::Weighted => BudgetWeights {
-            bounds: [2.0, 2.0, 1.0, 1.0, 1.0],
+            bounds: [2.0, 2.0, 0.25, 0.25, 0.25],
             after: 8.0,
         },
         Structure::Paper => BudgetWeights {
@@ -219,14 +220,21 @@ impl Analysis {
             .certified(robot, structure, budget, progress)
     }
 
-    /// The certificate of `gains` at `rate_hz` on this analysis, with what the bounds left of
-    /// `budget` (the whole analysis's).
-    pub fn certify(&self, gains: &Gains, rate_hz: f64, budget: Duration) -> Certificate {
+    /// The certificate of `gains` at `rate_hz` on this analysis of `robot`, with what the
+    /// bounds left of `budget` (the whole analysis's).
+    pub fn certify(
+        &self,
+        robot: &Robot,
+        gains: &Gains,
+        rate_hz: f64,
+        budget: Duration,
+    ) -> Certificate {
         let settings = CertificateSettings {
             budget: budget.saturating_sub(self.bounds_time),
             ..CertificateSettings::default()
         };
         let inputs = Inputs {
+            robot,
             gains,
             bounds: &self.bounds,
             forms: &self.forms,
@@ -282,7 +290,7 @@ pub fn design(
         }
     };
     progress(Progress::Step("certificate"));
-    let certificate = analysis.certify(&gains, settings.synthesis.rate_hz, settings.budget);
+    let certificate = analysis.certify(robot, &gains, settings.synthesis.rate_hz, settings.budget);
     Ok(Design {
         gains,
         certificate,

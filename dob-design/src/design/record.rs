@@ -445,7 +445,8 @@ pub fn coverage(c: &Certificate, region: &Region, margin: f64) -> String {
          disturbances leave errors bounded by τ̈d but are not covered by this number. The \
          conditions of this continuous-time proof are certified on all of R; that the loop \
          sampled at the rate behaves like it (controller.md §7) is checked at {states} sampled \
-         states only, an estimate.",
+         states only (among them the position of R where a search finds the fastest mode), an \
+         estimate.",
         r0 = c.r0,
         states = c.sampled_states,
         growth = c.attraction.growth,

@@ -1,6 +1,7 @@
 //! The inertia-weighted synthesis (controller.md §6b), with α = 1.
 //!
-//! 1. **K1** by the [`pencil`] program: rates M(q)⁻¹K1 in [ρ1, ω] at the sampled positions.
+//! 1. **K1** by the [`pencil`] program: rates M(q)⁻¹K1 in [ρ1, ω] at the sampled positions
+//!    (and the cuts of the caps below).
 //! 2. **L** by the pencil program with the observer LMI of (6w): L + ½Ṁ(q, q̇) ⪰ ρ_o M(q) and
 //!    L ⪯ ωM(q), imposed at the sampled positions and, per position, at the two velocity-box
 //!    vertices where ½Ṁ is most negative in the inertia metric (Ṁ is linear in q̇, so the worst
@@ -14,6 +15,13 @@
 //!    this rate; so it is when, with the cap at the ceiling and every cut taken, the margin
 //!    at the worst sampled state is still ≤ 0 (no certificate could prove those gains:
 //!    [`refuted`]). The certificate then proves the condition on all of R, or not.
+//!
+//!    The caps of K1 and L, too, hold at the sampled positions only, and M(q) can be smaller
+//!    elsewhere. So the position of R with the largest gain–period product of §7 is sought by
+//!    sampling, and while that product breaks the limit ½ its M becomes one more position of
+//!    both programmes (a cut of the same kind), where the caps keep it at the ceiling. (A
+//!    stricter threshold costs gains: at 0.45 the Stanford arm has none at its limits, though
+//!    the certificate proves the gains of this one.)
 //! 3. **Λ** = λI with λ = position_speed/h.
 //! 4. **K2** = ¼ L D⁻¹ L with D = diag(max over the samples of M_ii): stage 2 critically damped
 //!    on each joint's heaviest inertia (overdamped elsewhere), the fastest stage-2 rates
@@ -30,7 +38,9 @@ use super::{GainNeed, Infeasible, InfeasibleBy, SynthesisSettings};
 use crate::bounds::sampled::{
     sample_extremum, Objective, SampledBounds, SamplingSettings, Sense, VelocityShape,
 };
-use crate::certificate::{eigen_range, ConditionName};
+use crate::certificate::{
+    eigen_range, fastest_search, ConditionName, GainPeriod, GAIN_PERIOD_LIMIT,
+};
 use crate::controller::{GainValues, Gains, GainsError, Structure};
 use crate::rbd;
 use crate::region::Region;
@@ -139,46 +149,33 @@ pub fn synthesize(
     settings: &SynthesisSettings,
 ) -> Result<(Gains, WeightedInfo), WeightedError> {
     let n = robot.dof();
-    let omega = settings.omega();
+    let h = 1.0 / settings.rate_hz;
     let qd_max: Vec<f64> = region.joints().iter().map(|j| j.qd_max()).collect();
     let positions = region.sample_positions(settings.samples, 0x9a1);
-    let masses: Vec<DMatrix<f64>> = positions
+    let mut masses: Vec<DMatrix<f64>> = positions
         .iter()
         .map(|q| rbd::mass_matrix(robot, q))
         .collect();
-    let upper: Vec<DMatrix<f64>> = masses.iter().map(|m| m * omega).collect();
-    let k1_lower: Vec<Lower> = masses
-        .iter()
-        .map(|m| Lower {
-            f: DMatrix::zeros(n, n),
-            g: m.clone(),
-        })
-        .collect();
-    let k1 = pencil::solve(settings.gain_form, n, &k1_lower, &upper)?;
     let mut observer_lower: Vec<Lower> = positions
         .iter()
         .flat_map(|q| worst_corners(robot, q, &qd_max))
         .collect();
     let lambda = DMatrix::identity(n, n) * (settings.position_speed * settings.rate_hz);
-    let heaviest = DMatrix::from_diagonal(&nalgebra::DVector::from_fn(n, |i, _| {
-        masses.iter().map(|m| m[(i, i)]).fold(0.0, f64::max)
-    }));
-    let heaviest_inv = heaviest
-        .try_inverse()
-        .unwrap_or_else(|| DMatrix::identity(n, n));
     let mut cap = Cap {
-        omega,
+        omega: settings.omega(),
         ceiling: OBSERVER_CEILING * settings.rate_hz,
         raises: 0,
     };
-    let mut cuts = 0;
+    // Cuts of the observer LMI and of the caps, counted apart: a raise of the cap after the
+    // LMI's cuts are spent still needs the caps' cuts.
+    let (mut cuts, mut period_cuts) = (0, 0);
     // The cap and ρ_o of the last programme with the same constraints, for needed_cap.
     let mut previous = None;
-    let observer = |lower: &[Lower], omega: f64| {
-        let upper: Vec<DMatrix<f64>> = masses.iter().map(|m| m * omega).collect();
-        pencil::solve(settings.gain_form, n, lower, &upper)
-    };
     loop {
+        let observer = |lower: &[Lower], omega: f64| {
+            let upper: Vec<DMatrix<f64>> = masses.iter().map(|m| m * omega).collect();
+            pencil::solve(settings.gain_form, n, lower, &upper)
+        };
         let l = observer(&observer_lower, cap.omega)?;
         let solved = (cap.omega, l.rho);
         if l.rho <= 0.0 {
@@ -199,8 +196,27 @@ pub fn synthesize(
                 l.rho,
             )?));
         }
-        let k2 = pencil::sym(&(&l.x * &heaviest_inv * &l.x * 0.25));
+        let k1 = velocity_gain(settings, n, &masses)?;
+        let k2 = pencil::sym(&(&l.x * &heaviest_inverse(n, &masses) * &l.x * 0.25));
         let gains = scalars(&lambda, &k1.x, &l.x, &k2, sampled)?;
+        // The caps hold at the programmes' positions; the position of R where the fastest
+        // mode is fastest, by sampling, becomes a new position of both programmes when the
+        // mode breaks the limit of §7 there.
+        let fastest = sample_extremum(
+            region,
+            &GainPeriod {
+                robot,
+                gains: &gains,
+                h,
+            },
+            &fastest_search(0x9e7 + period_cuts as u64),
+        );
+        if fastest.value >= GAIN_PERIOD_LIMIT && period_cuts < MAX_CUTS {
+            masses.push(rbd::mass_matrix(robot, &fastest.q));
+            period_cuts += 1;
+            previous = None;
+            continue;
+        }
         // The LMI holds at the programme's samples; the worst state of R by sampling the
         // numeric reference (with local refinement) becomes a new constraint while its
         // margin is below half the target.
@@ -234,11 +250,38 @@ pub fn synthesize(
             observer_rate: l.rho,
             observer_cap: cap.omega,
             sampled_margin: worst.value,
-            cuts,
+            cuts: cuts + period_cuts,
             observer_lmis: observer_lower.len() + masses.len(),
         };
         return Ok((gains, info));
     }
+}
+
+/// K1 (n×n) by the pencil programme: rates M⁻¹K1 in [ρ1, ω] at the inertias `masses`.
+fn velocity_gain(
+    settings: &SynthesisSettings,
+    n: usize,
+    masses: &[DMatrix<f64>],
+) -> Result<pencil::Pencil, PencilError> {
+    let lower: Vec<Lower> = masses
+        .iter()
+        .map(|m| Lower {
+            f: DMatrix::zeros(n, n),
+            g: m.clone(),
+        })
+        .collect();
+    let upper: Vec<DMatrix<f64>> = masses.iter().map(|m| m * settings.omega()).collect();
+    pencil::solve(settings.gain_form, n, &lower, &upper)
+}
+
+/// D⁻¹ (n×n) with D = diag(max over `masses` of M_ii): each joint's heaviest inertia, for K2.
+fn heaviest_inverse(n: usize, masses: &[DMatrix<f64>]) -> DMatrix<f64> {
+    let heaviest = DMatrix::from_diagonal(&nalgebra::DVector::from_fn(n, |i, _| {
+        masses.iter().map(|m| m[(i, i)]).fold(0.0, f64::max)
+    }));
+    heaviest
+        .try_inverse()
+        .unwrap_or_else(|| DMatrix::identity(n, n))
 }
 
 /// The cap at which the observer programme's optimum ρ_o(ω) would reach 0, from its value
@@ -406,7 +449,7 @@ impl Objective for ObserverMargin<'_> {
     }
 }
 
-/// Rounds of cutting planes at most.
+/// Rounds of cutting planes at most, of the observer LMI and of the caps each.
 const MAX_CUTS: usize = 6;
 
 /// The margin the observer condition is designed for, in the metric of αL (where 1 means

@@ -355,3 +355,11 @@ pub fn limited_random_robot(seed: u64, bodies: usize) -> (Robot, Region) {
     let region = Region::new(&robot, &RegionSettings::default()).unwrap();
     (robot, region)
 }
+
+/// Loads a real robot's own URDF from `tests/data/real/` (whole, no selection).
+pub fn real(name: &str) -> Robot {
+    let path = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join(format!("../tests/data/real/{name}.urdf"));
+    dob_design::robot::load_file(&path, &dob_design::robot::Selection::default())
+        .expect("the real robot loads")
+}

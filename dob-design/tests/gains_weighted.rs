@@ -1,0 +1,42 @@
+//! The weighted synthesis of controller.md §6b keeps the caps it designs for on all of R, not
+//! only at the positions of its programmes.
+
+mod common;
+
+use common::real;
+use dob_design::bounds::sampled::{sampled_bounds, SamplingSettings};
+use dob_design::certificate::{fastest_mode, GAIN_PERIOD_LIMIT};
+use dob_design::gains::weighted;
+use dob_design::gains::SynthesisSettings;
+use dob_design::rbd;
+use dob_design::region::{Region, RegionSettings, SpeedLimits};
+
+/// The Unitree Z1 (its own URDF) at 1 rad/s: its inertia is smaller at some positions than at
+/// any of the programmes' 48, so gains capped there alone have a mode faster than the limit
+/// of §7 elsewhere (h·ω = 0.53 at a state of the certificate's check). With the sampled
+/// position of the fastest mode taken as a cut, a scan of 4096 other positions finds every
+/// gain–period product below the limit.
+#[test]
+fn the_gain_period_products_stay_below_the_limit_away_from_the_samples() {
+    let robot = real("z1");
+    let region = Region::new(
+        &robot,
+        &RegionSettings {
+            qd_max: SpeedLimits::All(1.0),
+            ..RegionSettings::default()
+        },
+    )
+    .expect("a region");
+    let sampled = sampled_bounds(&robot, &region, &SamplingSettings::default());
+    let settings = SynthesisSettings::default();
+    let (gains, _) =
+        weighted::synthesize(&robot, &region, &sampled, &settings).expect("the Z1 has gains");
+    let h = 1.0 / settings.rate_hz;
+    let (worst, q) = region
+        .sample_positions(4096, 0x5ca7)
+        .into_iter()
+        .map(|q| (h * fastest_mode(&gains, &rbd::mass_matrix(&robot, &q)), q))
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .expect("positions");
+    assert!(worst < GAIN_PERIOD_LIMIT, "h·ω = {worst} at q = {q:?}");
+}
