@@ -309,11 +309,10 @@ fn the_inertia_floor_and_ceiling_hold_at_random_configurations() {
     }
 }
 
-/// The ceiling is exact for one body on a revolute joint whose centre of mass is off the
-/// axis at right angles and whose largest principal moment is about the axis:
-/// M = I_zz + m d² = 0.05 + 2·0.2² = 0.13.
-#[test]
-fn the_inertia_ceiling_is_exact_for_a_pendulum_about_its_largest_moment() {
+/// One body on a revolute joint on the base, its centre of mass off the axis at right angles
+/// and its largest principal moment about the axis, with M = I_zz + m d² = 0.05 + 2·0.2² =
+/// 0.13 at every angle: its region and M.
+fn pendulum() -> (Robot, Region, f64) {
     let text = r#"<robot name="pendulum"><link name="base"/>
         <link name="arm"><inertial><origin xyz="0.2 0 0"/><mass value="2"/>
         <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.05"/></inertial></link>
@@ -323,6 +322,13 @@ fn the_inertia_ceiling_is_exact_for_a_pendulum_about_its_largest_moment() {
     let region = Region::new(&robot, &RegionSettings::default()).expect("a region");
     let m = rbd::mass_matrix(&robot, &[0.3])[(0, 0)];
     assert!((m - 0.13).abs() < 1e-15, "{m}");
+    (robot, region, m)
+}
+
+/// The ceiling is exact for the pendulum: its largest principal moment is about the axis.
+#[test]
+fn the_inertia_ceiling_is_exact_for_a_pendulum_about_its_largest_moment() {
+    let (robot, region, m) = pendulum();
     let ceiling = mass_ceiling(&robot, &region);
     assert!(
         ceiling >= m && ceiling <= m * (1.0 + 1e-14),
@@ -330,19 +336,11 @@ fn the_inertia_ceiling_is_exact_for_a_pendulum_about_its_largest_moment() {
     );
 }
 
-/// The floor is exact for one body on the base: the body moves about its axis only, so its
-/// inertia about the axis, M = I_zz + m d² = 0.13, is the floor (λmin of its 6×6 spatial
-/// inertia would be far below).
+/// The floor is exact for the pendulum: a body on the base moves about its axis only, so its
+/// inertia about the axis is the floor (λmin of its 6×6 spatial inertia would be far below).
 #[test]
 fn the_inertia_floor_is_exact_for_a_pendulum() {
-    let text = r#"<robot name="pendulum"><link name="base"/>
-        <link name="arm"><inertial><origin xyz="0.2 0 0"/><mass value="2"/>
-        <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.02" iyz="0" izz="0.05"/></inertial></link>
-        <joint name="j" type="revolute"><parent link="base"/><child link="arm"/>
-        <axis xyz="0 0 1"/><limit lower="-1" upper="1" velocity="1" effort="1"/></joint></robot>"#;
-    let robot = load_str(text, "pendulum.urdf", &Selection::default()).expect("the pendulum");
-    let region = Region::new(&robot, &RegionSettings::default()).expect("a region");
-    let m = rbd::mass_matrix(&robot, &[0.3])[(0, 0)];
+    let (robot, region, m) = pendulum();
     let floor = mass_floor(&robot, &region);
     assert!(floor <= m && floor >= m * (1.0 - 1e-14), "{floor} vs {m}");
 }
