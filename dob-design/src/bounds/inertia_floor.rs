@@ -33,8 +33,10 @@
 
 use super::interval_matrix::{lambda_min_lower, SymmetricIntervalMatrix};
 use crate::expr::Interval;
-use crate::robot::{Body, JointKind, Robot};
+use crate::rbd::subspace;
+use crate::robot::{JointKind, Robot};
 use crate::spatial::SpatialInertia;
+use nalgebra::Vector6;
 
 /// The configuration-independent lower bound of λmin(M(q)) of the module documentation; the
 /// longest stroke of each prismatic joint is taken from `prismatic_reach` (body index →
@@ -82,7 +84,7 @@ pub fn inertia_floor(robot: &Robot, prismatic_reach: &dyn Fn(usize) -> f64) -> f
             });
             let mu = match body.parent {
                 Some(_) => lambda_min_lower(&m),
-                None => along_axis(&m, &motion_axis(body)),
+                None => along_axis(&m, &subspace(body).to_vector()),
             };
             if mu > 0.0 {
                 (Interval::point(mu) / *w).lo
@@ -94,19 +96,8 @@ pub fn inertia_floor(robot: &Robot, prismatic_reach: &dyn Fn(usize) -> f64) -> f
         .max(0.0)
 }
 
-/// The unit motion subspace S of a body's joint in its own frame: [axis; 0] for a revolute
-/// joint, [0; axis] for a prismatic one (the body frame moves along or about the axis, which
-/// it leaves unchanged).
-fn motion_axis(body: &Body) -> [f64; 6] {
-    let a = body.axis;
-    match body.kind {
-        JointKind::Revolute { .. } => [a.x, a.y, a.z, 0.0, 0.0, 0.0],
-        JointKind::Prismatic => [0.0, 0.0, 0.0, a.x, a.y, a.z],
-    }
-}
-
 /// A lower bound of Sᵀ𝓘S / ‖S‖² for the enclosed spatial inertia `m` (outward rounded).
-fn along_axis(m: &SymmetricIntervalMatrix, s: &[f64; 6]) -> f64 {
+fn along_axis(m: &SymmetricIntervalMatrix, s: &Vector6<f64>) -> f64 {
     let point = |x: f64| Interval::point(x);
     let mut energy = point(0.0);
     let mut norm = point(0.0);

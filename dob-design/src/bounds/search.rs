@@ -34,10 +34,9 @@ pub struct BoxBound {
     /// The side the objective suggests splitting next (the one that widens its enclosure
     /// most). The search follows it only when no side is wider relative to the root box:
     /// the suggestion reads a box's polynomial part, not its remainder, and followed alone it
-    /// split boxes into needles (the Kinova arm's observer decision cut one side to 7e-7 rad,
-    /// the others a full turn wide, and proved nothing in 300 s; the widest first proves it in
-    /// 120 s, and the gripper arm's Mm gap went from 100 % to 3 %, `dob-design/benches/README.md`).
-    /// `None` lets the search choose among the widest.
+    /// split boxes into needles (the Kinova arm's observer decision cut one side to 7e-7 rad
+    /// while the others stayed a full turn wide; `dob-design/benches/README.md` compares the
+    /// rules). `None` lets the search choose among the widest.
     pub split: Option<usize>,
 }
 

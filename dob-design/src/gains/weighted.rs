@@ -169,6 +169,9 @@ pub fn synthesize(
     // Cuts of the observer LMI and of the caps, counted apart: a raise of the cap after the
     // LMI's cuts are spent still needs the caps' cuts.
     let (mut cuts, mut period_cuts) = (0, 0);
+    // K1 and stage 2's D⁻¹ depend on the positions only: solved again after a cut of the caps.
+    let mut k1 = velocity_gain(settings, n, &masses)?;
+    let mut heaviest_inv = heaviest_inverse(n, &masses);
     // The cap and ρ_o of the last programme with the same constraints, for needed_cap.
     let mut previous = None;
     loop {
@@ -196,8 +199,7 @@ pub fn synthesize(
                 l.rho,
             )?));
         }
-        let k1 = velocity_gain(settings, n, &masses)?;
-        let k2 = pencil::sym(&(&l.x * &heaviest_inverse(n, &masses) * &l.x * 0.25));
+        let k2 = pencil::sym(&(&l.x * &heaviest_inv * &l.x * 0.25));
         let gains = scalars(&lambda, &k1.x, &l.x, &k2, sampled)?;
         // The caps hold at the programmes' positions; the position of R where the fastest
         // mode is fastest, by sampling, becomes a new position of both programmes when the
@@ -213,6 +215,8 @@ pub fn synthesize(
         );
         if fastest.value >= GAIN_PERIOD_LIMIT && period_cuts < MAX_CUTS {
             masses.push(rbd::mass_matrix(robot, &fastest.q));
+            k1 = velocity_gain(settings, n, &masses)?;
+            heaviest_inv = heaviest_inverse(n, &masses);
             period_cuts += 1;
             previous = None;
             continue;

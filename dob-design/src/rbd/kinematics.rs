@@ -101,7 +101,7 @@ fn joint_motion(body: &Body, x: f64) -> Transform {
 
 /// The joint axis is invariant under the joint's own motion, so it has the same coordinates in
 /// the joint frame and in the moved body frame, and s_i is constant in body coordinates.
-fn subspace(body: &Body) -> Motion {
+pub(crate) fn subspace(body: &Body) -> Motion {
     let axis = Unit::new_normalize(body.axis).into_inner();
     match body.kind {
         JointKind::Revolute { .. } => Motion::new(axis, nalgebra::Vector3::zeros()),
