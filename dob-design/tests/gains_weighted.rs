@@ -1,11 +1,12 @@
-//! The weighted synthesis of controller.md §6b keeps the caps it designs for on all of R, not
-//! only at the positions of its programmes.
+//! The weighted synthesis of controller.md §6b keeps the caps it designs for, and the
+//! stability of the discretised loop of §7, on all of R, not only at the positions of its
+//! programmes.
 
 mod common;
 
 use common::real;
 use dob_design::bounds::sampled::{sampled_bounds, SamplingSettings};
-use dob_design::certificate::{fastest_mode, GAIN_PERIOD_LIMIT};
+use dob_design::certificate::{fastest_mode, largest_radius, SampledState, GAIN_PERIOD_LIMIT};
 use dob_design::gains::weighted;
 use dob_design::gains::SynthesisSettings;
 use dob_design::rbd;
@@ -39,4 +40,34 @@ fn the_gain_period_products_stay_below_the_limit_away_from_the_samples() {
         .max_by(|a, b| a.0.total_cmp(&b.0))
         .expect("positions");
     assert!(worst < GAIN_PERIOD_LIMIT, "h·ω = {worst} at q = {q:?}");
+}
+
+/// The xArm7 (its own URDF) at 0.2 rad/s: its wrist is light and its shoulder heavy, so the
+/// coupling γ that is best for r0 (about 3080) makes an oscillator at √γ that the slow rates
+/// of the heavy joints do not damp against the explicit step of the observer (a spectral
+/// radius of 1.0006 at a state of the certificate's check). With γ weakened until the loop is
+/// stable at the programmes' positions, the one-step map is stable at both velocity corners
+/// of 200 other positions.
+#[test]
+fn the_discretised_loop_is_stable_away_from_the_samples() {
+    let robot = real("xarm7");
+    let region = Region::new(
+        &robot,
+        &RegionSettings {
+            qd_max: SpeedLimits::All(0.2),
+            ..RegionSettings::default()
+        },
+    )
+    .expect("a region");
+    let sampled = sampled_bounds(&robot, &region, &SamplingSettings::default());
+    let settings = SynthesisSettings::default();
+    let (gains, _) =
+        weighted::synthesize(&robot, &region, &sampled, &settings).expect("the xArm7 has gains");
+    let states: Vec<SampledState> = region
+        .sample_positions(200, 0x5ca7)
+        .into_iter()
+        .flat_map(|q| SampledState::corners(&robot, &region, q))
+        .collect();
+    let radius = largest_radius(&gains, 1.0 / settings.rate_hz, &states);
+    assert!(radius < 1.0, "spectral radius {radius}");
 }

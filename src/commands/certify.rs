@@ -93,7 +93,7 @@ fn table(c: &CertificateRecord) -> String {
         let sampled = k.sampled.map_or_else(String::new, |s| format!("{s:.4e}"));
         let _ = writeln!(
             out,
-            "{:<44} {:>12.4e} {} {:>12.4e} {:>10.3}  {:<9}  {:>12}  {}",
+            "{:<44} {:>12.4e} {} {:>12.4e} {:>10.3e}  {:<9}  {:>12}  {}",
             k.statement,
             k.value,
             k.relation,

@@ -25,8 +25,8 @@ mod weighted;
 pub use attraction::{attraction, eigen_range, lyapunov_range, Attraction, LyapunovRange};
 pub use condition::{Condition, ConditionName, Evidence, Relation};
 pub use sampled_data::{
-    fastest_mode, fastest_search, sampled_data_conditions, GainPeriod, SampledState,
-    GAIN_PERIOD_LIMIT,
+    fastest_mode, fastest_search, largest_radius, sampled_data_conditions, GainPeriod,
+    SampledState, GAIN_PERIOD_LIMIT,
 };
 pub use weighted::{observer_terms, ObserverTerms};
 

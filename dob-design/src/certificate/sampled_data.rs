@@ -147,6 +147,25 @@ pub fn fastest_mode(gains: &Gains, m: &DMatrix<f64>) -> f64 {
     .fold(0.0, f64::max)
 }
 
+/// The largest spectral radius of the one-step map of the loop with `gains` at period `h`
+/// (the two-stage observer) over `states`, each frozen as the module documentation says;
+/// infinite where the map or its radius cannot be formed.
+pub fn largest_radius<'a>(
+    gains: &Gains,
+    h: f64,
+    states: impl IntoIterator<Item = &'a SampledState>,
+) -> f64 {
+    states
+        .into_iter()
+        .map(|s| {
+            let skew = (&s.coriolis - s.coriolis.transpose()) * 0.5;
+            one_step_map(&s.mass, &skew, gains, Observer::TwoStage, h)
+                .and_then(|map| spectral_radius(&map))
+                .unwrap_or(f64::INFINITY)
+        })
+        .fold(0.0, f64::max)
+}
+
 /// The two conditions for period `h` (the two-stage observer) over `states` and the two
 /// corners of the position of `region` where [`GainPeriod`] finds the fastest mode; also how
 /// many states that is.
@@ -167,14 +186,7 @@ pub fn sampled_data_conditions(
     let products = all()
         .map(|s| h * fastest_mode(gains, &s.mass))
         .fold(fastest.value, f64::max);
-    let radius = all()
-        .map(|s| {
-            let skew = (&s.coriolis - s.coriolis.transpose()) * 0.5;
-            one_step_map(&s.mass, &skew, gains, Observer::TwoStage, h)
-                .and_then(|map| spectral_radius(&map))
-                .unwrap_or(f64::INFINITY)
-        })
-        .fold(0.0, f64::max);
+    let radius = largest_radius(gains, h, all());
     let conditions = vec![
         Condition::new(
             ConditionName::GainPeriod,

@@ -117,12 +117,12 @@ pub fn report(record: &DesignRecord) -> String {
     for c in &record.certificate.conditions {
         let _ = writeln!(
             out,
-            "| {} | {} | {} | {} | {:.3} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
             c.statement,
             num(c.value),
             c.relation,
             num(c.threshold),
-            c.margin,
+            num(c.margin),
             c.evidence,
             c.sampled.map_or_else(|| "".to_string(), num),
             if c.holds { "PASS" } else { "FAIL" }

@@ -32,6 +32,14 @@
 //!    BM' = max(1/Mm, 1/λmin K2) the weights γ and ε do not set, keep that ratio at its best;
 //!    ε is then the point of a log grid on [Bm', BM'] with the largest tracking decay
 //!    min(p/ε, p/(γMM)), p = λmin of the tracking block.
+//!
+//!    The coupling makes z2 and the observer's error an oscillator at √γ s⁻¹ (M ż2 carries
+//!    the error, whose derivative carries −γM z2, so M cancels), damped only by the rates of
+//!    K1 and αL against M, which are slow on heavy joints; the explicit step of ζ (§7's
+//!    discretisation) makes it grow by about hγ/2 s⁻¹. (On the xArm7 at 0.2 rad/s, γ ≈ 3080
+//!    gives a mode at 55.7 rad/s and a spectral radius of 1.0006.) So while the spectral
+//!    radius of §7's one-step map is ≥ 1 at a state of the programmes' positions (both
+//!    velocity corners of each), γ is halved and ε chosen again; r0 shrinks with γ.
 
 use super::pencil::{self, Lower, PencilError};
 use super::{GainNeed, Infeasible, InfeasibleBy, SynthesisSettings};
@@ -39,7 +47,8 @@ use crate::bounds::sampled::{
     sample_extremum, Objective, SampledBounds, SamplingSettings, Sense, VelocityShape,
 };
 use crate::certificate::{
-    eigen_range, fastest_search, ConditionName, GainPeriod, GAIN_PERIOD_LIMIT,
+    eigen_range, fastest_search, largest_radius, ConditionName, GainPeriod, SampledState,
+    GAIN_PERIOD_LIMIT,
 };
 use crate::controller::{GainValues, Gains, GainsError, Structure};
 use crate::rbd;
@@ -62,6 +71,8 @@ pub struct WeightedInfo {
     pub sampled_margin: f64,
     /// Constraints added by the cutting planes.
     pub cuts: usize,
+    /// Times γ was halved for the stability of the discretised loop ([`synthesize`], 5).
+    pub coupling_halvings: usize,
     /// LMIs of the last observer program.
     pub observer_lmis: usize,
 }
@@ -151,7 +162,7 @@ pub fn synthesize(
     let n = robot.dof();
     let h = 1.0 / settings.rate_hz;
     let qd_max: Vec<f64> = region.joints().iter().map(|j| j.qd_max()).collect();
-    let positions = region.sample_positions(settings.samples, 0x9a1);
+    let mut positions = region.sample_positions(settings.samples, 0x9a1);
     let mut masses: Vec<DMatrix<f64>> = positions
         .iter()
         .map(|q| rbd::mass_matrix(robot, q))
@@ -200,7 +211,7 @@ pub fn synthesize(
             )?));
         }
         let k2 = pencil::sym(&(&l.x * &heaviest_inv * &l.x * 0.25));
-        let gains = scalars(&lambda, &k1.x, &l.x, &k2, sampled)?;
+        let gains = scalars(&lambda, &k1.x, &l.x, &k2, sampled, 1.0)?;
         // The caps hold at the programmes' positions; the position of R where the fastest
         // mode is fastest, by sampling, becomes a new position of both programmes when the
         // mode breaks the limit of §7 there.
@@ -215,6 +226,7 @@ pub fn synthesize(
         );
         if fastest.value >= GAIN_PERIOD_LIMIT && period_cuts < MAX_CUTS {
             masses.push(rbd::mass_matrix(robot, &fastest.q));
+            positions.push(fastest.q);
             k1 = velocity_gain(settings, n, &masses)?;
             heaviest_inv = heaviest_inverse(n, &masses);
             period_cuts += 1;
@@ -249,12 +261,27 @@ pub fn synthesize(
         if worst.value <= 0.0 {
             return Err(WeightedError::Infeasible(refuted(worst.value, cap.omega)));
         }
+        // The coupling of (4w) is weakened until the discretised loop of §7 is stable at the
+        // programmes' positions (module documentation, 5).
+        let states: Vec<SampledState> = positions
+            .iter()
+            .flat_map(|q| SampledState::corners(robot, region, q.clone()))
+            .collect();
+        let mut gains = gains;
+        let mut coupling_halvings = 0;
+        while coupling_halvings < MAX_COUPLING_HALVINGS && largest_radius(&gains, h, &states) >= 1.0
+        {
+            coupling_halvings += 1;
+            let scale = 0.5_f64.powi(coupling_halvings);
+            gains = scalars(&lambda, &k1.x, &l.x, &k2, sampled, scale)?;
+        }
         let info = WeightedInfo {
             velocity_rate: k1.rho,
             observer_rate: l.rho,
             observer_cap: cap.omega,
             sampled_margin: worst.value,
             cuts: cuts + period_cuts,
+            coupling_halvings: coupling_halvings as usize,
             observer_lmis: observer_lower.len() + masses.len(),
         };
         return Ok((gains, info));
@@ -466,17 +493,24 @@ const REFUTATION_SAMPLES: NonZeroUsize = match NonZeroUsize::new(512) {
     None => unreachable!(),
 };
 
+/// Halvings of γ at most for the stability of the discretised loop ([`synthesize`], 5): down
+/// to γ/1024. The oscillator's growth falls with γ, so a loop still unstable then is so for
+/// another reason, which the certificate reports.
+const MAX_COUPLING_HALVINGS: i32 = 10;
+
 /// The largest h·ω the observer may be given when the default speed is not enough: below the
 /// gain-period limit ½ of controller.md §7, with room for the spectral-radius check.
 const OBSERVER_CEILING: f64 = 0.4;
 
-/// The gains with α = 1 and γ, ε chosen as in the module documentation.
+/// The gains with α = 1 and γ, ε chosen as in the module documentation, γ times
+/// `coupling_scale` (≤ 1).
 fn scalars(
     lambda: &DMatrix<f64>,
     k1: &DMatrix<f64>,
     l: &DMatrix<f64>,
     k2: &DMatrix<f64>,
     sampled: &SampledBounds,
+    coupling_scale: f64,
 ) -> Result<Gains, GainsError> {
     // The scalars only shape V, so they come from the sampled extremes of M, the best
     // estimates of the true ones; the certificate recomputes everything from the certified
@@ -486,7 +520,7 @@ fn scalars(
     let (k2_min, k2_max) = eigen_range(k2);
     let low = (1.0 / m_max).min(1.0 / k2_max);
     let high = (1.0 / m_min).max(1.0 / k2_min);
-    let gamma = low / m_min;
+    let gamma = coupling_scale * low / m_min;
     let lambda_min = eigen_range(lambda).0;
     let k1_min = eigen_range(k1).0;
     // The tracking block's smallest eigenvalue for diagonal-like gains: per joint the 2×2
