@@ -7,10 +7,35 @@ mod common;
 use common::real;
 use dob_design::bounds::sampled::{sampled_bounds, SamplingSettings};
 use dob_design::certificate::{fastest_mode, largest_radius, SampledState, GAIN_PERIOD_LIMIT};
+use dob_design::controller::Gains;
 use dob_design::gains::weighted;
 use dob_design::gains::SynthesisSettings;
 use dob_design::rbd;
 use dob_design::region::{Region, RegionSettings, SpeedLimits};
+use dob_design::robot::Robot;
+
+/// The real robot `name` on its region at `speed` rad/s on every joint, with the weighted
+/// gains of the default settings at 1 kHz.
+fn synthesised(name: &str, speed: f64) -> (Robot, Region, Gains) {
+    let robot = real(name);
+    let region = Region::new(
+        &robot,
+        &RegionSettings {
+            qd_max: SpeedLimits::All(speed),
+            ..RegionSettings::default()
+        },
+    )
+    .expect("a region");
+    let sampled = sampled_bounds(&robot, &region, &SamplingSettings::default());
+    let (gains, _) = weighted::synthesize(&robot, &region, &sampled, &SynthesisSettings::default())
+        .expect("gains");
+    (robot, region, gains)
+}
+
+/// The period of the default settings, s.
+fn period() -> f64 {
+    1.0 / SynthesisSettings::default().rate_hz
+}
 
 /// The Unitree Z1 (its own URDF) at 1 rad/s: its inertia is smaller at some positions than at
 /// any of the programmes' 48, so gains capped there alone have a mode faster than the limit
@@ -19,24 +44,16 @@ use dob_design::region::{Region, RegionSettings, SpeedLimits};
 /// gain–period product below the limit.
 #[test]
 fn the_gain_period_products_stay_below_the_limit_away_from_the_samples() {
-    let robot = real("z1");
-    let region = Region::new(
-        &robot,
-        &RegionSettings {
-            qd_max: SpeedLimits::All(1.0),
-            ..RegionSettings::default()
-        },
-    )
-    .expect("a region");
-    let sampled = sampled_bounds(&robot, &region, &SamplingSettings::default());
-    let settings = SynthesisSettings::default();
-    let (gains, _) =
-        weighted::synthesize(&robot, &region, &sampled, &settings).expect("the Z1 has gains");
-    let h = 1.0 / settings.rate_hz;
+    let (robot, region, gains) = synthesised("z1", 1.0);
     let (worst, q) = region
         .sample_positions(4096, 0x5ca7)
         .into_iter()
-        .map(|q| (h * fastest_mode(&gains, &rbd::mass_matrix(&robot, &q)), q))
+        .map(|q| {
+            (
+                period() * fastest_mode(&gains, &rbd::mass_matrix(&robot, &q)),
+                q,
+            )
+        })
         .max_by(|a, b| a.0.total_cmp(&b.0))
         .expect("positions");
     assert!(worst < GAIN_PERIOD_LIMIT, "h·ω = {worst} at q = {q:?}");
@@ -50,24 +67,12 @@ fn the_gain_period_products_stay_below_the_limit_away_from_the_samples() {
 /// of 200 other positions.
 #[test]
 fn the_discretised_loop_is_stable_away_from_the_samples() {
-    let robot = real("xarm7");
-    let region = Region::new(
-        &robot,
-        &RegionSettings {
-            qd_max: SpeedLimits::All(0.2),
-            ..RegionSettings::default()
-        },
-    )
-    .expect("a region");
-    let sampled = sampled_bounds(&robot, &region, &SamplingSettings::default());
-    let settings = SynthesisSettings::default();
-    let (gains, _) =
-        weighted::synthesize(&robot, &region, &sampled, &settings).expect("the xArm7 has gains");
+    let (robot, region, gains) = synthesised("xarm7", 0.2);
     let states: Vec<SampledState> = region
         .sample_positions(200, 0x5ca7)
         .into_iter()
         .flat_map(|q| SampledState::corners(&robot, &region, q))
         .collect();
-    let radius = largest_radius(&gains, 1.0 / settings.rate_hz, &states);
+    let radius = largest_radius(&gains, period(), &states);
     assert!(radius < 1.0, "spectral radius {radius}");
 }
