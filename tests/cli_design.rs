@@ -126,7 +126,8 @@ fn gains_toml(l: &str) -> String {
 }
 
 /// Hand-written gains with a good observer certify (exit 0); with an observer gain far below
-/// ½ sup‖Ṁ‖ the certificate fails (exit 1), naming the observer LMI and printing the table.
+/// ½ sup‖Ṁ‖ the certificate fails (exit 1), naming the observer LMI and printing the table,
+/// whose r0 and decay rate are then said to prove nothing.
 #[test]
 fn hand_written_gains_certify_or_fail_naming_the_condition() {
     let dir = scratch("certify");
@@ -143,6 +144,12 @@ fn hand_written_gains_certify_or_fail_naming_the_condition() {
     assert_exit(&out, 1);
     let table = String::from_utf8_lossy(&out.stdout);
     assert!(table.contains("FAIL"), "{table}");
+    assert!(
+        table.contains("The certificate DOES NOT HOLD, so its r0 = ")
+            && table.contains("prove nothing.")
+            && !table.contains("HOLDS."),
+        "{table}"
+    );
     let why = stderr(&out);
     assert!(
         why.starts_with(&format!(

@@ -104,14 +104,18 @@ fn table(c: &CertificateRecord) -> String {
             if k.holds { "PASS" } else { "FAIL" }
         );
     }
-    let _ = writeln!(
-        out,
-        "\nr0 = {:.4e}, decay rate ρ = {:.4e} s⁻¹ (V̇ ≤ −2ρV₀); the certificate {}.\n{}",
-        c.r0,
-        c.decay_rate,
-        if c.holds { "HOLDS" } else { "DOES NOT HOLD" },
-        c.coverage
-    );
+    let summary = if c.holds {
+        format!(
+            "r0 = {:.4e}, decay rate ρ = {:.4e} s⁻¹ (V̇ ≤ −2ρV₀); the certificate HOLDS.",
+            c.r0, c.decay_rate
+        )
+    } else {
+        format!(
+            "The certificate DOES NOT HOLD, so its r0 = {:.4e} and decay rate ρ = {:.4e} s⁻¹ prove nothing.",
+            c.r0, c.decay_rate
+        )
+    };
+    let _ = writeln!(out, "\n{summary}\n{}", c.coverage);
     out
 }
 

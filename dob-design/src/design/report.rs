@@ -128,12 +128,21 @@ pub fn report(record: &DesignRecord) -> String {
             if c.holds { "PASS" } else { "FAIL" }
         );
     }
-    let _ = writeln!(
-        out,
-        "\nDecay rate ρ = {} s⁻¹ (V̇ ≤ −2ρV₀, V₀ the part of V in z1, z2, τ̃d); r0 = {}.\n",
+    let (rate, r0) = (
         num(record.certificate.decay_rate),
-        num(record.certificate.r0)
+        num(record.certificate.r0),
     );
+    let _ = if record.certificate.holds {
+        writeln!(
+            out,
+            "\nDecay rate ρ = {rate} s⁻¹ (V̇ ≤ −2ρV₀, V₀ the part of V in z1, z2, τ̃d); r0 = {r0}.\n"
+        )
+    } else {
+        writeln!(
+            out,
+            "\nThe certificate does not hold, so its decay rate ρ = {rate} s⁻¹ and r0 = {r0} prove nothing.\n"
+        )
+    };
     if let Some([l1, l2, l3]) = record.certificate.lambdas {
         let _ = writeln!(
             out,
