@@ -24,7 +24,7 @@ use crate::progress::Display;
 use crate::Outcome;
 use dob_design::controller::{GainValues, Gains, Structure};
 use dob_design::design::record::{sha256_hex, CertificateRecord, DesignRecord};
-use dob_design::design::Analysis;
+use dob_design::design::{value_beside, Analysis};
 use dob_design::region::{Region, RegionSettings, SpeedLimits};
 use nalgebra::DMatrix;
 use serde::Deserialize;
@@ -93,9 +93,9 @@ fn table(c: &CertificateRecord) -> String {
         let sampled = k.sampled.map_or_else(String::new, |s| format!("{s:.4e}"));
         let _ = writeln!(
             out,
-            "{:<44} {:>12.4e} {} {:>12.4e} {:>10.3e}  {:<9}  {:>12}  {}",
+            "{:<44} {:>12} {} {:>12.4e} {:>10.3e}  {:<9}  {:>12}  {}",
             k.statement,
-            k.value,
+            value_beside(k.value, k.threshold),
             k.relation,
             k.threshold,
             k.margin,

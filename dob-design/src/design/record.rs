@@ -205,8 +205,11 @@ impl ConditionRecord {
             None => String::new(),
         };
         format!(
-            "{} ({:.4e} {} {:.4e}{at_sample})",
-            self.statement, self.value, self.relation, self.threshold
+            "{} ({} {} {:.4e}{at_sample})",
+            self.statement,
+            super::value_beside(self.value, self.threshold),
+            self.relation,
+            self.threshold
         )
     }
 
