@@ -7,14 +7,13 @@
 mod common;
 
 use common::examples::example;
-use common::real;
-use dob_design::bounds::sampled::{sampled_bounds, SamplingSettings};
+use common::real_weighted;
 use dob_design::certificate::ConditionName;
 use dob_design::controller::Gains;
 use dob_design::design::{design, Design, DesignError, DesignSettings};
-use dob_design::gains::weighted::{self, WeightedError, WeightedInfo};
-use dob_design::gains::{GainNeed, InfeasibleBy, SynthesisSettings};
-use dob_design::region::{Region, RegionSettings, SpeedLimits};
+use dob_design::gains::weighted::{WeightedError, WeightedInfo};
+use dob_design::gains::{GainNeed, InfeasibleBy};
+use dob_design::region::{RegionSettings, SpeedLimits};
 use std::time::Duration;
 
 fn scara_at(rate_hz: f64, qd_max: f64) -> Result<Design, DesignError> {
@@ -65,17 +64,7 @@ fn the_reported_rate_and_velocity_scale_are_what_the_observer_needs() {
 /// The weighted synthesis of the xArm7 (its own URDF) with every joint at `qd_max` rad/s, at
 /// 1 kHz.
 fn xarm7_at(qd_max: f64) -> Result<(Gains, WeightedInfo), WeightedError> {
-    let robot = real("xarm7");
-    let region = Region::new(
-        &robot,
-        &RegionSettings {
-            qd_max: SpeedLimits::All(qd_max),
-            ..RegionSettings::default()
-        },
-    )
-    .expect("a region");
-    let sampled = sampled_bounds(&robot, &region, &SamplingSettings::default());
-    weighted::synthesize(&robot, &region, &sampled, &SynthesisSettings::default())
+    real_weighted("xarm7", qd_max).2
 }
 
 /// The xArm7 at 1.9 rad/s: the observer programme has gains under the cap at its samples,

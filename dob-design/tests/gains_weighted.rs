@@ -4,32 +4,19 @@
 
 mod common;
 
-use common::real;
-use dob_design::bounds::sampled::{sampled_bounds, SamplingSettings};
+use common::real_weighted;
 use dob_design::certificate::{fastest_mode, largest_radius, SampledState, GAIN_PERIOD_LIMIT};
 use dob_design::controller::Gains;
-use dob_design::gains::weighted;
 use dob_design::gains::SynthesisSettings;
 use dob_design::rbd;
-use dob_design::region::{Region, RegionSettings, SpeedLimits};
+use dob_design::region::Region;
 use dob_design::robot::Robot;
 
 /// The real robot `name` on its region at `speed` rad/s on every joint, with the weighted
 /// gains of the default settings at 1 kHz.
 fn synthesised(name: &str, speed: f64) -> (Robot, Region, Gains) {
-    let robot = real(name);
-    let region = Region::new(
-        &robot,
-        &RegionSettings {
-            qd_max: SpeedLimits::All(speed),
-            ..RegionSettings::default()
-        },
-    )
-    .expect("a region");
-    let sampled = sampled_bounds(&robot, &region, &SamplingSettings::default());
-    let (gains, _) = weighted::synthesize(&robot, &region, &sampled, &SynthesisSettings::default())
-        .expect("gains");
-    (robot, region, gains)
+    let (robot, region, synthesis) = real_weighted(name, speed);
+    (robot, region, synthesis.expect("gains").0)
 }
 
 /// The period of the default settings, s.

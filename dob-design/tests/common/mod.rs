@@ -363,3 +363,39 @@ pub fn real(name: &str) -> Robot {
     dob_design::robot::load_file(&path, &dob_design::robot::Selection::default())
         .expect("the real robot loads")
 }
+
+/// The real robot `name` with every joint at `speed` rad/s: the robot, its region, and the
+/// weighted synthesis of the default settings (1 kHz).
+pub fn real_weighted(
+    name: &str,
+    speed: f64,
+) -> (
+    Robot,
+    Region,
+    Result<
+        (
+            dob_design::controller::Gains,
+            dob_design::gains::weighted::WeightedInfo,
+        ),
+        dob_design::gains::weighted::WeightedError,
+    >,
+) {
+    use dob_design::bounds::sampled::{sampled_bounds, SamplingSettings};
+    let robot = real(name);
+    let region = Region::new(
+        &robot,
+        &RegionSettings {
+            qd_max: dob_design::region::SpeedLimits::All(speed),
+            ..RegionSettings::default()
+        },
+    )
+    .expect("a region");
+    let sampled = sampled_bounds(&robot, &region, &SamplingSettings::default());
+    let synthesis = dob_design::gains::weighted::synthesize(
+        &robot,
+        &region,
+        &sampled,
+        &dob_design::gains::SynthesisSettings::default(),
+    );
+    (robot, region, synthesis)
+}
