@@ -24,7 +24,7 @@ use crate::progress::Display;
 use crate::Outcome;
 use dob_design::controller::{GainValues, Gains, Structure};
 use dob_design::design::record::{sha256_hex, CertificateRecord, DesignRecord};
-use dob_design::design::{value_beside, Analysis};
+use dob_design::design::Analysis;
 use dob_design::region::{Region, RegionSettings, SpeedLimits};
 use nalgebra::DMatrix;
 use serde::Deserialize;
@@ -95,7 +95,7 @@ fn table(c: &CertificateRecord) -> String {
             out,
             "{:<44} {:>12} {} {:>12.4e} {:>10.3e}  {:<9}  {:>12}  {}",
             k.statement,
-            value_beside(k.value, k.threshold),
+            k.value_text(),
             k.relation,
             k.threshold,
             k.margin,

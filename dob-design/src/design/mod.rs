@@ -13,7 +13,7 @@ mod report;
 
 pub use effort::{effort_records, needed_torque};
 pub use record::DesignRecord;
-pub use report::{report, value_beside};
+pub use report::report;
 
 use crate::bounds::certified::{
     certified_bounds, mass_ceiling, mass_floor, BoundName, BoundSettings, BudgetWeights,

@@ -192,6 +192,13 @@ pub struct ConditionRecord {
 }
 
 impl ConditionRecord {
+    /// The value beside its threshold: 4 significant digits, or more (up to 16) while the two
+    /// would read the same, so that a spectral radius of 0.99999984 does not print as the
+    /// threshold 1.0000e0 it is below.
+    pub fn value_text(&self) -> String {
+        value_beside(self.value, self.threshold)
+    }
+
     /// The failed condition in words, for a one-sentence message: its statement, value and
     /// threshold and, for a certified condition with a sampled value, what that value says.
     /// When it holds, tighter bounds may still prove the condition (a larger `--budget`); when
@@ -207,7 +214,7 @@ impl ConditionRecord {
         format!(
             "{} ({} {} {:.4e}{at_sample})",
             self.statement,
-            super::value_beside(self.value, self.threshold),
+            self.value_text(),
             self.relation,
             self.threshold
         )
@@ -510,9 +517,38 @@ impl DesignRecord {
     }
 }
 
+/// [`ConditionRecord::value_text`] of `value` beside `threshold`.
+fn value_beside(value: f64, threshold: f64) -> String {
+    if !value.is_finite() {
+        return format!("{value}");
+    }
+    if value == threshold {
+        return format!("{value:.4e}");
+    }
+    (4..16)
+        .map(|digits| {
+            (
+                format!("{value:.digits$e}"),
+                format!("{threshold:.digits$e}"),
+            )
+        })
+        .find(|(v, t)| v != t)
+        .map_or_else(|| format!("{value:e}"), |(v, _)| v)
+}
+
 #[cfg(test)]
 mod tests {
-    use super::ConditionRecord;
+    use super::{value_beside, ConditionRecord};
+
+    /// Four digits when they tell the value from the threshold; more when they do not.
+    #[test]
+    fn a_value_is_printed_apart_from_its_threshold() {
+        assert_eq!(value_beside(0.40467815587358663, 0.5), "4.0468e-1");
+        assert_eq!(value_beside(0.9999998449276117, 1.0), "9.999998e-1");
+        assert_eq!(value_beside(1.000637827768214, 1.0), "1.0006e0");
+        assert_eq!(value_beside(1.0, 1.0), "1.0000e0");
+        assert_eq!(value_beside(f64::INFINITY, 1.0), "inf");
+    }
 
     fn observer(value: f64, sampled: Option<f64>) -> ConditionRecord {
         ConditionRecord {

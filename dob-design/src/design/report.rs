@@ -15,24 +15,6 @@ fn num(x: f64) -> String {
     }
 }
 
-/// A condition's value beside its threshold: as [`num`], with more significant digits (up to
-/// 16) while the two would read the same, so that a spectral radius of 0.99999984 does not
-/// print as the threshold 1.0000e0 it is below.
-pub fn value_beside(value: f64, threshold: f64) -> String {
-    if !value.is_finite() || value == threshold {
-        return num(value);
-    }
-    (4..16)
-        .map(|digits| {
-            (
-                format!("{value:.digits$e}"),
-                format!("{threshold:.digits$e}"),
-            )
-        })
-        .find(|(v, t)| v != t)
-        .map_or_else(|| format!("{value:e}"), |(v, _)| v)
-}
-
 fn matrix_rows(out: &mut String, name: &str, m: &[Vec<f64>]) {
     let _ = writeln!(out, "{name} =");
     for r in m {
@@ -137,7 +119,7 @@ pub fn report(record: &DesignRecord) -> String {
             out,
             "| {} | {} | {} | {} | {} | {} | {} | {} |",
             c.statement,
-            value_beside(c.value, c.threshold),
+            c.value_text(),
             c.relation,
             num(c.threshold),
             num(c.margin),
@@ -224,19 +206,4 @@ pub fn report(record: &DesignRecord) -> String {
         }
     }
     out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::value_beside;
-
-    /// Four digits when they tell the value from the threshold; more when they do not.
-    #[test]
-    fn a_value_is_printed_apart_from_its_threshold() {
-        assert_eq!(value_beside(0.40467815587358663, 0.5), "4.0468e-1");
-        assert_eq!(value_beside(0.9999998449276117, 1.0), "9.999998e-1");
-        assert_eq!(value_beside(1.000637827768214, 1.0), "1.0006e0");
-        assert_eq!(value_beside(1.0, 1.0), "1.0000e0");
-        assert_eq!(value_beside(f64::INFINITY, 1.0), "inf");
-    }
 }
