@@ -9,8 +9,9 @@
 mod common;
 
 use common::examples::example;
-use common::{limited_random_robot, Rng};
-use dob_design::bounds::certified::{mass_ceiling, mass_floor, RegionBounds};
+use common::{limited_random_robot, real, Rng};
+use dob_design::bounds::certified::{mass_ceiling, RegionBounds};
+use dob_design::bounds::inertia_floor::inertia_floor;
 use dob_design::bounds::Sense;
 use dob_design::controller::Structure;
 use dob_design::design::Analysis;
@@ -284,7 +285,7 @@ fn certified_bounds_of_the_scara_are_within_tolerance_of_a_scan() {
 fn the_inertia_floor_and_ceiling_hold_at_random_configurations() {
     for seed in 0..16u64 {
         let (robot, region) = limited_random_robot(9500 + seed, 1 + (seed as usize % 4));
-        let (floor, ceiling) = (mass_floor(&robot, &region), mass_ceiling(&robot, &region));
+        let (floor, ceiling) = (inertia_floor(&robot), mass_ceiling(&robot, &region));
         assert!(
             floor >= 0.0 && floor <= ceiling,
             "seed {seed}: {floor} {ceiling}"
@@ -340,8 +341,8 @@ fn the_inertia_ceiling_is_exact_for_a_pendulum_about_its_largest_moment() {
 /// inertia about the axis is the floor (λmin of its 6×6 spatial inertia would be far below).
 #[test]
 fn the_inertia_floor_is_exact_for_a_pendulum() {
-    let (robot, region, m) = pendulum();
-    let floor = mass_floor(&robot, &region);
+    let (robot, _, m) = pendulum();
+    let floor = inertia_floor(&robot);
     assert!(floor <= m && floor >= m * (1.0 - 1e-14), "{floor} vs {m}");
 }
 
@@ -351,11 +352,33 @@ fn the_inertia_floor_is_exact_for_a_pendulum() {
 fn the_inertia_floor_of_the_puma_is_positive_and_below_its_samples() {
     let robot = example("industrial_6dof");
     let region = Region::new(&robot, &RegionSettings::default()).expect("a region");
-    let floor = mass_floor(&robot, &region);
+    let floor = inertia_floor(&robot);
     let lowest = region
         .sample_positions(2000, 7)
         .iter()
         .map(|q| rbd::mass_matrix(&robot, q).symmetric_eigenvalues().min())
         .fold(f64::INFINITY, f64::min);
     assert!(floor > 0.0 && floor <= lowest, "{floor} vs {lowest}");
+}
+
+/// The floor of the 7-DOF example arm and of the UR5 is the figure `bounds/inertia_floor.rs`
+/// documents (1.31e-3 and 6.66e-3 kg·m², against sampled minima of 4.40e-3 and 1.58e-2), and
+/// below the smallest λmin(M) of a scan of R.
+#[test]
+fn the_inertia_floor_of_the_panda_and_the_ur5_is_as_documented_and_below_their_samples() {
+    for (robot, documented) in [(example("arm_7dof"), 1.31e-3), (real("ur5_robot"), 6.66e-3)] {
+        let region = Region::new(&robot, &RegionSettings::default()).expect("a region");
+        let floor = inertia_floor(&robot);
+        assert!(
+            (floor - documented).abs() <= 0.005 * documented,
+            "{}: {floor} vs {documented}",
+            robot.name
+        );
+        let lowest = region
+            .sample_positions(2000, 7)
+            .iter()
+            .map(|q| rbd::mass_matrix(&robot, q).symmetric_eigenvalues().min())
+            .fold(f64::INFINITY, f64::min);
+        assert!(floor <= lowest, "{}: {floor} vs {lowest}", robot.name);
+    }
 }

@@ -14,7 +14,6 @@
 
 use super::forms::{BoundForms, QBox};
 use super::inertia_ceiling::inertia_ceiling;
-use super::inertia_floor::inertia_floor;
 use super::objectives::{Extreme, MassEigen, RateMatrix, VelocityNorm};
 use super::sampled::SampledBounds;
 use super::search::{search, BoxObjective, SearchResult, SearchSettings, Tighter};
@@ -142,11 +141,6 @@ impl BoundName {
             BoundName::MinvDotNormMax => "Minv_dot_norm_max",
         }
     }
-}
-
-/// The floor of λmin(M) of [`super::inertia_floor`] for the robot on `region`.
-pub fn mass_floor(robot: &Robot, region: &Region) -> f64 {
-    inertia_floor(robot, &prismatic_reach(robot, region))
 }
 
 /// The ceiling of λmax(M) of [`super::inertia_ceiling`] for the robot on `region`.

@@ -23,8 +23,9 @@
 //! λmax(M(q)) ≤ Σ_b m_b ‖d_b‖² + λmax(I_b) ‖a_b‖².
 //! ```
 //!
-//! Like the floor, it ignores how the axes align (every joint's contribution adds at full
-//! length), but it needs no search and holds on the whole configuration space. On the 7-DOF
+//! It ignores how the axes align (every joint's contribution adds at full length), which the
+//! floor's relaxation keeps, but it needs no search and holds on the whole configuration
+//! space. On the 7-DOF
 //! example arm it is 14.3 against a sampled MM of 4.6, where the branch and bound over six
 //! joints' full ranges stays above 30 in a minute.
 

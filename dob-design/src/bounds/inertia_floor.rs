@@ -2,110 +2,239 @@
 //! alone: the floor under the certified Mm of controller.md §5.
 //!
 //! The kinetic energy is a sum over bodies, q̇ᵀM q̇ = Σ_b v_bᵀ 𝓘_b v_b, with v_b the spatial
-//! velocity of body b in its own frame and 𝓘_b its constant 6×6 spatial inertia, so
-//! q̇ᵀM q̇ ≥ Σ_b μ_b ‖v_b‖² with μ_b = λmin(𝓘_b). Velocities propagate as
-//! v_b = X_b v_p + S_b ẋ_b (p the parent body, X_b the motion transform from the parent frame,
-//! S_b the unit joint axis), so |ẋ_b| = |S_bᵀ(v_b − X_b v_p)| ≤ ‖v_b‖ + k_b ‖v_p‖ with
-//! k_b ≥ ‖X_b‖₂. A Plücker transform with rotation E and translation r has
-//! ‖X‖₂ = ‖[[1, 0], [−r×, 1]]‖₂ = (|r| + √(|r|² + 4))/2, which depends on the length |r| of
-//! the joint's origin offset only (plus the stroke, for a prismatic joint), not on q. With
-//! (a + kb)² ≤ (1 + k²)(a² + b²),
+//! velocity of body b in its own frame and 𝓘_b its constant 6×6 spatial inertia. Velocities
+//! propagate as v_b = X_J(x_b) X_b v_p + S_b ẋ_b: p the parent body, X_b the constant motion
+//! transform of the joint's origin, X_J the joint's own motion and S_b its axis. A joint's own
+//! motion (a rotation about its axis or a translation along it) leaves the axis in place,
+//! X_J(x)ᵀ S_b = S_b, so every joint rate is a linear function of the body velocities with
+//! constant coefficients:
 //!
 //! ```text
-//! Σ_b ẋ_b² ≤ Σ_c w_c ‖v_c‖²,   w_c = (1 + k_c²)·[c has a parent] + [c is a root]
-//!                                     + Σ_{d child of c} (1 + k_d²),
+//! ẋ_b = (S_bᵀ v_b − (X_bᵀ S_b)ᵀ v_p) / ‖S_b‖²        (v_p = 0 for a body on the base).
 //! ```
 //!
-//! so Σ_b ẋ_b² ≤ max_c (w_c / μ_c) · q̇ᵀM q̇. Every independent coordinate is the joint
-//! coordinate of its own body, so ‖q̇‖² ≤ Σ_b ẋ_b², and λmin(M(q)) ≥ min_c μ_c / w_c.
+//! Stack the body velocities in one vector v: a body on the base by its rate ẋ_b alone (it
+//! moves along its axis only, v_b = S_b ẋ_b), every other body by its six components. Then
+//! q̇ᵀM q̇ = vᵀ𝓘v with 𝓘 block diagonal, and, since every independent coordinate is the
+//! joint coordinate of its own body, ‖q̇‖² = Σ_b ẋ_b² over those bodies = vᵀQv with
+//! Q = Σ_b a_b a_bᵀ (a_b the coefficients above). Both are constant, and the velocities the
+//! robot can have are some of all v, so
 //!
-//! μ_c only has to bound v_cᵀ𝓘_c v_c / ‖v_c‖² over the velocities body c can have. A body on
-//! the fixed base moves along its own axis only, v_c = S_c ẋ_c with ‖v_c‖ = |ẋ_c|, so its μ_c
-//! is S_cᵀ𝓘_c S_c, the inertia about (or the mass along) its axis, ≥ λmin(𝓘_c). That is
-//! what a first link modelled as a pure rotor needs (the PUMA 560's link 1: no mass, an
-//! inertia about the axis), and it makes the bound exact for one body on the base.
+//! ```text
+//! 𝓘 − cQ ⪰ 0   ⟹   q̇ᵀM(q) q̇ ≥ c‖q̇‖² at every q,   i.e. λmin(M(q)) ≥ c.
+//! ```
 //!
-//! The bound is loose (it ignores how the transforms align), but it needs no search, holds on
-//! the whole configuration space and is positive whenever every body has a positive definite
-//! spatial inertia (on the base: a positive inertia along its axis). Any other body without
-//! mass (an intermediate frame) makes it zero: the branch and bound must then prove
-//! positivity on its own.
+//! The largest such c, 1/λmax(L⁻¹QL⁻ᵀ) with 𝓘 = LLᵀ, is estimated in floating point and
+//! proven by the interval Cholesky test of 𝓘 − cQ, with 𝓘 and Q enclosed from the URDF's
+//! numbers in interval arithmetic; the estimate is lowered in steps until the test passes.
+//!
+//! The relaxation ignores which velocities the chain can produce (a body away from the base
+//! is given six independent ones), so the bound is below the true minimum: on the 7-DOF
+//! example arm 1.31e-3 against a sampled 4.40e-3, on the UR5 6.66e-3 against 1.58e-2. It
+//! needs no search, holds on the whole configuration space and is exact for one body on the
+//! base. It is zero when 𝓘 is singular, e.g. for a body without mass away from the base or a
+//! point mass, which turns about its centre of mass for free: the branch and bound must then
+//! prove positivity on its own.
 
-use super::interval_matrix::{lambda_min_lower, SymmetricIntervalMatrix};
+use super::interval_matrix::{is_positive_definite, SymmetricIntervalMatrix};
 use crate::expr::Interval;
-use crate::rbd::subspace;
-use crate::robot::{JointKind, Robot};
-use crate::spatial::SpatialInertia;
-use nalgebra::Vector6;
+use crate::robot::{Body, Coord, JointKind, Robot};
+use nalgebra::DMatrix;
 
-/// The configuration-independent lower bound of λmin(M(q)) of the module documentation; the
-/// longest stroke of each prismatic joint is taken from `prismatic_reach` (body index →
-/// max |x| over its range). Rounded down; zero when some body has no positive definite
-/// spatial inertia.
-pub fn inertia_floor(robot: &Robot, prismatic_reach: &dyn Fn(usize) -> f64) -> f64 {
-    let n = robot.bodies.len();
-    let mut k_squared = vec![Interval::point(0.0); n];
-    for (b, body) in robot.bodies.iter().enumerate() {
-        let offset = Interval::point(body.origin.translation.norm());
-        let reach = match body.kind {
-            JointKind::Prismatic => offset + Interval::point(prismatic_reach(b)),
-            JointKind::Revolute { .. } => offset,
-        };
-        let four = Interval::point(4.0);
-        let k = (reach + (reach * reach + four).sqrt()) * Interval::point(0.5);
-        k_squared[b] = k * k;
-    }
-    let one = Interval::point(1.0);
-    let mut weight: Vec<Interval> = robot
-        .bodies
+/// The configuration-independent lower bound of λmin(M(q)) of the module documentation,
+/// proven in interval arithmetic; zero when none is found.
+pub fn inertia_floor(robot: &Robot) -> f64 {
+    let layout = Layout::new(robot);
+    let inertia = layout.inertia(robot);
+    let rates = layout.rates(robot);
+    let dim = layout.dim;
+    let quadratic = |i: usize, j: usize| {
+        rates
+            .iter()
+            .fold(Interval::point(0.0), |acc, a| acc + a[i] * a[j])
+    };
+    let q = SymmetricIntervalMatrix::from_lower_fn(dim, quadratic);
+    let Some(estimate) = estimate(&inertia, &q) else {
+        return 0.0;
+    };
+    BACK_OFF
         .iter()
-        .enumerate()
-        .map(|(b, body)| match body.parent {
-            Some(_) => one + k_squared[b],
-            None => one,
-        })
-        .collect();
-    for (d, body) in robot.bodies.iter().enumerate() {
-        if let Some(p) = body.parent {
-            weight[p] = weight[p] + one + k_squared[d];
-        }
-    }
-    robot
-        .bodies
-        .iter()
-        .zip(&weight)
-        .map(|(body, w)| {
-            let i = &body.inertia;
-            let spatial = SpatialInertia::from_com(i.mass, &i.com, &i.inertia_com).to_matrix();
-            // The hull of the two rounded triangles encloses the exact symmetric matrix.
-            let m = SymmetricIntervalMatrix::from_lower_fn(6, |r, c| {
-                let (a, b) = (spatial[(r, c)], spatial[(c, r)]);
-                Interval::new(a.min(b), a.max(b))
+        .map(|&k| estimate * (1.0 - 0.5_f64.powi(k)))
+        .find(|&c| {
+            let shifted = SymmetricIntervalMatrix::from_lower_fn(dim, |i, j| {
+                inertia.get(i, j) - Interval::point(c) * q.get(i, j)
             });
-            let mu = match body.parent {
-                Some(_) => lambda_min_lower(&m),
-                None => along_axis(&m, &subspace(body).to_vector()),
-            };
-            if mu > 0.0 {
-                (Interval::point(mu) / *w).lo
-            } else {
-                0.0
-            }
+            is_positive_definite(&shifted)
         })
-        .fold(f64::INFINITY, f64::min)
-        .max(0.0)
+        .unwrap_or(0.0)
 }
 
-/// A lower bound of Sᵀ𝓘S / ‖S‖² for the enclosed spatial inertia `m` (outward rounded).
-fn along_axis(m: &SymmetricIntervalMatrix, s: &Vector6<f64>) -> f64 {
-    let point = |x: f64| Interval::point(x);
-    let mut energy = point(0.0);
-    let mut norm = point(0.0);
-    for (r, &sr) in s.iter().enumerate() {
-        norm = norm + point(sr) * point(sr);
-        for (c, &sc) in s.iter().enumerate() {
-            energy = energy + point(sr) * point(sc) * m.get(r, c);
+/// The relative steps 2^-k by which the floating-point estimate is lowered until it is proven.
+const BACK_OFF: [i32; 19] = [
+    52, 50, 48, 46, 44, 40, 36, 32, 28, 24, 20, 16, 12, 8, 6, 4, 3, 2, 1,
+];
+
+/// Where each body's velocity sits in the stacked v: one coordinate for a body on the base,
+/// six for the others.
+struct Layout {
+    offset: Vec<usize>,
+    dim: usize,
+}
+
+impl Layout {
+    fn new(robot: &Robot) -> Layout {
+        let mut offset = Vec::with_capacity(robot.bodies.len());
+        let mut dim = 0;
+        for body in &robot.bodies {
+            offset.push(dim);
+            dim += if body.parent.is_none() { 1 } else { 6 };
         }
+        Layout { offset, dim }
     }
-    (energy / norm).lo
+
+    /// 𝓘: each body's spatial inertia [[Ī, h×], [−h×, m·1]] (about its frame's origin, from
+    /// the parallel-axis theorem), reduced to Sᵀ𝓘S for a body on the base.
+    fn inertia(&self, robot: &Robot) -> SymmetricIntervalMatrix {
+        let blocks: Vec<[[Interval; 6]; 6]> = robot.bodies.iter().map(spatial_inertia).collect();
+        let mut entries = vec![Interval::point(0.0); self.dim * self.dim];
+        for (b, body) in robot.bodies.iter().enumerate() {
+            let o = self.offset[b];
+            let block = &blocks[b];
+            if body.parent.is_none() {
+                // Over the axis's nonzero components only: each interval sum widens by an ulp.
+                let s = axis_vector(body);
+                let along: Vec<usize> = (0..6).filter(|&k| s[k] != Interval::point(0.0)).collect();
+                let energy = along.iter().fold(Interval::point(0.0), |acc, &r| {
+                    along
+                        .iter()
+                        .fold(acc, |acc, &c| acc + s[r] * block[r][c] * s[c])
+                });
+                entries[o * self.dim + o] = energy;
+            } else {
+                for r in 0..6 {
+                    for c in 0..6 {
+                        entries[(o + r) * self.dim + o + c] = block[r][c];
+                    }
+                }
+            }
+        }
+        SymmetricIntervalMatrix::from_lower_fn(self.dim, |i, j| entries[i * self.dim + j])
+    }
+
+    /// The coefficients a_b of each independent coordinate's rate in the stacked v.
+    fn rates(&self, robot: &Robot) -> Vec<Vec<Interval>> {
+        robot
+            .bodies
+            .iter()
+            .enumerate()
+            .filter(|(_, body)| matches!(body.coord, Coord::Independent(_)))
+            .map(|(b, body)| {
+                let mut a = vec![Interval::point(0.0); self.dim];
+                let s = axis_vector(body);
+                let norm = s.iter().fold(Interval::point(0.0), |acc, &x| acc + x * x);
+                let o = self.offset[b];
+                match body.parent {
+                    None => a[o] = Interval::point(1.0),
+                    Some(p) => {
+                        for (k, &x) in s.iter().enumerate() {
+                            a[o + k] = x / norm;
+                        }
+                        let moved = transposed_origin_times(body, &s);
+                        let op = self.offset[p];
+                        if robot.bodies[p].parent.is_none() {
+                            let sp = axis_vector(&robot.bodies[p]);
+                            let along =
+                                (0..6).fold(Interval::point(0.0), |acc, k| acc + moved[k] * sp[k]);
+                            a[op] = -(along / norm);
+                        } else {
+                            for (k, &x) in moved.iter().enumerate() {
+                                a[op + k] = -(x / norm);
+                            }
+                        }
+                    }
+                }
+                a
+            })
+            .collect()
+    }
+}
+
+/// The joint axis as a spatial motion vector (angular; linear), exact from the model's axis.
+fn axis_vector(body: &Body) -> [Interval; 6] {
+    let zero = Interval::point(0.0);
+    let a = body.axis.map(Interval::point);
+    match body.kind {
+        JointKind::Revolute { .. } => [a[0], a[1], a[2], zero, zero, zero],
+        JointKind::Prismatic => [zero, zero, zero, a[0], a[1], a[2]],
+    }
+}
+
+/// X_bᵀ s for the motion transform X_b = [[Rᵀ, 0], [−Rᵀ[p]×, Rᵀ]] from the parent's frame to
+/// the joint's (R, p the origin's rotation and translation): Xᵀ = [[R, [p]×R], [0, R]].
+fn transposed_origin_times(body: &Body, s: &[Interval; 6]) -> [Interval; 6] {
+    let rotation = body.origin.rotation.map(Interval::point);
+    let p = body.origin.translation.map(Interval::point);
+    let rotate = |v: [Interval; 3]| -> [Interval; 3] {
+        std::array::from_fn(|i| {
+            (0..3).fold(Interval::point(0.0), |acc, k| acc + rotation[(i, k)] * v[k])
+        })
+    };
+    let angular = rotate([s[0], s[1], s[2]]);
+    let linear = rotate([s[3], s[4], s[5]]);
+    let moment = [
+        p[1] * linear[2] - p[2] * linear[1],
+        p[2] * linear[0] - p[0] * linear[2],
+        p[0] * linear[1] - p[1] * linear[0],
+    ];
+    [
+        angular[0] + moment[0],
+        angular[1] + moment[1],
+        angular[2] + moment[2],
+        linear[0],
+        linear[1],
+        linear[2],
+    ]
+}
+
+/// The body's 6×6 spatial inertia about its frame's origin, [[I_c − m[c]×², m[c]×],
+/// [−m[c]×, m·1]], enclosed in interval arithmetic.
+fn spatial_inertia(body: &Body) -> [[Interval; 6]; 6] {
+    let i = &body.inertia;
+    let m = Interval::point(i.mass);
+    let c = i.com.map(Interval::point);
+    let zero = Interval::point(0.0);
+    let cross = [
+        [zero, -c[2], c[1]],
+        [c[2], zero, -c[0]],
+        [-c[1], c[0], zero],
+    ];
+    let mut x = [[zero; 6]; 6];
+    for r in 0..3 {
+        for k in 0..3 {
+            let square = (0..3).fold(zero, |acc, l| acc + cross[r][l] * cross[l][k]);
+            x[r][k] = Interval::point(i.inertia_com[(r, k)]) - m * square;
+            x[r][3 + k] = m * cross[r][k];
+            x[3 + r][k] = -(m * cross[r][k]);
+        }
+        x[3 + r][3 + r] = m;
+    }
+    x
+}
+
+/// 1/λmax(L⁻¹QL⁻ᵀ) for the midpoints, 𝓘 = LLᵀ: the largest c with 𝓘 − cQ ⪰ 0, in floating
+/// point; `None` when 𝓘 is not numerically positive definite or Q vanishes.
+fn estimate(inertia: &SymmetricIntervalMatrix, q: &SymmetricIntervalMatrix) -> Option<f64> {
+    let n = inertia.dim();
+    let mid = |m: &SymmetricIntervalMatrix| {
+        DMatrix::from_fn(n, n, |i, j| {
+            let x = m.get(i, j);
+            x.lo + (x.hi - x.lo) / 2.0
+        })
+    };
+    let l = mid(inertia).cholesky()?.l();
+    let l_inv = l.try_inverse()?;
+    let w = &l_inv * mid(q) * l_inv.transpose();
+    let w = (&w + w.transpose()) * 0.5;
+    let top = w.symmetric_eigenvalues().max();
+    (top > 0.0 && top.is_finite()).then(|| 1.0 / top)
 }

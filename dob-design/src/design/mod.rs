@@ -16,10 +16,10 @@ pub use record::DesignRecord;
 pub use report::report;
 
 use crate::bounds::certified::{
-    certified_bounds, mass_ceiling, mass_floor, BoundName, BoundSettings, BudgetWeights,
-    RegionBounds,
+    certified_bounds, mass_ceiling, BoundName, BoundSettings, BudgetWeights, RegionBounds,
 };
 use crate::bounds::forms::BoundForms;
+use crate::bounds::inertia_floor::inertia_floor;
 use crate::bounds::sampled::{sampled_bounds, SampledBounds, SamplingSettings};
 use crate::bounds::search::SearchResult;
 use crate::certificate::{self, Certificate, CertificateSettings, Inputs, SampledState};
@@ -181,7 +181,7 @@ impl Sampled {
             weights: budget_weights(structure),
             ..BoundSettings::default()
         };
-        let floor = mass_floor(robot, &self.region);
+        let floor = inertia_floor(robot);
         let ceiling = mass_ceiling(robot, &self.region);
         let start = Instant::now();
         let bounds = certified_bounds(

@@ -28,8 +28,6 @@ pub use energy::{kinetic_energy, potential_energy};
 pub use mass_derivatives::{mass_matrix_derivatives, mass_matrix_rate};
 pub use rnea::{gravity_torques, inverse_dynamics};
 
-pub(crate) use kinematics::subspace;
-
 use nalgebra::DMatrix;
 
 use crate::robot::{Coord, Robot};
