@@ -19,7 +19,7 @@
 
 use super::attraction::eigen_range;
 use super::condition::{Condition, ConditionName, Evidence, Relation};
-use super::{CertificateSettings, Conditions, Inputs};
+use super::{Conditions, Inputs};
 use crate::bounds::certified::root_box;
 use crate::bounds::interval_matrix::{lambda_min_lower, SymmetricIntervalMatrix};
 use crate::bounds::objectives::{RateMatrix, VelocityNorm};
@@ -83,7 +83,7 @@ pub fn observer_terms(inputs: &Inputs) -> ObserverTerms {
     let settings = SearchSettings {
         tolerance: 0.05,
         absolute: 0.0,
-        max_boxes: inputs.settings.max_boxes,
+        max_boxes: inputs.settings.max_boxes.min(NORM_BOXES),
         deadline: Some(Instant::now() + inputs.settings.budget),
         seed: None,
         // ‖TṀT‖ ≤ 2ν: stop once ν is proven below 95 % of 1 − η, or refuted above it.
@@ -104,12 +104,15 @@ pub fn observer_terms(inputs: &Inputs) -> ObserverTerms {
     }
 }
 
-/// Share of the certificate's budget for the norm search of ν; the rest, and what the norm
-/// search leaves, goes to the Taylor-model decision when the norm bound does not prove the
-/// condition. The norm bound decides the robots it can decide within a few boxes; where it
-/// cannot, more boxes rarely help (it adds up the worst velocity directions one by one), so
-/// it gets a small share.
-const NORM_SHARE: f64 = 0.1;
+/// Boxes of the norm search of ν at most; what it leaves of the certificate's budget goes to
+/// the Taylor-model decision when the norm bound does not prove the condition. A count
+/// rather than a share of the time, so that whether the norm bound proves a robot does not
+/// depend on the machine's speed: the xArm7's at 0.15 rad/s needs 2,591 boxes, and with a
+/// tenth of the budget it had 1,535 in one run and enough in another, so the same gains held
+/// in one run and not in the next (the Panda with fingers at 0.15 rad/s needs 3,583). The
+/// norm bound decides the robots it can decide within a few thousand boxes; where it cannot,
+/// more rarely help (it adds up the worst velocity directions one by one).
+const NORM_BOXES: usize = 4096;
 
 /// The observer condition's certified value, a lower bound of min over R of
 /// f = λmin(T(αL + ½Ṁ)T): (1 − η) − ν from the norm search, and when that does not prove
@@ -173,14 +176,7 @@ const MODEL_ORDER: usize = 4;
 impl Conditions for Weighted {
     fn conditions(&self, inputs: &Inputs) -> Vec<Condition> {
         let start = Instant::now();
-        let norm_inputs = Inputs {
-            settings: &CertificateSettings {
-                budget: inputs.settings.budget.mul_f64(NORM_SHARE),
-                ..*inputs.settings
-            },
-            ..*inputs
-        };
-        let o = observer_terms(&norm_inputs);
+        let o = observer_terms(inputs);
         let (lmi, sampled) = observer_value(inputs, &o, start + inputs.settings.budget);
         vec![
             Condition::new(
