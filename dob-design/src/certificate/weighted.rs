@@ -80,22 +80,39 @@ pub fn observer_terms(inputs: &Inputs) -> ObserverTerms {
         matrix: RateMatrix::WeightedMassRate(t.clone()),
         qd_max,
     };
+    let start = Instant::now();
+    let budget = inputs.settings.budget;
+    // ‖TṀT‖ ≤ 2ν: stop once ν is proven below 95 % of 1 − η, or refuted above it.
+    let threshold = 2.0 * one_minus_eta * 0.95;
     let settings = SearchSettings {
         tolerance: 0.05,
         absolute: 0.0,
         max_boxes: inputs.settings.max_boxes.min(NORM_BOXES),
-        deadline: Some(Instant::now() + inputs.settings.budget),
+        deadline: Some(start + budget),
         seed: None,
-        // ‖TṀT‖ ≤ 2ν: stop once ν is proven below 95 % of 1 − η, or refuted above it.
-        decide: Some(2.0 * one_minus_eta * 0.95),
+        decide: Some(threshold),
     };
-    let r = search(
-        &objective,
-        root_box(inputs.forms, inputs.region),
-        Sense::Max,
-        &settings,
-        &|_| {},
-    );
+    let root = root_box(inputs.forms, inputs.region);
+    let first = search(&objective, root.clone(), Sense::Max, &settings, &|_| {});
+    let share = budget.mul_f64(NORM_SHARE);
+    let undecided = !first.converged && !first.timed_out && first.sampled <= threshold;
+    // Undecided within its boxes and early: the search again, by time. It splits the same
+    // boxes in the same order, so it is the better result whenever it gets further.
+    let r = if undecided && start.elapsed() < share {
+        let by_time = SearchSettings {
+            max_boxes: inputs.settings.max_boxes,
+            deadline: Some(start + share),
+            ..settings
+        };
+        let again = search(&objective, root, Sense::Max, &by_time, &|_| {});
+        if again.boxes > first.boxes {
+            again
+        } else {
+            first
+        }
+    } else {
+        first
+    };
     ObserverTerms {
         one_minus_eta,
         nu: (p(r.certified) * p(0.5)).hi,
@@ -104,15 +121,20 @@ pub fn observer_terms(inputs: &Inputs) -> ObserverTerms {
     }
 }
 
-/// Boxes of the norm search of ν at most; what it leaves of the certificate's budget goes to
-/// the Taylor-model decision when the norm bound does not prove the condition. A count
-/// rather than a share of the time, so that whether the norm bound proves a robot does not
-/// depend on the machine's speed: the xArm7's at 0.15 rad/s needs 2,591 boxes, and with a
-/// tenth of the budget it had 1,535 in one run and enough in another, so the same gains held
-/// in one run and not in the next (the Panda with fingers at 0.15 rad/s needs 3,583). The
+/// The norm search of ν first runs to [`NORM_BOXES`] boxes, with the certificate's whole
+/// budget as its deadline: a count rather than a time, so that whether the norm bound proves
+/// a robot that needs no more does not depend on the machine's speed (the xArm7's at
+/// 0.15 rad/s needs 2,591 boxes, and with a tenth of the budget alone it had 1,535 in one run
+/// and enough in another, so the same gains held in one run and not in the next; the Panda
+/// with fingers at 0.15 rad/s needs 3,583). When those boxes end early and undecided, it runs
+/// again until [`NORM_SHARE`] of the budget has passed, as much time as it had before it had a
+/// count. What it leaves goes to the Taylor-model decision. The
 /// norm bound decides the robots it can decide within a few thousand boxes; where it cannot,
 /// more rarely help (it adds up the worst velocity directions one by one).
 const NORM_BOXES: usize = 4096;
+
+/// The share of the certificate's budget the norm search may run to after [`NORM_BOXES`].
+const NORM_SHARE: f64 = 0.1;
 
 /// The observer condition's certified value, a lower bound of min over R of
 /// f = λmin(T(αL + ½Ṁ)T): (1 − η) − ν from the norm search, and when that does not prove
