@@ -39,7 +39,6 @@
 use super::interval_matrix::{is_positive_definite, SymmetricIntervalMatrix};
 use crate::expr::Interval;
 use crate::robot::{Body, Coord, JointKind, Robot};
-use nalgebra::DMatrix;
 
 /// The configuration-independent lower bound of λmin(M(q)) of the module documentation,
 /// proven in interval arithmetic; zero when none is found.
@@ -224,16 +223,9 @@ fn spatial_inertia(body: &Body) -> [[Interval; 6]; 6] {
 /// 1/λmax(L⁻¹QL⁻ᵀ) for the midpoints, 𝓘 = LLᵀ: the largest c with 𝓘 − cQ ⪰ 0, in floating
 /// point; `None` when 𝓘 is not numerically positive definite or Q vanishes.
 fn estimate(inertia: &SymmetricIntervalMatrix, q: &SymmetricIntervalMatrix) -> Option<f64> {
-    let n = inertia.dim();
-    let mid = |m: &SymmetricIntervalMatrix| {
-        DMatrix::from_fn(n, n, |i, j| {
-            let x = m.get(i, j);
-            x.lo + (x.hi - x.lo) / 2.0
-        })
-    };
-    let l = mid(inertia).cholesky()?.l();
+    let l = inertia.midpoint().cholesky()?.l();
     let l_inv = l.try_inverse()?;
-    let w = &l_inv * mid(q) * l_inv.transpose();
+    let w = &l_inv * q.midpoint() * l_inv.transpose();
     let w = (&w + w.transpose()) * 0.5;
     let top = w.symmetric_eigenvalues().max();
     (top > 0.0 && top.is_finite()).then(|| 1.0 / top)

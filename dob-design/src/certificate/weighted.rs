@@ -128,9 +128,9 @@ pub fn observer_terms(inputs: &Inputs) -> ObserverTerms {
 /// and enough in another, so the same gains held in one run and not in the next; the Panda
 /// with fingers at 0.15 rad/s needs 3,583). When those boxes end early and undecided, it runs
 /// again until [`NORM_SHARE`] of the budget has passed, as much time as it had before it had a
-/// count. What it leaves goes to the Taylor-model decision. The
-/// norm bound decides the robots it can decide within a few thousand boxes; where it cannot,
-/// more rarely help (it adds up the worst velocity directions one by one).
+/// count. What it leaves goes to the Taylor-model decision. The norm bound decides the robots
+/// it can decide within a few thousand boxes; where it cannot, more rarely help (it adds up
+/// the worst velocity directions one by one).
 const NORM_BOXES: usize = 4096;
 
 /// The share of the certificate's budget the norm search may run to after [`NORM_BOXES`].
