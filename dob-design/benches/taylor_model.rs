@@ -65,7 +65,7 @@ fn benches(c: &mut Criterion) {
     let centred = MassEigen {
         forms: &forms,
         extreme: Extreme::Smallest,
-        floor: 0.0,
+        everywhere: 0.0,
     };
     group.bench_function("eigen_min/centred", |bench| {
         bench.iter(|| black_box(centred.bound(black_box(&b))))

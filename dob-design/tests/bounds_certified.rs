@@ -11,7 +11,7 @@ mod common;
 use common::examples::example;
 use common::{limited_random_robot, real, Rng};
 use dob_design::bounds::certified::{mass_ceiling, RegionBounds};
-use dob_design::bounds::inertia_floor::inertia_floor;
+use dob_design::bounds::energy_ratio::inertia_floor;
 use dob_design::bounds::Sense;
 use dob_design::controller::Structure;
 use dob_design::design::Analysis;
@@ -361,24 +361,62 @@ fn the_inertia_floor_of_the_puma_is_positive_and_below_its_samples() {
     assert!(floor > 0.0 && floor <= lowest, "{floor} vs {lowest}");
 }
 
-/// The floor of the 7-DOF example arm and of the UR5 is the figure `bounds/inertia_floor.rs`
-/// documents (1.31e-3 and 6.66e-3 kg·m², against sampled minima of 4.40e-3 and 1.58e-2), and
-/// below the smallest λmin(M) of a scan of R.
+/// The floor and the ceiling of the 7-DOF example arm and of the UR5 are the figures
+/// `bounds/energy_ratio.rs` documents (Panda 4.378e-3 and 4.627, UR5 1.582e-2 and 4.741), and
+/// a scan of R of the numeric reference lies between them, within 2 % of each: the invariants
+/// make the relaxation tight (without them the floors are 1.31e-3 and 6.66e-3, the lever arms'
+/// ceilings 14.3 and 13.1).
 #[test]
-fn the_inertia_floor_of_the_panda_and_the_ur5_is_as_documented_and_below_their_samples() {
-    for (robot, documented) in [(example("arm_7dof"), 1.31e-3), (real("ur5_robot"), 6.66e-3)] {
+fn the_inertia_floor_and_ceiling_of_the_panda_and_the_ur5_are_as_documented_and_tight() {
+    for (robot, floor_doc, ceiling_doc) in [
+        (example("arm_7dof"), 4.378e-3, 4.627),
+        (real("ur5_robot"), 1.582e-2, 4.741),
+    ] {
         let region = Region::new(&robot, &RegionSettings::default()).expect("a region");
-        let floor = inertia_floor(&robot);
+        let (floor, ceiling) = (inertia_floor(&robot), mass_ceiling(&robot, &region));
+        let name = &robot.name;
         assert!(
-            (floor - documented).abs() <= 0.005 * documented,
-            "{}: {floor} vs {documented}",
-            robot.name
+            (floor - floor_doc).abs() <= 0.001 * floor_doc,
+            "{name}: floor {floor} vs {floor_doc}"
         );
-        let lowest = region
-            .sample_positions(2000, 7)
-            .iter()
-            .map(|q| rbd::mass_matrix(&robot, q).symmetric_eigenvalues().min())
-            .fold(f64::INFINITY, f64::min);
-        assert!(floor <= lowest, "{}: {floor} vs {lowest}", robot.name);
+        assert!(
+            (ceiling - ceiling_doc).abs() <= 0.001 * ceiling_doc,
+            "{name}: ceiling {ceiling} vs {ceiling_doc}"
+        );
+        let (mut lowest, mut highest) = (f64::INFINITY, 0.0_f64);
+        for q in region.sample_positions(2000, 7) {
+            let eig = rbd::mass_matrix(&robot, &q).symmetric_eigenvalues();
+            lowest = lowest.min(eig.min());
+            highest = highest.max(eig.max());
+        }
+        assert!(
+            floor <= lowest && floor >= 0.98 * lowest,
+            "{name}: floor {floor} vs {lowest}"
+        );
+        assert!(
+            ceiling >= highest && ceiling <= 1.02 * highest,
+            "{name}: ceiling {ceiling} vs {highest}"
+        );
     }
+}
+
+/// The 2-link arm's rod links have no inertia about their own axes, so 𝓘 is singular, and
+/// yet the invariants make its floor the exact minimum of λmin(M): M depends on q2 alone, and
+/// a dense scan of q2 over the circle comes within 1e-6 of it from above.
+#[test]
+fn the_inertia_floor_of_the_two_link_arm_is_its_minimum() {
+    let robot = example("planar_2link");
+    let floor = inertia_floor(&robot);
+    let lowest = (0..20_000)
+        .map(|k| {
+            let q2 = std::f64::consts::TAU * k as f64 / 20_000.0;
+            rbd::mass_matrix(&robot, &[0.0, q2])
+                .symmetric_eigenvalues()
+                .min()
+        })
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        floor <= lowest && floor >= lowest * (1.0 - 1e-6),
+        "{floor} vs {lowest}"
+    );
 }

@@ -366,13 +366,17 @@ fn full_turn(forms: &BoundForms) -> QBox {
     QBox::new(vec![-PI], vec![PI])
 }
 
-/// Certified λmin(M) and λmax(M) over the full turn, searched to a 0.5 % gap (no inertia floor:
-/// the models alone), against the dense scan: sound (the scan's values are attained, and are
+/// Certified λmin(M) and λmax(M) over the full turn, searched to a 0.5 % gap (no inertia floor
+/// or ceiling: the models alone), against the dense scan: sound (the scan's values are attained, and are
 /// f64 eigenvalues of f64 matrices, within 1e-13 relative of the exact ones) and within 1 %.
 fn assert_eigen_bounds(forms: &BoundForms, mass: &dyn Fn(f64) -> DMatrix<f64>) {
     let (lo, hi) = scan(mass);
     let run = |extreme, sense| {
-        let objective = TaylorEigen::new(forms, extreme, 0.0, 4, 1e-3).unwrap();
+        let everywhere = match extreme {
+            Extreme::Smallest => 0.0,
+            Extreme::Largest => f64::INFINITY,
+        };
+        let objective = TaylorEigen::new(forms, extreme, everywhere, 4, 1e-3).unwrap();
         search(
             &objective,
             full_turn(forms),

@@ -12,6 +12,7 @@
 //! (quasi-random samples of the numeric reference dynamics, locally refined) and the values
 //! the search met at box centres (the closed forms).
 
+use super::energy_ratio::energy_ceiling;
 use super::forms::{BoundForms, QBox};
 use super::inertia_ceiling::inertia_ceiling;
 use super::objectives::{Extreme, MassEigen, RateMatrix, VelocityNorm};
@@ -143,9 +144,12 @@ impl BoundName {
     }
 }
 
-/// The ceiling of λmax(M) of [`super::inertia_ceiling`] for the robot on `region`.
+/// The ceiling of λmax(M) for the robot on `region`: the smaller of the proven bound of
+/// [`super::energy_ratio`] and the lever arms' of [`super::inertia_ceiling`] (the only one
+/// where a prismatic stroke decides it).
 pub fn mass_ceiling(robot: &Robot, region: &Region) -> f64 {
-    inertia_ceiling(robot, &prismatic_reach(robot, region))
+    let arms = inertia_ceiling(robot, &prismatic_reach(robot, region));
+    energy_ceiling(robot).map_or(arms, |c| c.min(arms))
 }
 
 /// Each prismatic body's stroke on `region`: the largest |x| of its coordinate (body index →
@@ -189,19 +193,19 @@ const MODEL_PRECISION: f64 = 2.5e-3;
 /// The bound of an extreme eigenvalue of M on a box: the tighter of the centred and
 /// second-order forms of [`MassEigen`] and the Taylor models of [`TaylorEigen`] (the latter
 /// win on the wide boxes of many joints), or the former alone when the robot has too many
-/// joints for a model basis.
+/// joints for a model basis. `everywhere` bounds the extreme at every configuration.
 fn mass_eigen<'a>(
     forms: &'a BoundForms,
     extreme: Extreme,
     sense: Sense,
-    floor: f64,
+    everywhere: f64,
 ) -> Box<dyn BoxObjective + 'a> {
     let forms_only = MassEigen {
         forms,
         extreme,
-        floor,
+        everywhere,
     };
-    match TaylorEigen::new(forms, extreme, floor, MODEL_ORDER, MODEL_PRECISION) {
+    match TaylorEigen::new(forms, extreme, everywhere, MODEL_ORDER, MODEL_PRECISION) {
         Ok(models) => Box::new(Tighter {
             sense,
             first: forms_only,
@@ -212,8 +216,8 @@ fn mass_eigen<'a>(
 }
 
 /// The five bounds over `region`. `floor` and `ceiling` are bounds of λmin(M) and λmax(M)
-/// valid everywhere ([`super::inertia_floor`], [`super::inertia_ceiling`]): the floor is under
-/// every box's bound of Mm, and MM is the smaller of the ceiling and its search.
+/// valid everywhere ([`super::energy_ratio`], [`mass_ceiling`]), under every box's bound of
+/// Mm and over every box's bound of MM.
 /// `progress(name, partial)` is called as each search goes.
 pub fn certified_bounds(
     forms: &BoundForms,
@@ -239,7 +243,7 @@ pub fn certified_bounds(
         ),
         (
             BoundName::MEigMax,
-            mass_eigen(forms, Extreme::Largest, Sense::Max, floor),
+            mass_eigen(forms, Extreme::Largest, Sense::Max, ceiling),
             Sense::Max,
             sampled.m_eig_max.value,
         ),
@@ -282,13 +286,9 @@ pub fn certified_bounds(
             &search_settings,
             &|partial| progress(name, partial),
         );
-        let certified = match name {
-            BoundName::MEigMax => r.certified.min(ceiling),
-            _ => r.certified,
-        };
         results.push(Bound {
             sense,
-            certified,
+            certified: r.certified,
             sampled: r.sampled,
             boxes: r.boxes,
             converged: r.converged,

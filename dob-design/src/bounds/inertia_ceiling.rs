@@ -1,6 +1,7 @@
-//! An upper bound of λmax(M(q)) that holds at every configuration, from the URDF's constants
-//! alone: a ceiling over the certified MM of controller.md §5, the counterpart of
-//! [`super::inertia_floor`].
+//! An upper bound of λmax(M(q)) that holds at every configuration of R, from the URDF's
+//! constants and the prismatic strokes: a ceiling over the certified MM of controller.md §5
+//! beside [`super::energy_ratio`]'s, which is far tighter but knows no strokes, so this one
+//! decides on robots whose prismatic joints' strokes set λmax.
 //!
 //! λmax(M) is the largest q̇ᵀM q̇ = 2T over unit ‖q̇‖, and the kinetic energy is a sum over
 //! bodies of ½ m_b ‖v_b‖² + ½ ω_bᵀ I_b ω_b, with v_b the velocity of the centre of mass and I_b
@@ -23,11 +24,8 @@
 //! λmax(M(q)) ≤ Σ_b m_b ‖d_b‖² + λmax(I_b) ‖a_b‖².
 //! ```
 //!
-//! It ignores how the axes align (every joint's contribution adds at full length), which the
-//! floor's relaxation keeps, but it needs no search and holds on the whole configuration
-//! space. On the 7-DOF
-//! example arm it is 14.3 against a sampled MM of 4.6, where the branch and bound over six
-//! joints' full ranges stays above 30 in a minute.
+//! It ignores how the axes align (every joint's contribution adds at full length): on the
+//! 7-DOF example arm it is 14.3 against a sampled MM of 4.6.
 
 use super::interval_matrix::{lambda_max_upper, SymmetricIntervalMatrix};
 use crate::expr::Interval;

@@ -17,9 +17,9 @@
 pub mod centred;
 pub mod certified;
 mod eigen;
+pub mod energy_ratio;
 pub mod forms;
 pub mod inertia_ceiling;
-pub mod inertia_floor;
 pub mod interval_matrix;
 pub mod objectives;
 pub mod sampled;
@@ -27,6 +27,7 @@ pub mod search;
 pub(crate) mod sequence;
 pub mod taylor;
 pub mod taylor_model;
+pub mod velocity_stack;
 
 pub use interval_matrix::{
     is_positive_definite, lambda_max_upper, lambda_min_lower, spectral_norm_upper, IntervalMatrix,

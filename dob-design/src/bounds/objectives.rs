@@ -55,9 +55,9 @@ macro_rules! with_lanes {
 pub struct MassEigen<'a> {
     pub forms: &'a BoundForms,
     pub extreme: Extreme,
-    /// A lower bound of λmin valid everywhere ([`super::inertia_floor`]), under every box's
-    /// bound of the smallest eigenvalue (unused for the largest).
-    pub floor: f64,
+    /// A bound of the extreme valid at every configuration ([`super::energy_ratio`]): a floor
+    /// under every box's bound of λmin, or a ceiling over every box's bound of λmax.
+    pub everywhere: f64,
 }
 
 /// The matrices linear in q̇ that [`VelocityNorm`] bounds.
@@ -112,8 +112,8 @@ fn mass_eigen<const D: usize>(o: &MassEigen, b: &QBox) -> BoxBound {
     };
     let e = if taylor_wins { by_taylor } else { by_centred };
     let certified = match o.extreme {
-        Extreme::Smallest => e.bound.max(o.floor),
-        Extreme::Largest => e.bound,
+        Extreme::Smallest => e.bound.max(o.everywhere),
+        Extreme::Largest => e.bound.min(o.everywhere),
     };
     BoxBound {
         certified,

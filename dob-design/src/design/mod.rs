@@ -18,8 +18,8 @@ pub use report::report;
 use crate::bounds::certified::{
     certified_bounds, mass_ceiling, BoundName, BoundSettings, BudgetWeights, RegionBounds,
 };
+use crate::bounds::energy_ratio::inertia_floor;
 use crate::bounds::forms::BoundForms;
-use crate::bounds::inertia_floor::inertia_floor;
 use crate::bounds::sampled::{sampled_bounds, SampledBounds, SamplingSettings};
 use crate::bounds::search::SearchResult;
 use crate::certificate::{self, Certificate, CertificateSettings, Inputs, SampledState};

@@ -3,7 +3,7 @@
 //!
 //! On a box X, with the Taylor models of the lower triangle of M evaluated once:
 //! 1. a first certified bound from the rotated trailing-Schur bound of `bounds::eigen`
-//!    on the models (with the inertia floor under it for λmin), and the centre's eigenvalue
+//!    on the models (with the configuration-independent floor or ceiling behind it), and the centre's eigenvalue
 //!    λ_c, which bounds the extremum from the other side (a sampled value);
 //! 2. Sylvester's test ([`super::pivots`], tip first: [`super::order`]) on M − sI (λmin(M) > s on X when its pivots are
 //!    positive) or on sI − M (λmax(M) < s), with s a constant of the models, tried first at
@@ -32,7 +32,7 @@ const MAX_TESTS: usize = 24;
 pub struct TaylorEigen<'a> {
     forms: &'a BoundForms,
     extreme: Extreme,
-    floor: f64,
+    everywhere: f64,
     precision: f64,
     monomials: Monomials,
     order: Vec<usize>,
@@ -40,20 +40,20 @@ pub struct TaylorEigen<'a> {
 
 impl<'a> TaylorEigen<'a> {
     /// The objective for `extreme` with Taylor models of `order` in the joints of `forms`.
-    /// `floor` is a lower bound of λmin valid everywhere ([`crate::bounds::inertia_floor`];
-    /// unused for λmax); `precision` is the relative width, to |λ_c|, at which a box's
+    /// `everywhere` bounds the extreme at every configuration (a floor of λmin or a ceiling
+    /// of λmax, [`crate::bounds::energy_ratio`]); `precision` is the relative width, to |λ_c|, at which a box's
     /// bisection stops.
     pub fn new(
         forms: &'a BoundForms,
         extreme: Extreme,
-        floor: f64,
+        everywhere: f64,
         order: usize,
         precision: f64,
     ) -> Result<TaylorEigen<'a>, BasisError> {
         Ok(TaylorEigen {
             forms,
             extreme,
-            floor,
+            everywhere,
             precision,
             monomials: Monomials::new(forms.joints().len(), order)?,
             order: elimination_order(forms),
@@ -115,12 +115,8 @@ impl BoxObjective for TaylorEigen<'_> {
             .collect();
         let schur = extreme_eigenvalue(&entries, &centre, self.extreme);
         let sampled = schur.at_centre;
-        let floor = match self.extreme {
-            Extreme::Smallest => self.floor,
-            Extreme::Largest => f64::NEG_INFINITY,
-        };
         // Oriented: prove sign·λ > x for x as large as possible, up to sign·λ_c.
-        let mut proven = (sign * schur.bound).max(floor);
+        let mut proven = (sign * schur.bound).max(sign * self.everywhere);
         let mut split = schur.split;
         if !sampled.is_finite() {
             return BoxBound {

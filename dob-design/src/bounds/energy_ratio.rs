@@ -1,0 +1,344 @@
+//! Bounds of λmin(M(q)) and λmax(M(q)) that hold at every configuration, from the URDF's
+//! constants alone: the floor under the certified Mm and a ceiling over the certified MM of
+//! controller.md §5.
+//!
+//! On the stacked body velocities v of [`super::velocity_stack`], q̇ᵀM q̇ = vᵀ𝓘v and
+//! ‖q̇‖² = vᵀQv, and each invariant G vanishes, vᵀGv = 0, at every velocity the robot can
+//! have. So for any multipliers μ,
+//!
+//! ```text
+//! 𝓘 − cQ + Σ_k μ_k G_k ⪰ 0   ⟹   q̇ᵀM(q) q̇ ≥ c‖q̇‖² at every q,   i.e. λmin(M(q)) ≥ c,
+//! cQ − 𝓘 + Σ_k μ_k G_k ⪰ 0   ⟹   λmax(M(q)) ≤ c
+//! ```
+//!
+//! (evaluate the form at the robot's v: the G terms vanish). This is the Lagrangian (S-lemma)
+//! relaxation of the extreme ratio of the two energies over the velocities the joints can
+//! make. The best c and μ are found by a semidefinite program (Clarabel, through
+//! [`crate::gains::sdp`]), in coordinates where 𝓘 has a unit diagonal, with the matrix kept
+//! above [`MARGIN`]·I so that rounding cannot break it. The matrix has the sparsity of the
+//! kinematic tree (each form couples a body to its parent), so it is split into one block per
+//! joint, a body and its parent, whose sum it is (Agler's theorem on chordal patterns: no
+//! loss); the programme's size then grows linearly with the number of joints.
+//!
+//! The numbers of the solver are only a guess. What is proven, in outward-rounded interval
+//! arithmetic with 𝓘, Q and G enclosed from the URDF's numbers, is the positive definiteness
+//! of the matrix for the multipliers found (the interval Cholesky test), and c is moved away
+//! from the guess in 2^-k steps until that test passes. For the floor, c is first raised to
+//! the largest one the multipliers allow, 1/λmax(L⁻¹QL⁻ᵀ) with LLᵀ = 𝓘 + Σμ_kG_k, which for
+//! μ = 0 (no invariants, or a programme that fails) is the plain generalised eigenvalue of 𝓘
+//! and Q.
+//!
+//! The multipliers make these bounds tight: on the 7-DOF example arm the floor is 4.378e-3
+//! against a sampled minimum of 4.397e-3 (1.31e-3 without them) and the ceiling 4.627 against
+//! a sampled maximum of 4.593 (the bodies' lever arms of [`super::inertia_ceiling`] give
+//! 14.3); on the UR5 1.582e-2 and 4.741 against 1.582e-2 and 4.724. They also make up for a
+//! singular 𝓘: the 2-link arm's rod links have no inertia about their own axes, and its floor
+//! is its exact minimum. The relaxation holds on the whole configuration space, so where a
+//! joint's limits keep it away from the worst configuration the search over R does better.
+//! The floor is zero when no multipliers make the matrix definite (as when M(q) itself is
+//! singular somewhere); there is no ceiling when a prismatic joint's stroke decides it
+//! (strokes are not in the invariants), and [`super::inertia_ceiling`]'s is used.
+
+use super::interval_matrix::{is_positive_definite, SymmetricIntervalMatrix};
+use super::velocity_stack::VelocityStack;
+use super::Sense;
+use crate::expr::Interval;
+use crate::gains::sdp::{Lmi, Sdp};
+use crate::robot::Robot;
+use nalgebra::DMatrix;
+
+/// The smallest eigenvalue the programme leaves its matrix, in the coordinates where 𝓘 has a
+/// unit diagonal: far above the widths of the enclosures, far below what it costs the bound.
+const MARGIN: f64 = 1e-6;
+
+/// The largest multiplier the programme may use, in the same coordinates with every
+/// invariant scaled to a largest entry of 1: it keeps the programme bounded and well
+/// conditioned (with 1e7 the solver stalls on the Z1 and the PUMA 560; with 1e3 the UR5's
+/// ceiling is 2 % higher).
+const MAX_MULTIPLIER: f64 = 1e4;
+
+/// The relative steps 2^-k by which a bound is moved from its floating-point guess until it
+/// is proven.
+const BACK_OFF: [i32; 19] = [
+    52, 50, 48, 46, 44, 40, 36, 32, 28, 24, 20, 16, 12, 8, 6, 4, 3, 2, 1,
+];
+
+/// The lower bound of λmin(M(q)) of the module documentation, proven; zero when none is
+/// found.
+pub fn inertia_floor(robot: &Robot) -> f64 {
+    let stack = VelocityStack::new(robot);
+    let multipliers =
+        multipliers(&stack, Sense::Min).unwrap_or_else(|| vec![0.0; stack.invariants.len()]);
+    let with = |extra: &SymmetricIntervalMatrix| {
+        stack
+            .invariants
+            .iter()
+            .zip(&multipliers)
+            .filter(|(_, &m)| m != 0.0)
+            .fold(extra.clone(), |acc, (g, &m)| &acc + &(g * m))
+    };
+    let shifted = with(&stack.energy);
+    let Some(estimate) = largest_ratio(&shifted, &stack.rates) else {
+        return 0.0;
+    };
+    BACK_OFF
+        .iter()
+        .map(|&k| estimate * (1.0 - 0.5_f64.powi(k)))
+        .find(|&c| is_positive_definite(&(&shifted + &(&stack.rates * -c))))
+        .unwrap_or(0.0)
+}
+
+/// The upper bound of λmax(M(q)) of the module documentation, proven; `None` when none is
+/// found.
+pub fn energy_ceiling(robot: &Robot) -> Option<f64> {
+    let stack = VelocityStack::new(robot);
+    let (estimate, multipliers) = ceiling_guess(&stack)?;
+    let shifted = stack
+        .invariants
+        .iter()
+        .zip(&multipliers)
+        .filter(|(_, &m)| m != 0.0)
+        .fold(-&stack.energy, |acc, (g, &m)| &acc + &(g * m));
+    BACK_OFF
+        .iter()
+        .map(|&k| Interval::up(estimate * (1.0 + 0.5_f64.powi(k))))
+        .find(|&c| is_positive_definite(&(&shifted + &(&stack.rates * c))))
+}
+
+/// The ceiling's guess c and its multipliers.
+fn ceiling_guess(stack: &VelocityStack) -> Option<(f64, Vec<f64>)> {
+    let problem = Programme::new(stack);
+    let (t, multipliers) = problem.solve(Sense::Max)?;
+    Some((t * problem.scale, multipliers))
+}
+
+/// The floor's multipliers (the floor itself is then raised to the best for them).
+fn multipliers(stack: &VelocityStack, sense: Sense) -> Option<Vec<f64>> {
+    Programme::new(stack).solve(sense).map(|(_, m)| m)
+}
+
+/// 1/λmax(L⁻¹QL⁻ᵀ) for the midpoints, A = LLᵀ: the largest c with A − cQ ⪰ 0, in floating
+/// point; `None` when A is not numerically positive definite or Q vanishes.
+fn largest_ratio(a: &SymmetricIntervalMatrix, q: &SymmetricIntervalMatrix) -> Option<f64> {
+    let l = a.midpoint().cholesky()?.l();
+    let l_inv = l.try_inverse()?;
+    let w = &l_inv * q.midpoint() * l_inv.transpose();
+    let w = (&w + w.transpose()) * 0.5;
+    let top = w.symmetric_eigenvalues().max();
+    (top > 0.0 && top.is_finite()).then(|| 1.0 / top)
+}
+
+/// The semidefinite programme of the module documentation, in equilibrated coordinates: 𝓘
+/// congruent to a unit diagonal, every invariant scaled to a largest entry of 1, and c in
+/// units of `scale` = 1/λmax(Q).
+struct Programme<'a> {
+    stack: &'a VelocityStack,
+    energy: DMatrix<f64>,
+    rates: DMatrix<f64>,
+    /// The scaled invariants that are not zero, with their index and scale factor.
+    invariants: Vec<(usize, f64, DMatrix<f64>)>,
+    scale: f64,
+}
+
+impl<'a> Programme<'a> {
+    fn new(stack: &'a VelocityStack) -> Programme<'a> {
+        let energy = stack.energy.midpoint();
+        let d: Vec<f64> = (0..stack.dim)
+            .map(|i| {
+                let e = energy[(i, i)];
+                if e > 0.0 {
+                    1.0 / e.sqrt()
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        // (d_i d_j) a_ij is exactly symmetric for a symmetric a.
+        let congruent = |a: &DMatrix<f64>| {
+            DMatrix::from_fn(a.nrows(), a.ncols(), |i, j| (d[i] * d[j]) * a[(i, j)])
+        };
+        let rates = congruent(&stack.rates.midpoint());
+        let top = rates.clone().symmetric_eigenvalues().max();
+        let scale = if top > 0.0 { 1.0 / top } else { 1.0 };
+        let invariants = stack
+            .invariants
+            .iter()
+            .enumerate()
+            .filter_map(|(k, g)| {
+                let g = congruent(&g.midpoint());
+                let largest = g.amax();
+                (largest > 0.0).then(|| (k, largest, g / largest))
+            })
+            .collect();
+        Programme {
+            stack,
+            energy: congruent(&energy),
+            rates: rates * scale,
+            invariants,
+            scale,
+        }
+    }
+
+    /// The optimal t (c = t·scale) and the multipliers of every invariant (zero for the unused
+    /// ones), for the floor (`Min`: maximise t in 𝓘 − tQ + ΣμG ⪰ MARGIN·I) or the ceiling
+    /// (`Max`: minimise t in tQ − 𝓘 + ΣμG ⪰ MARGIN·I); `None` when the solver finds none.
+    fn solve(&self, sense: Sense) -> Option<(f64, Vec<f64>)> {
+        let n = self.stack.dim;
+        let sign = match sense {
+            Sense::Min => 1.0,
+            Sense::Max => -1.0,
+        };
+        let constant = &self.energy * sign - DMatrix::identity(n, n) * MARGIN;
+        let mut terms: Vec<DMatrix<f64>> = vec![&self.rates * -sign];
+        terms.extend(self.invariants.iter().map(|(_, _, g)| g.clone()));
+        let blocks = Blocks::new(self.stack);
+        let variables = terms.len() + blocks.splits;
+        let mut sdp = Sdp::new(variables);
+        let mut objective = vec![0.0; variables];
+        objective[0] = sign;
+        sdp.maximise(objective).ok()?;
+        for k in 1..terms.len() {
+            for bound in [1.0, -1.0] {
+                let mut a = vec![0.0; variables];
+                a[k] = bound;
+                sdp.add_le(a, MAX_MULTIPLIER).ok()?;
+            }
+        }
+        for lmi in blocks.lmis(&constant, &terms)? {
+            sdp.add_lmi(lmi).ok()?;
+        }
+        let x = sdp.solve().ok()?.x;
+        let mut multipliers = vec![0.0; self.stack.invariants.len()];
+        for (m, (k, largest, _)) in x[1..terms.len()].iter().zip(&self.invariants) {
+            multipliers[*k] = m / largest;
+        }
+        Some((x[0], multipliers))
+    }
+}
+
+/// The split of a matrix with the tree's sparsity into one block per joint (a body and its
+/// parent), each body's diagonal block shared among the joints it is in: all but the last of
+/// them take a free symmetric part (the split variables), the last the rest.
+struct Blocks<'a> {
+    stack: &'a VelocityStack,
+    /// The joints (parent, body) and the lone bodies on the base with no children.
+    cliques: Vec<Vec<usize>>,
+    /// For each body, the cliques it is in.
+    member_of: Vec<Vec<usize>>,
+    /// The number of split variables.
+    splits: usize,
+}
+
+impl<'a> Blocks<'a> {
+    fn new(stack: &'a VelocityStack) -> Blocks<'a> {
+        let bodies = stack.parent.len();
+        let mut cliques: Vec<Vec<usize>> = Vec::new();
+        for b in 0..bodies {
+            match stack.parent[b] {
+                Some(p) => cliques.push(vec![p, b]),
+                None if !stack.parent.contains(&Some(b)) => cliques.push(vec![b]),
+                None => {}
+            }
+        }
+        let mut member_of = vec![Vec::new(); bodies];
+        for (c, clique) in cliques.iter().enumerate() {
+            for &b in clique {
+                member_of[b].push(c);
+            }
+        }
+        let splits = (0..bodies)
+            .map(|b| {
+                let s = stack.size[b];
+                (member_of[b].len() - 1) * s * (s + 1) / 2
+            })
+            .sum();
+        Blocks {
+            stack,
+            cliques,
+            member_of,
+            splits,
+        }
+    }
+
+    /// The LMIs of the split of F0 + Σ_k x_k F_k ⪰ 0, the split variables numbered after the
+    /// F_k's.
+    fn lmis(&self, constant: &DMatrix<f64>, terms: &[DMatrix<f64>]) -> Option<Vec<Lmi>> {
+        let stack = self.stack;
+        // The first split variable of each (body, clique) share that is free.
+        let mut first_split = vec![Vec::new(); stack.parent.len()];
+        let mut next = terms.len();
+        for (b, cliques) in self.member_of.iter().enumerate() {
+            let s = stack.size[b];
+            for _ in 1..cliques.len() {
+                first_split[b].push(next);
+                next += s * (s + 1) / 2;
+            }
+        }
+        self.cliques
+            .iter()
+            .enumerate()
+            .map(|(c, clique)| {
+                let index: Vec<usize> = clique
+                    .iter()
+                    .flat_map(|&b| stack.offset[b]..stack.offset[b] + stack.size[b])
+                    .collect();
+                let m = index.len();
+                // Entries of the clique that a body's diagonal block shares with other cliques.
+                let diagonal_of = |i: usize, j: usize| {
+                    clique.iter().find(|&&b| {
+                        let range = stack.offset[b]..stack.offset[b] + stack.size[b];
+                        range.contains(&index[i]) && range.contains(&index[j])
+                    })
+                };
+                // A body's diagonal block goes whole to its last clique; the rest get its splits.
+                let restrict = |f: &DMatrix<f64>| {
+                    DMatrix::from_fn(m, m, |i, j| match diagonal_of(i, j) {
+                        Some(&b) if !self.is_last(b, c) => 0.0,
+                        _ => f[(index[i], index[j])],
+                    })
+                };
+                let mut lmi_terms: Vec<(usize, DMatrix<f64>)> = terms
+                    .iter()
+                    .enumerate()
+                    .map(|(k, f)| (k, restrict(f)))
+                    .filter(|(_, f)| f.amax() > 0.0)
+                    .collect();
+                for &b in clique {
+                    let s = stack.size[b];
+                    let place = clique
+                        .iter()
+                        .take_while(|&&x| x != b)
+                        .map(|&x| stack.size[x])
+                        .sum::<usize>();
+                    let position = self.member_of[b].iter().position(|&x| x == c).unwrap_or(0);
+                    let last = self.member_of[b].len() - 1;
+                    let unit = |r: usize, col: usize| {
+                        let mut e = DMatrix::zeros(m, m);
+                        e[(place + r, place + col)] = 1.0;
+                        e[(place + col, place + r)] = 1.0;
+                        e
+                    };
+                    let pairs = (0..s).flat_map(|col| (0..=col).map(move |r| (r, col)));
+                    if position < last {
+                        for (v, (r, col)) in pairs.enumerate() {
+                            lmi_terms.push((first_split[b][position] + v, unit(r, col)));
+                        }
+                    } else {
+                        for &first in &first_split[b] {
+                            for (v, (r, col)) in pairs.clone().enumerate() {
+                                lmi_terms.push((first + v, -unit(r, col)));
+                            }
+                        }
+                    }
+                }
+                Lmi::new(restrict(constant), lmi_terms).ok()
+            })
+            .collect()
+    }
+
+    /// Whether clique c is the last of body b's, the one that takes the rest of its diagonal
+    /// block.
+    fn is_last(&self, b: usize, c: usize) -> bool {
+        self.member_of[b].last() == Some(&c)
+    }
+}
