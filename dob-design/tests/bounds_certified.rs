@@ -10,8 +10,7 @@ mod common;
 
 use common::examples::example;
 use common::{limited_random_robot, real, Rng};
-use dob_design::bounds::certified::{mass_ceiling, RegionBounds};
-use dob_design::bounds::energy_ratio::inertia_floor;
+use dob_design::bounds::certified::{mass_ceiling, mass_floor, RegionBounds};
 use dob_design::bounds::Sense;
 use dob_design::controller::Structure;
 use dob_design::design::Analysis;
@@ -285,7 +284,7 @@ fn certified_bounds_of_the_scara_are_within_tolerance_of_a_scan() {
 fn the_inertia_floor_and_ceiling_hold_at_random_configurations() {
     for seed in 0..16u64 {
         let (robot, region) = limited_random_robot(9500 + seed, 1 + (seed as usize % 4));
-        let (floor, ceiling) = (inertia_floor(&robot), mass_ceiling(&robot, &region));
+        let (floor, ceiling) = (mass_floor(&robot, &region), mass_ceiling(&robot, &region));
         assert!(
             floor >= 0.0 && floor <= ceiling,
             "seed {seed}: {floor} {ceiling}"
@@ -341,39 +340,45 @@ fn the_inertia_ceiling_is_exact_for_a_pendulum_about_its_largest_moment() {
 /// inertia about the axis is the floor (λmin of its 6×6 spatial inertia would be far below).
 #[test]
 fn the_inertia_floor_is_exact_for_a_pendulum() {
-    let (robot, _, m) = pendulum();
-    let floor = inertia_floor(&robot);
+    let (robot, region, m) = pendulum();
+    let floor = mass_floor(&robot, &region);
     assert!(floor <= m && floor >= m * (1.0 - 1e-14), "{floor} vs {m}");
 }
 
 /// The PUMA 560's first link is a pure rotor (no mass, 0.35 kg·m² about its axis): the floor
-/// is still positive, and below the smallest λmin(M) of a scan of R.
+/// is still positive, below the smallest λmin(M) of a scan of R and within 1 % of it.
 #[test]
-fn the_inertia_floor_of_the_puma_is_positive_and_below_its_samples() {
+fn the_inertia_floor_of_the_puma_is_positive_and_within_one_percent_of_its_samples() {
     let robot = example("industrial_6dof");
     let region = Region::new(&robot, &RegionSettings::default()).expect("a region");
-    let floor = inertia_floor(&robot);
+    let floor = mass_floor(&robot, &region);
     let lowest = region
         .sample_positions(2000, 7)
         .iter()
         .map(|q| rbd::mass_matrix(&robot, q).symmetric_eigenvalues().min())
         .fold(f64::INFINITY, f64::min);
-    assert!(floor > 0.0 && floor <= lowest, "{floor} vs {lowest}");
+    assert!(
+        floor > 0.0 && floor <= lowest && floor >= 0.99 * lowest,
+        "{floor} vs {lowest}"
+    );
 }
 
-/// The floor and the ceiling of the 7-DOF example arm and of the UR5 are the figures
-/// `bounds/energy_ratio.rs` documents (Panda 4.378e-3 and 4.627, UR5 1.582e-2 and 4.741), and
-/// a scan of R of the numeric reference lies between them, within 2 % of each: the invariants
-/// make the relaxation tight (without them the floors are 1.31e-3 and 6.66e-3, the lever arms'
-/// ceilings 14.3 and 13.1).
+/// The floor and the ceiling of the 7-DOF example arm, the UR5, the gripper arm (prismatic
+/// fingers, one a mimic) and the SCARA (a prismatic joint) are the figures
+/// `bounds/energy_ratio.rs` documents, and a scan of R of the numeric reference lies between
+/// them, within 2 % of each: the invariants make the relaxation tight (without them the
+/// Panda's and the UR5's floors are 1.31e-3 and 6.66e-3, the lever arms' ceilings 14.3 and
+/// 13.1, the gripper's 1.19 against 0.456).
 #[test]
-fn the_inertia_floor_and_ceiling_of_the_panda_and_the_ur5_are_as_documented_and_tight() {
+fn the_inertia_floor_and_ceiling_of_four_arms_are_as_documented_and_tight() {
     for (robot, floor_doc, ceiling_doc) in [
-        (example("arm_7dof"), 4.378e-3, 4.627),
-        (real("ur5_robot"), 1.582e-2, 4.741),
+        (example("arm_7dof"), 4.378e-3, 4.626),
+        (real("ur5_robot"), 1.582e-2, 4.735),
+        (example("gripper_mimic"), 3.317e-3, 0.4562),
+        (example("scara"), 5.738e-2, 14.99),
     ] {
         let region = Region::new(&robot, &RegionSettings::default()).expect("a region");
-        let (floor, ceiling) = (inertia_floor(&robot), mass_ceiling(&robot, &region));
+        let (floor, ceiling) = (mass_floor(&robot, &region), mass_ceiling(&robot, &region));
         let name = &robot.name;
         assert!(
             (floor - floor_doc).abs() <= 0.001 * floor_doc,
@@ -406,7 +411,8 @@ fn the_inertia_floor_and_ceiling_of_the_panda_and_the_ur5_are_as_documented_and_
 #[test]
 fn the_inertia_floor_of_the_two_link_arm_is_its_minimum() {
     let robot = example("planar_2link");
-    let floor = inertia_floor(&robot);
+    let region = Region::new(&robot, &RegionSettings::default()).expect("a region");
+    let floor = mass_floor(&robot, &region);
     let lowest = (0..20_000)
         .map(|k| {
             let q2 = std::f64::consts::TAU * k as f64 / 20_000.0;

@@ -12,7 +12,7 @@
 //! (quasi-random samples of the numeric reference dynamics, locally refined) and the values
 //! the search met at box centres (the closed forms).
 
-use super::energy_ratio::energy_ceiling;
+use super::energy_ratio::{energy_ceiling, inertia_floor};
 use super::forms::{BoundForms, QBox};
 use super::inertia_ceiling::inertia_ceiling;
 use super::objectives::{Extreme, MassEigen, RateMatrix, VelocityNorm};
@@ -144,32 +144,33 @@ impl BoundName {
     }
 }
 
-/// The ceiling of λmax(M) for the robot on `region`: the smaller of the proven bound of
-/// [`super::energy_ratio`] and the lever arms' of [`super::inertia_ceiling`] (the only one
-/// where a prismatic stroke decides it).
-pub fn mass_ceiling(robot: &Robot, region: &Region) -> f64 {
-    let arms = inertia_ceiling(robot, &prismatic_reach(robot, region));
-    energy_ceiling(robot).map_or(arms, |c| c.min(arms))
+/// The floor of λmin(M) of [`super::energy_ratio`] for the robot on `region`.
+pub fn mass_floor(robot: &Robot, region: &Region) -> f64 {
+    inertia_floor(robot, &prismatic_stroke(robot, region))
 }
 
-/// Each prismatic body's stroke on `region`: the largest |x| of its coordinate (body index →
-/// stroke), rounded up.
-fn prismatic_reach<'a>(robot: &'a Robot, region: &Region) -> impl Fn(usize) -> f64 + 'a {
+/// The ceiling of λmax(M) for the robot on `region`: the smaller of the proven bound of
+/// [`super::energy_ratio`] and the lever arms' of [`super::inertia_ceiling`].
+pub fn mass_ceiling(robot: &Robot, region: &Region) -> f64 {
+    let stroke = prismatic_stroke(robot, region);
+    let arms = inertia_ceiling(robot, &|b| {
+        let s = stroke(b);
+        s.lo.abs().max(s.hi.abs())
+    });
+    energy_ceiling(robot, &stroke).map_or(arms, |c| c.min(arms))
+}
+
+/// The range on `region` of each prismatic body's joint coordinate (body index → range;
+/// m q + offset for a mimic joint).
+fn prismatic_stroke<'a>(robot: &'a Robot, region: &Region) -> impl Fn(usize) -> Interval + 'a {
     let sides = region.q_box();
-    move |b: usize| {
-        let extent = |i: usize| sides[i].lo.abs().max(sides[i].hi.abs());
-        match robot.bodies[b].coord {
-            Coord::Independent(i) => extent(i),
-            Coord::Mimic {
-                master,
-                multiplier,
-                offset,
-            } => {
-                (Interval::point(multiplier.abs()) * Interval::point(extent(master))
-                    + Interval::point(offset.abs()))
-                .hi
-            }
-        }
+    move |b: usize| match robot.bodies[b].coord {
+        Coord::Independent(i) => sides[i],
+        Coord::Mimic {
+            master,
+            multiplier,
+            offset,
+        } => Interval::point(multiplier) * sides[master] + Interval::point(offset),
     }
 }
 

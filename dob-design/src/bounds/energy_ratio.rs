@@ -3,15 +3,16 @@
 //! controller.md §5.
 //!
 //! On the stacked body velocities v of [`super::velocity_stack`], q̇ᵀM q̇ = vᵀ𝓘v and
-//! ‖q̇‖² = vᵀQv, and each invariant G vanishes, vᵀGv = 0, at every velocity the robot can
-//! have. So for any multipliers μ,
+//! ‖q̇‖² = vᵀQv, and each invariant G vanishes, vᵀGv = 0, or (a prismatic stroke) is
+//! nonnegative, vᵀGv ≥ 0, at every velocity the robot can have in R. So for any multipliers
+//! μ, those of the nonnegative forms ≤ 0,
 //!
 //! ```text
 //! 𝓘 − cQ + Σ_k μ_k G_k ⪰ 0   ⟹   q̇ᵀM(q) q̇ ≥ c‖q̇‖² at every q,   i.e. λmin(M(q)) ≥ c,
 //! cQ − 𝓘 + Σ_k μ_k G_k ⪰ 0   ⟹   λmax(M(q)) ≤ c
 //! ```
 //!
-//! (evaluate the form at the robot's v: the G terms vanish). This is the Lagrangian (S-lemma)
+//! (evaluate the form at the robot's v: the G terms vanish or are ≤ 0). This is the Lagrangian (S-lemma)
 //! relaxation of the extreme ratio of the two energies over the velocities the joints can
 //! make. The best c and μ are found by a semidefinite program (Clarabel, through
 //! [`crate::gains::sdp`]), in coordinates where 𝓘 has a unit diagonal, with the matrix kept
@@ -29,18 +30,20 @@
 //! and Q.
 //!
 //! The multipliers make these bounds tight: on the 7-DOF example arm the floor is 4.378e-3
-//! against a sampled minimum of 4.397e-3 (1.31e-3 without them) and the ceiling 4.627 against
+//! against a sampled minimum of 4.397e-3 (1.31e-3 without them) and the ceiling 4.626 against
 //! a sampled maximum of 4.593 (the bodies' lever arms of [`super::inertia_ceiling`] give
-//! 14.3); on the UR5 1.582e-2 and 4.741 against 1.582e-2 and 4.724. They also make up for a
+//! 14.3); on the UR5 1.582e-2 and 4.735 against 1.582e-2 and 4.724; on the gripper arm, whose
+//! fingers are prismatic and one a mimic, 3.317e-3 and 0.4562 against 3.379e-3 and 0.4561 (the
+//! lever arms: 1.19). They also make up for a
 //! singular 𝓘: the 2-link arm's rod links have no inertia about their own axes, and its floor
 //! is its exact minimum. The relaxation holds on the whole configuration space, so where a
 //! joint's limits keep it away from the worst configuration the search over R does better.
 //! The floor is zero when no multipliers make the matrix definite (as when M(q) itself is
-//! singular somewhere); there is no ceiling when a prismatic joint's stroke decides it
-//! (strokes are not in the invariants), and [`super::inertia_ceiling`]'s is used.
+//! singular somewhere); when there is no ceiling (the programme fails), that of
+//! [`super::inertia_ceiling`] is used.
 
 use super::interval_matrix::{is_positive_definite, SymmetricIntervalMatrix};
-use super::velocity_stack::VelocityStack;
+use super::velocity_stack::{InvariantKind, VelocityStack};
 use super::Sense;
 use crate::expr::Interval;
 use crate::gains::sdp::{Lmi, Sdp};
@@ -51,11 +54,12 @@ use nalgebra::DMatrix;
 /// unit diagonal: far above the widths of the enclosures, far below what it costs the bound.
 const MARGIN: f64 = 1e-6;
 
-/// The largest multiplier the programme may use, in the same coordinates with every
-/// invariant scaled to a largest entry of 1: it keeps the programme bounded and well
-/// conditioned (with 1e7 the solver stalls on the Z1 and the PUMA 560; with 1e3 the UR5's
-/// ceiling is 2 % higher).
-const MAX_MULTIPLIER: f64 = 1e4;
+/// The bounds on the multipliers the programme is solved with, in the same coordinates with
+/// every invariant scaled to a largest entry of 1, and the best bound proven is kept: a cap
+/// keeps the programme bounded and well conditioned, and no one cap suits every robot (at
+/// 1e7 the solver stalls on the Z1 and the PUMA 560, at 1e4 on the Stanford arm's ceiling; at
+/// 1e3 the UR5's ceiling is 2 % higher).
+const CAPS: [f64; 3] = [1e3, 1e4, 1e5];
 
 /// The relative steps 2^-k by which a bound is moved from its floating-point guess until it
 /// is proven.
@@ -63,21 +67,34 @@ const BACK_OFF: [i32; 19] = [
     52, 50, 48, 46, 44, 40, 36, 32, 28, 24, 20, 16, 12, 8, 6, 4, 3, 2, 1,
 ];
 
-/// The lower bound of λmin(M(q)) of the module documentation, proven; zero when none is
-/// found.
-pub fn inertia_floor(robot: &Robot) -> f64 {
-    let stack = VelocityStack::new(robot);
-    let multipliers =
-        multipliers(&stack, Sense::Min).unwrap_or_else(|| vec![0.0; stack.invariants.len()]);
-    let with = |extra: &SymmetricIntervalMatrix| {
-        stack
-            .invariants
-            .iter()
-            .zip(&multipliers)
-            .filter(|(_, &m)| m != 0.0)
-            .fold(extra.clone(), |acc, (g, &m)| &acc + &(g * m))
-    };
-    let shifted = with(&stack.energy);
+/// The lower bound of λmin(M(q)) over R of the module documentation, `stroke(b)` the range
+/// over R of each prismatic body b's coordinate; proven, zero when none is found.
+pub fn inertia_floor(robot: &Robot, stroke: &dyn Fn(usize) -> Interval) -> f64 {
+    let stack = VelocityStack::new(robot, stroke);
+    let programme = Programme::new(&stack);
+    CAPS.iter()
+        .filter_map(|&cap| programme.solve(Sense::Min, cap))
+        .map(|(_, multipliers)| multipliers)
+        .chain(std::iter::once(vec![0.0; stack.invariants.len()]))
+        .map(|multipliers| proven_floor(&stack, &multipliers))
+        .fold(0.0, f64::max)
+}
+
+/// The upper bound of λmax(M(q)) over R of the module documentation, with `stroke` as for
+/// [`inertia_floor`]; proven, `None` when none is found.
+pub fn energy_ceiling(robot: &Robot, stroke: &dyn Fn(usize) -> Interval) -> Option<f64> {
+    let stack = VelocityStack::new(robot, stroke);
+    let programme = Programme::new(&stack);
+    CAPS.iter()
+        .filter_map(|&cap| programme.solve(Sense::Max, cap))
+        .filter_map(|(t, multipliers)| proven_ceiling(&stack, t * programme.scale, &multipliers))
+        .min_by(f64::total_cmp)
+}
+
+/// 𝓘 − cQ + Σ μ_k G_k ≻ 0 proven for the largest c that `multipliers` allow, lowered from
+/// its floating-point value until proven; zero when none is.
+fn proven_floor(stack: &VelocityStack, multipliers: &[f64]) -> f64 {
+    let shifted = with_invariants(stack, stack.energy.clone(), multipliers);
     let Some(estimate) = largest_ratio(&shifted, &stack.rates) else {
         return 0.0;
     };
@@ -88,33 +105,28 @@ pub fn inertia_floor(robot: &Robot) -> f64 {
         .unwrap_or(0.0)
 }
 
-/// The upper bound of λmax(M(q)) of the module documentation, proven; `None` when none is
-/// found.
-pub fn energy_ceiling(robot: &Robot) -> Option<f64> {
-    let stack = VelocityStack::new(robot);
-    let (estimate, multipliers) = ceiling_guess(&stack)?;
-    let shifted = stack
-        .invariants
-        .iter()
-        .zip(&multipliers)
-        .filter(|(_, &m)| m != 0.0)
-        .fold(-&stack.energy, |acc, (g, &m)| &acc + &(g * m));
+/// cQ − 𝓘 + Σ μ_k G_k ≻ 0 proven for c raised from `estimate` until it is; `None` when it
+/// is not.
+fn proven_ceiling(stack: &VelocityStack, estimate: f64, multipliers: &[f64]) -> Option<f64> {
+    let shifted = with_invariants(stack, -&stack.energy, multipliers);
     BACK_OFF
         .iter()
         .map(|&k| Interval::up(estimate * (1.0 + 0.5_f64.powi(k))))
         .find(|&c| is_positive_definite(&(&shifted + &(&stack.rates * c))))
 }
 
-/// The ceiling's guess c and its multipliers.
-fn ceiling_guess(stack: &VelocityStack) -> Option<(f64, Vec<f64>)> {
-    let problem = Programme::new(stack);
-    let (t, multipliers) = problem.solve(Sense::Max)?;
-    Some((t * problem.scale, multipliers))
-}
-
-/// The floor's multipliers (the floor itself is then raised to the best for them).
-fn multipliers(stack: &VelocityStack, sense: Sense) -> Option<Vec<f64>> {
-    Programme::new(stack).solve(sense).map(|(_, m)| m)
+/// A + Σ μ_k G_k, in interval arithmetic.
+fn with_invariants(
+    stack: &VelocityStack,
+    a: SymmetricIntervalMatrix,
+    multipliers: &[f64],
+) -> SymmetricIntervalMatrix {
+    stack
+        .invariants
+        .iter()
+        .zip(multipliers)
+        .filter(|(_, &m)| m != 0.0)
+        .fold(a, |acc, (g, &m)| &acc + &(&g.form * m))
 }
 
 /// 1/λmax(L⁻¹QL⁻ᵀ) for the midpoints, A = LLᵀ: the largest c with A − cQ ⪰ 0, in floating
@@ -135,8 +147,8 @@ struct Programme<'a> {
     stack: &'a VelocityStack,
     energy: DMatrix<f64>,
     rates: DMatrix<f64>,
-    /// The scaled invariants that are not zero, with their index and scale factor.
-    invariants: Vec<(usize, f64, DMatrix<f64>)>,
+    /// The scaled invariants that are not zero, with their index, scale factor and kind.
+    invariants: Vec<(usize, f64, DMatrix<f64>, InvariantKind)>,
     scale: f64,
 }
 
@@ -165,9 +177,9 @@ impl<'a> Programme<'a> {
             .iter()
             .enumerate()
             .filter_map(|(k, g)| {
-                let g = congruent(&g.midpoint());
-                let largest = g.amax();
-                (largest > 0.0).then(|| (k, largest, g / largest))
+                let form = congruent(&g.form.midpoint());
+                let largest = form.amax();
+                (largest > 0.0).then(|| (k, largest, form / largest, g.kind))
             })
             .collect();
         Programme {
@@ -181,8 +193,9 @@ impl<'a> Programme<'a> {
 
     /// The optimal t (c = t·scale) and the multipliers of every invariant (zero for the unused
     /// ones), for the floor (`Min`: maximise t in 𝓘 − tQ + ΣμG ⪰ MARGIN·I) or the ceiling
-    /// (`Max`: minimise t in tQ − 𝓘 + ΣμG ⪰ MARGIN·I); `None` when the solver finds none.
-    fn solve(&self, sense: Sense) -> Option<(f64, Vec<f64>)> {
+    /// (`Max`: minimise t in tQ − 𝓘 + ΣμG ⪰ MARGIN·I), with |μ| ≤ `cap`; `None` when the
+    /// solver finds none.
+    fn solve(&self, sense: Sense, cap: f64) -> Option<(f64, Vec<f64>)> {
         let n = self.stack.dim;
         let sign = match sense {
             Sense::Min => 1.0,
@@ -190,18 +203,23 @@ impl<'a> Programme<'a> {
         };
         let constant = &self.energy * sign - DMatrix::identity(n, n) * MARGIN;
         let mut terms: Vec<DMatrix<f64>> = vec![&self.rates * -sign];
-        terms.extend(self.invariants.iter().map(|(_, _, g)| g.clone()));
+        terms.extend(self.invariants.iter().map(|(_, _, g, _)| g.clone()));
         let blocks = Blocks::new(self.stack);
         let variables = terms.len() + blocks.splits;
         let mut sdp = Sdp::new(variables);
         let mut objective = vec![0.0; variables];
         objective[0] = sign;
         sdp.maximise(objective).ok()?;
-        for k in 1..terms.len() {
-            for bound in [1.0, -1.0] {
+        // |μ| ≤ cap, and μ ≤ 0 for a nonnegative form.
+        for (k, (_, _, _, kind)) in self.invariants.iter().enumerate() {
+            for (sign, bound) in [(1.0, cap), (-1.0, cap)] {
+                let bound = match (kind, sign > 0.0) {
+                    (InvariantKind::Nonnegative, true) => 0.0,
+                    _ => bound,
+                };
                 let mut a = vec![0.0; variables];
-                a[k] = bound;
-                sdp.add_le(a, MAX_MULTIPLIER).ok()?;
+                a[k + 1] = sign;
+                sdp.add_le(a, bound).ok()?;
             }
         }
         for lmi in blocks.lmis(&constant, &terms)? {
@@ -209,8 +227,12 @@ impl<'a> Programme<'a> {
         }
         let x = sdp.solve().ok()?.x;
         let mut multipliers = vec![0.0; self.stack.invariants.len()];
-        for (m, (k, largest, _)) in x[1..terms.len()].iter().zip(&self.invariants) {
-            multipliers[*k] = m / largest;
+        for (m, (k, largest, _, kind)) in x[1..terms.len()].iter().zip(&self.invariants) {
+            // The solver may leave a sign-restricted multiplier a rounding error above zero.
+            multipliers[*k] = match kind {
+                InvariantKind::Nonnegative => (m / largest).min(0.0),
+                InvariantKind::Vanishing => m / largest,
+            };
         }
         Some((x[0], multipliers))
     }

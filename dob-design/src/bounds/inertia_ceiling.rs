@@ -1,7 +1,7 @@
 //! An upper bound of λmax(M(q)) that holds at every configuration of R, from the URDF's
 //! constants and the prismatic strokes: a ceiling over the certified MM of controller.md §5
-//! beside [`super::energy_ratio`]'s, which is far tighter but knows no strokes, so this one
-//! decides on robots whose prismatic joints' strokes set λmax.
+//! beside [`super::energy_ratio`]'s, which is far tighter; this one needs no solver, and is
+//! the ceiling when the other's programme finds none.
 //!
 //! λmax(M) is the largest q̇ᵀM q̇ = 2T over unit ‖q̇‖, and the kinetic energy is a sum over
 //! bodies of ½ m_b ‖v_b‖² + ½ ω_bᵀ I_b ω_b, with v_b the velocity of the centre of mass and I_b

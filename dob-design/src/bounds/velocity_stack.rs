@@ -25,13 +25,18 @@
 //!   - a revolute joint rotates both halves of u_b about the axis s: |a_ω|² = |u_ω|²,
 //!     |a_v|² = |u_v|², a_ω·a_v = u_ω·u_v, s·(a_ω × a_v) = s·(u_ω × u_v), and s·a_v = s·u_v (a
 //!     linear invariant ℓ, entered as the form ℓℓᵀ);
-//!   - a prismatic joint shifts the linear half by d s × u_ω: a_ω = u_ω (three linear
-//!     invariants) and (a_v − u_v)·u_ω = 0.
+//!   - a prismatic joint at x along s shifts the linear half by x u_ω × s: a_ω = u_ω (three
+//!     linear invariants) and (a_v − u_v)·u_ω = 0; and, with w = a_v − u_v = x r for
+//!     r = u_ω × s, the stroke x ∈ [lo, hi] of R makes −(w − lo r)·(w − hi r) ≥ 0, a form
+//!     that is nonnegative rather than zero.
+//!
+//!   - a mimic joint's rate is m times its master's: ẋ_b²/m² − ẋ_k² = 0 (the squares, rather
+//!     than ẋ_b − m ẋ_k, keep each form on one joint, a body and its parent).
 //!
 //!   These are all the quadratic invariants of one joint's motion (for a rotation: of a pair
 //!   of vectors under rotations about s), so v ranges over the velocities the robot can have
-//!   exactly when every joint's invariants hold, up to the prismatic strokes, which are left
-//!   free, and the mimic relations between joint rates, which are not used.
+//!   in R exactly when every joint's invariants hold, up to the sign of each mimic rate, which
+//!   the squares leave free.
 //!
 //! Every form is enclosed in interval arithmetic from the URDF's numbers.
 
@@ -41,6 +46,30 @@ use crate::robot::{Body, Coord, JointKind, Robot};
 
 /// A linear form on the stacked v: its coefficients.
 type Linear = Vec<Interval>;
+
+/// A constant quadratic form G on v that the robot's velocities constrain.
+pub struct Invariant {
+    pub form: SymmetricIntervalMatrix,
+    pub kind: InvariantKind,
+}
+
+/// What vᵀGv is at every velocity of the robot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum InvariantKind {
+    /// vᵀGv = 0.
+    Vanishing,
+    /// vᵀGv ≥ 0.
+    Nonnegative,
+}
+
+impl Invariant {
+    fn vanishing(form: SymmetricIntervalMatrix) -> Invariant {
+        Invariant {
+            form,
+            kind: InvariantKind::Vanishing,
+        }
+    }
+}
 
 /// The stacked body velocities of a robot and the forms on them (module documentation).
 pub struct VelocityStack {
@@ -56,17 +85,20 @@ pub struct VelocityStack {
     pub energy: SymmetricIntervalMatrix,
     /// Q, with ‖q̇‖² = vᵀQv.
     pub rates: SymmetricIntervalMatrix,
-    /// The invariants G, with vᵀGv = 0 at every velocity of the robot.
-    pub invariants: Vec<SymmetricIntervalMatrix>,
+    /// The invariants G.
+    pub invariants: Vec<Invariant>,
 }
 
 impl VelocityStack {
-    pub fn new(robot: &Robot) -> VelocityStack {
+    /// The stack of `robot`, with `stroke(b)` the range over R of the coordinate of each
+    /// prismatic body b.
+    pub fn new(robot: &Robot, stroke: &dyn Fn(usize) -> Interval) -> VelocityStack {
         let layout = Layout::new(robot);
         let dim = layout.dim;
         let mut energy = Quadratic::zero(dim);
         let mut rates = Quadratic::zero(dim);
         let mut invariants = Vec::new();
+        let mut joint_rates: Vec<Linear> = Vec::with_capacity(robot.bodies.len());
         let one = Interval::point(1.0);
         for (b, body) in robot.bodies.iter().enumerate() {
             let inertia = spatial_inertia(body);
@@ -80,11 +112,12 @@ impl VelocityStack {
             }
             let independent = matches!(body.coord, Coord::Independent(_));
             let Some(p) = body.parent else {
+                let mut rate = layout.zero();
+                rate[layout.offset[b]] = one;
                 if independent {
-                    let mut rate = layout.zero();
-                    rate[layout.offset[b]] = one;
                     rates.add_outer(one, &rate, &rate);
                 }
+                joint_rates.push(rate);
                 continue;
             };
             let parent = layout.velocity(robot, p);
@@ -104,12 +137,14 @@ impl VelocityStack {
             if independent {
                 rates.add_outer(one, &rate, &rate);
             }
+            joint_rates.push(rate.clone());
             let a: [Linear; 6] = std::array::from_fn(|r| sub(&velocity[r], &scale(s[r], &rate)));
             invariants.extend(match body.kind {
                 JointKind::Revolute { .. } => revolute_invariants(&a, &u, &d, &body.axis),
-                JointKind::Prismatic => prismatic_invariants(&a, &u, &d),
+                JointKind::Prismatic => prismatic_invariants(&a, &u, &d, &body.axis, stroke(b)),
             });
         }
+        invariants.extend(mimic_invariants(robot, &joint_rates, dim));
         VelocityStack {
             offset: layout.offset,
             size: layout.size,
@@ -171,13 +206,43 @@ impl Layout {
     }
 }
 
+/// The mimic relations ẋ_b = m q̇_k, as ẋ_b²/m² − ẋ_k² = 0 with ẋ_k the rate of the body of
+/// coordinate k: each square is a form on one joint (a body and its parent).
+fn mimic_invariants(robot: &Robot, joint_rates: &[Linear], dim: usize) -> Vec<Invariant> {
+    let one = Interval::point(1.0);
+    robot
+        .bodies
+        .iter()
+        .enumerate()
+        .filter_map(|(b, body)| {
+            let Coord::Mimic {
+                master, multiplier, ..
+            } = body.coord
+            else {
+                return None;
+            };
+            let k = robot
+                .bodies
+                .iter()
+                .position(|x| x.coord == Coord::Independent(master))?;
+            (multiplier != 0.0).then(|| {
+                let m = Interval::point(multiplier);
+                let mut g = Quadratic::zero(dim);
+                g.add_outer(one / (m * m), &joint_rates[b], &joint_rates[b]);
+                g.add_outer(-one, &joint_rates[k], &joint_rates[k]);
+                Invariant::vanishing(g.into_matrix())
+            })
+        })
+        .collect()
+}
+
 /// The invariants of a revolute joint about s (module documentation).
 fn revolute_invariants(
     a: &[Linear; 6],
     u: &[Linear; 6],
     d: &[Linear; 6],
     axis: &nalgebra::Vector3<f64>,
-) -> Vec<SymmetricIntervalMatrix> {
+) -> Vec<Invariant> {
     let dim = a[0].len();
     let s = axis.map(Interval::point);
     let one = Interval::point(1.0);
@@ -209,30 +274,55 @@ fn revolute_invariants(
         ]),
         linear.into_matrix(),
     ]
+    .into_iter()
+    .map(Invariant::vanishing)
+    .collect()
 }
 
-/// The invariants of a prismatic joint (module documentation).
+/// The invariants of a prismatic joint along s with its coordinate in `stroke` (module
+/// documentation).
 fn prismatic_invariants(
     a: &[Linear; 6],
     u: &[Linear; 6],
     d: &[Linear; 6],
-) -> Vec<SymmetricIntervalMatrix> {
+    axis: &nalgebra::Vector3<f64>,
+    stroke: Interval,
+) -> Vec<Invariant> {
     let dim = a[0].len();
     let one = Interval::point(1.0);
-    let mut forms: Vec<SymmetricIntervalMatrix> = d[..3]
+    let mut invariants: Vec<Invariant> = d[..3]
         .iter()
         .map(|l| {
             let mut g = Quadratic::zero(dim);
             g.add_outer(one, l, l);
-            g.into_matrix()
+            Invariant::vanishing(g.into_matrix())
         })
         .collect();
+    let w: [Linear; 3] = std::array::from_fn(|k| sub(&a[3 + k], &u[3 + k]));
     let mut shift = Quadratic::zero(dim);
     for k in 0..3 {
-        shift.add_outer(one, &sub(&a[3 + k], &u[3 + k]), &u[k]);
+        shift.add_outer(one, &w[k], &u[k]);
     }
-    forms.push(shift.into_matrix());
-    forms
+    invariants.push(Invariant::vanishing(shift.into_matrix()));
+    if stroke.lo.is_finite() && stroke.hi.is_finite() {
+        let s = axis.map(Interval::point);
+        let r: [Linear; 3] = std::array::from_fn(|k| {
+            let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+            sub(&scale(s[j], &u[i]), &scale(s[i], &u[j]))
+        });
+        let (lo, hi) = (Interval::point(stroke.lo), Interval::point(stroke.hi));
+        let mut inside = Quadratic::zero(dim);
+        for k in 0..3 {
+            inside.add_outer(-one, &w[k], &w[k]);
+            inside.add_outer(lo + hi, &w[k], &r[k]);
+            inside.add_outer(-(lo * hi), &r[k], &r[k]);
+        }
+        invariants.push(Invariant {
+            form: inside.into_matrix(),
+            kind: InvariantKind::Nonnegative,
+        });
+    }
+    invariants
 }
 
 /// A quadratic form being summed: the lower triangle of sym(Σ w x yᵀ).

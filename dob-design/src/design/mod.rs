@@ -16,9 +16,9 @@ pub use record::DesignRecord;
 pub use report::report;
 
 use crate::bounds::certified::{
-    certified_bounds, mass_ceiling, BoundName, BoundSettings, BudgetWeights, RegionBounds,
+    certified_bounds, mass_ceiling, mass_floor, BoundName, BoundSettings, BudgetWeights,
+    RegionBounds,
 };
-use crate::bounds::energy_ratio::inertia_floor;
 use crate::bounds::forms::BoundForms;
 use crate::bounds::sampled::{sampled_bounds, SampledBounds, SamplingSettings};
 use crate::bounds::search::SearchResult;
@@ -181,7 +181,7 @@ impl Sampled {
             weights: budget_weights(structure),
             ..BoundSettings::default()
         };
-        let floor = inertia_floor(robot);
+        let floor = mass_floor(robot, &self.region);
         let ceiling = mass_ceiling(robot, &self.region);
         let start = Instant::now();
         let bounds = certified_bounds(
