@@ -1,6 +1,6 @@
-//! Bounds of λmin(M(q)) and λmax(M(q)) that hold at every configuration, from the URDF's
-//! constants alone: the floor under the certified Mm and a ceiling over the certified MM of
-//! controller.md §5.
+//! Bounds of λmin(M(q)) and λmax(M(q)) that hold at every configuration of R, from the
+//! URDF's constants and the prismatic strokes alone: the floor under the certified Mm and a
+//! ceiling over the certified MM of controller.md §5.
 //!
 //! On the stacked body velocities v of [`super::velocity_stack`], q̇ᵀM q̇ = vᵀ𝓘v and
 //! ‖q̇‖² = vᵀQv, and each invariant G vanishes, vᵀGv = 0, or (a prismatic stroke) is
@@ -8,15 +8,16 @@
 //! μ, those of the nonnegative forms ≤ 0,
 //!
 //! ```text
-//! 𝓘 − cQ + Σ_k μ_k G_k ⪰ 0   ⟹   q̇ᵀM(q) q̇ ≥ c‖q̇‖² at every q,   i.e. λmin(M(q)) ≥ c,
+//! 𝓘 − cQ + Σ_k μ_k G_k ⪰ 0   ⟹   q̇ᵀM(q) q̇ ≥ c‖q̇‖² at every q of R,   i.e. λmin(M(q)) ≥ c,
 //! cQ − 𝓘 + Σ_k μ_k G_k ⪰ 0   ⟹   λmax(M(q)) ≤ c
 //! ```
 //!
-//! (evaluate the form at the robot's v: the G terms vanish or are ≤ 0). This is the Lagrangian (S-lemma)
-//! relaxation of the extreme ratio of the two energies over the velocities the joints can
-//! make. The best c and μ are found by a semidefinite program (Clarabel, through
-//! [`crate::gains::sdp`]), in coordinates where 𝓘 has a unit diagonal, with the matrix kept
-//! above [`MARGIN`]·I so that rounding cannot break it. The matrix has the sparsity of the
+//! (evaluate the form at the robot's v: the G terms vanish or are ≤ 0). This is the
+//! Lagrangian (S-lemma) relaxation of the extreme ratio of the two energies over the
+//! velocities the joints can make. The best c and μ are found by a semidefinite programme
+//! (Clarabel, through [`crate::gains::sdp`]), in coordinates where 𝓘 has a unit diagonal,
+//! with the matrix kept above [`MARGIN`]·I so that rounding cannot break it, and with the
+//! multipliers bounded by each of [`CAPS`] in turn. The matrix has the sparsity of the
 //! kinematic tree (each form couples a body to its parent), so it is split into one block per
 //! joint, a body and its parent, whose sum it is (Agler's theorem on chordal patterns: no
 //! loss); the programme's size then grows linearly with the number of joints.
@@ -24,23 +25,22 @@
 //! The numbers of the solver are only a guess. What is proven, in outward-rounded interval
 //! arithmetic with 𝓘, Q and G enclosed from the URDF's numbers, is the positive definiteness
 //! of the matrix for the multipliers found (the interval Cholesky test), and c is moved away
-//! from the guess in 2^-k steps until that test passes. For the floor, c is first raised to
-//! the largest one the multipliers allow, 1/λmax(L⁻¹QL⁻ᵀ) with LLᵀ = 𝓘 + Σμ_kG_k, which for
-//! μ = 0 (no invariants, or a programme that fails) is the plain generalised eigenvalue of 𝓘
-//! and Q.
+//! from the guess in 2^-k steps until that test passes; the best bound proven over the caps
+//! is kept. For the floor, c is first raised to the largest one the multipliers allow,
+//! 1/λmax(L⁻¹QL⁻ᵀ) with LLᵀ = 𝓘 + Σμ_kG_k, and μ = 0, the plain generalised eigenvalue of 𝓘
+//! and Q, is tried too.
 //!
 //! The multipliers make these bounds tight: on the 7-DOF example arm the floor is 4.378e-3
 //! against a sampled minimum of 4.397e-3 (1.31e-3 without them) and the ceiling 4.626 against
 //! a sampled maximum of 4.593 (the bodies' lever arms of [`super::inertia_ceiling`] give
 //! 14.3); on the UR5 1.582e-2 and 4.735 against 1.582e-2 and 4.724; on the gripper arm, whose
-//! fingers are prismatic and one a mimic, 3.317e-3 and 0.4562 against 3.379e-3 and 0.4561 (the
-//! lever arms: 1.19). They also make up for a
-//! singular 𝓘: the 2-link arm's rod links have no inertia about their own axes, and its floor
-//! is its exact minimum. The relaxation holds on the whole configuration space, so where a
-//! joint's limits keep it away from the worst configuration the search over R does better.
-//! The floor is zero when no multipliers make the matrix definite (as when M(q) itself is
-//! singular somewhere); when there is no ceiling (the programme fails), that of
-//! [`super::inertia_ceiling`] is used.
+//! fingers are prismatic and one a mimic, 3.317e-3 and 0.4562 against 3.379e-3 and 0.4561
+//! (the lever arms: 1.19). They also make up for a singular 𝓘: the 2-link arm's rod links
+//! have no inertia about their own axes, and its floor is its exact minimum. The revolute
+//! joints' limits are not used, so where they keep R away from the worst configuration the
+//! search over R does better. The floor is zero when no multipliers make the matrix definite
+//! (as when M(q) itself is singular somewhere); when there is no ceiling (no programme
+//! solved, or none proven), that of [`super::inertia_ceiling`] is used.
 
 use super::interval_matrix::{is_positive_definite, SymmetricIntervalMatrix};
 use super::velocity_stack::{InvariantKind, VelocityStack};

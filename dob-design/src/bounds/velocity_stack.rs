@@ -19,8 +19,8 @@
 //! * the energy 𝓘: q̇ᵀM q̇ = vᵀ𝓘v, block diagonal;
 //! * the rates Q: ‖q̇‖² = vᵀQv = Σ_b ẋ_b² over the bodies of independent coordinates (each is
 //!   the joint coordinate of its own body);
-//! * the invariants G: forms with vᵀGv = 0 at every velocity the robot can have, whatever
-//!   its configuration. With a_b = v_b − S_b ẋ_b = X_J(x_b) u_b, they say that X_J is the
+//! * the invariants G: forms with vᵀGv = 0 (or ≥ 0) at every velocity the robot can have
+//!   in R. With a_b = v_b − S_b ẋ_b = X_J(x_b) u_b, they say that X_J is the
 //!   motion it is:
 //!   - a revolute joint rotates both halves of u_b about the axis s: |a_ω|² = |u_ω|²,
 //!     |a_v|² = |u_v|², a_ω·a_v = u_ω·u_v, s·(a_ω × a_v) = s·(u_ω × u_v), and s·a_v = s·u_v (a
@@ -28,15 +28,15 @@
 //!   - a prismatic joint at x along s shifts the linear half by x u_ω × s: a_ω = u_ω (three
 //!     linear invariants) and (a_v − u_v)·u_ω = 0; and, with w = a_v − u_v = x r for
 //!     r = u_ω × s, the stroke x ∈ [lo, hi] of R makes −(w − lo r)·(w − hi r) ≥ 0, a form
-//!     that is nonnegative rather than zero.
-//!
+//!     that is nonnegative rather than zero;
 //!   - a mimic joint's rate is m times its master's: ẋ_b²/m² − ẋ_k² = 0 (the squares, rather
 //!     than ẋ_b − m ẋ_k, keep each form on one joint, a body and its parent).
 //!
 //!   These are all the quadratic invariants of one joint's motion (for a rotation: of a pair
 //!   of vectors under rotations about s), so v ranges over the velocities the robot can have
-//!   in R exactly when every joint's invariants hold, up to the sign of each mimic rate, which
-//!   the squares leave free.
+//!   in R exactly when every joint's invariants hold, up to the revolute joints' limits (not
+//!   used: the angles are free) and the sign of each mimic rate (which the squares leave
+//!   free).
 //!
 //! Every form is enclosed in interval arithmetic from the URDF's numbers.
 
