@@ -212,11 +212,11 @@ impl<'a> Programme<'a> {
         sdp.maximise(objective).ok()?;
         // |μ| ≤ cap, and μ ≤ 0 for a nonnegative form.
         for (k, (_, _, _, kind)) in self.invariants.iter().enumerate() {
-            for (sign, bound) in [(1.0, cap), (-1.0, cap)] {
-                let bound = match (kind, sign > 0.0) {
-                    (InvariantKind::Nonnegative, true) => 0.0,
-                    _ => bound,
-                };
+            let above = match kind {
+                InvariantKind::Nonnegative => 0.0,
+                InvariantKind::Vanishing => cap,
+            };
+            for (sign, bound) in [(1.0, above), (-1.0, cap)] {
                 let mut a = vec![0.0; variables];
                 a[k + 1] = sign;
                 sdp.add_le(a, bound).ok()?;
@@ -247,6 +247,9 @@ struct Blocks<'a> {
     cliques: Vec<Vec<usize>>,
     /// For each body, the cliques it is in.
     member_of: Vec<Vec<usize>>,
+    /// For each body, the first of the split variables of each clique but its last (counted
+    /// from 0).
+    first_split: Vec<Vec<usize>>,
     /// The number of split variables.
     splits: usize,
 }
@@ -268,16 +271,20 @@ impl<'a> Blocks<'a> {
                 member_of[b].push(c);
             }
         }
-        let splits = (0..bodies)
-            .map(|b| {
-                let s = stack.size[b];
-                (member_of[b].len() - 1) * s * (s + 1) / 2
-            })
-            .sum();
+        let mut first_split = vec![Vec::new(); bodies];
+        let mut splits = 0;
+        for (b, cliques) in member_of.iter().enumerate() {
+            let s = stack.size[b];
+            for _ in 1..cliques.len() {
+                first_split[b].push(splits);
+                splits += s * (s + 1) / 2;
+            }
+        }
         Blocks {
             stack,
             cliques,
             member_of,
+            first_split,
             splits,
         }
     }
@@ -286,16 +293,8 @@ impl<'a> Blocks<'a> {
     /// F_k's.
     fn lmis(&self, constant: &DMatrix<f64>, terms: &[DMatrix<f64>]) -> Option<Vec<Lmi>> {
         let stack = self.stack;
-        // The first split variable of each (body, clique) share that is free.
-        let mut first_split = vec![Vec::new(); stack.parent.len()];
-        let mut next = terms.len();
-        for (b, cliques) in self.member_of.iter().enumerate() {
-            let s = stack.size[b];
-            for _ in 1..cliques.len() {
-                first_split[b].push(next);
-                next += s * (s + 1) / 2;
-            }
-        }
+        let first_split = &self.first_split;
+        let after = terms.len();
         self.cliques
             .iter()
             .enumerate()
@@ -343,12 +342,12 @@ impl<'a> Blocks<'a> {
                     let pairs = (0..s).flat_map(|col| (0..=col).map(move |r| (r, col)));
                     if position < last {
                         for (v, (r, col)) in pairs.enumerate() {
-                            lmi_terms.push((first_split[b][position] + v, unit(r, col)));
+                            lmi_terms.push((after + first_split[b][position] + v, unit(r, col)));
                         }
                     } else {
                         for &first in &first_split[b] {
                             for (v, (r, col)) in pairs.clone().enumerate() {
-                                lmi_terms.push((first + v, -unit(r, col)));
+                                lmi_terms.push((after + first + v, -unit(r, col)));
                             }
                         }
                     }

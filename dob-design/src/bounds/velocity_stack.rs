@@ -258,8 +258,6 @@ fn revolute_invariants(
     let along = (0..3).fold(vec![Interval::point(0.0); dim], |acc, k| {
         add(&acc, &scale(s[k], &d[3 + k]))
     });
-    let mut linear = Quadratic::zero(dim);
-    linear.add_outer(one, &along, &along);
     vec![
         pairs(&[(one, 0, 0), (one, 1, 1), (one, 2, 2)]),
         pairs(&[(one, 3, 3), (one, 4, 4), (one, 5, 5)]),
@@ -272,7 +270,7 @@ fn revolute_invariants(
             (s[2], 0, 4),
             (-s[2], 1, 3),
         ]),
-        linear.into_matrix(),
+        square(&along),
     ]
     .into_iter()
     .map(Invariant::vanishing)
@@ -292,11 +290,7 @@ fn prismatic_invariants(
     let one = Interval::point(1.0);
     let mut invariants: Vec<Invariant> = d[..3]
         .iter()
-        .map(|l| {
-            let mut g = Quadratic::zero(dim);
-            g.add_outer(one, l, l);
-            Invariant::vanishing(g.into_matrix())
-        })
+        .map(|l| Invariant::vanishing(square(l)))
         .collect();
     let w: [Linear; 3] = std::array::from_fn(|k| sub(&a[3 + k], &u[3 + k]));
     let mut shift = Quadratic::zero(dim);
@@ -323,6 +317,13 @@ fn prismatic_invariants(
         });
     }
     invariants
+}
+
+/// The form ℓℓᵀ of a linear invariant ℓ = 0.
+fn square(l: &Linear) -> SymmetricIntervalMatrix {
+    let mut g = Quadratic::zero(l.len());
+    g.add_outer(Interval::point(1.0), l, l);
+    g.into_matrix()
 }
 
 /// A quadratic form being summed: the lower triangle of sym(Σ w x yᵀ).
