@@ -13,6 +13,6 @@ crate() {
 }
 crate planar_2link dob-planar-2link
 crate scara dob-scara --qd-max 2
-# The 7-joint arm (the Panda): its certificate holds at 0.3 rad/s per joint with five minutes
-# of certified-bound search, not at its URDF limits (README.md, "Where it holds").
-crate arm_7dof dob-arm-7dof --qd-max 0.3 --budget 300
+# The 7-joint arm (the Panda): its weighted certificate holds at 0.3 rad/s per joint, not at
+# its URDF limits (README.md, "Where it holds").
+crate arm_7dof dob-arm-7dof --qd-max 0.3

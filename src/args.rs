@@ -130,11 +130,12 @@ pub struct RegionArgs {
     /// The controller rate, Hz.
     #[arg(long, value_name = "HZ", allow_hyphen_values = true)]
     pub rate: Option<f64>,
-    /// Seconds for the certified bounds and the certificate's search.
+    /// Box evaluations for the certified bounds and the certificate's search together: a count
+    /// of work, never a time, so the same inputs give the same design on any machine.
     #[arg(
         long,
-        value_name = "S",
-        default_value_t = 60.0,
+        value_name = "BOXES",
+        default_value_t = 20000.0,
         allow_hyphen_values = true
     )]
     pub budget: f64,

@@ -93,13 +93,13 @@ pub fn check_rate(rate: f64) -> Result<f64, CliError> {
     }
 }
 
-/// `--budget S`: positive and finite.
-pub fn budget(seconds: f64) -> Result<std::time::Duration, CliError> {
-    if seconds.is_finite() && seconds > 0.0 {
-        Ok(std::time::Duration::from_secs_f64(seconds))
+/// `--budget BOXES`: a positive whole number of box evaluations.
+pub fn budget(boxes: f64) -> Result<usize, CliError> {
+    if boxes.is_finite() && boxes >= 1.0 && boxes.fract() == 0.0 && boxes <= 1e15 {
+        Ok(boxes as usize)
     } else {
         Err(CliError::new(format!(
-            "--budget {seconds}: expected a positive number of seconds"
+            "--budget {boxes}: expected a positive whole number of boxes"
         )))
     }
 }

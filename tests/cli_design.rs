@@ -248,7 +248,7 @@ fn bad_design_flags_are_one_sentence_with_exit_2_and_write_nothing() {
         ),
         (
             &["--budget", "-1"],
-            "--budget -1: expected a positive number of seconds".to_string(),
+            "--budget -1: expected a positive whole number of boxes".to_string(),
         ),
         (
             &["--ref-q-margin", "0.5"],

@@ -4,8 +4,10 @@
 //! section headers, and its link-time no-panic proof built for every crate of `generated/`.
 //!
 //! Prerequisites (README): the target (`rustup target add thumbv7em-none-eabihf`) and QEMU
-//! (`qemu-system-arm`, Debian package `qemu-system-arm`). Without them these tests fail; they
-//! never skip.
+//! (`qemu-system-arm`, Debian package `qemu-system-arm`). A machine with only cargo has neither,
+//! so these tests are opt-in: `cargo test --workspace` lists them as ignored, with the reason,
+//! and `cargo test --test firmware -- --ignored` runs them (`.ci/run` installs both and does).
+//! Once asked for, they fail when a prerequisite is missing; they never skip.
 
 use object::{Object, ObjectSection, SectionFlags, SectionKind};
 use std::io::Read;
@@ -202,6 +204,7 @@ fn host<T: dob_scara::Real>(precision: &str, bits: impl Fn(T) -> u64) -> Vec<Pri
 /// operation rounds identically and the torques must agree bit for bit: any difference is a
 /// real divergence (a different compiler transformation, a different libm), not round-off.
 #[test]
+#[ignore = "needs the thumbv7em-none-eabihf target and qemu-system-arm: cargo test --test firmware -- --ignored"]
 fn the_firmware_prints_the_torques_the_host_computes_bit_for_bit() {
     built();
     let (out, success) = run_on_qemu(&binary("dob-firmware-example"));
@@ -237,6 +240,7 @@ fn the_firmware_prints_the_torques_the_host_computes_bit_for_bit() {
 /// known only up to its change over one period, so after 3 s (many observer time constants)
 /// the estimate of step k must be within |d1|·h of τd(t_k).
 #[test]
+#[ignore = "needs the thumbv7em-none-eabihf target and qemu-system-arm: cargo test --test firmware -- --ignored"]
 fn the_scenario_estimates_the_ramp_disturbance() {
     let samples = host::<f64>("f64", f64::to_bits);
     let last = samples.last().expect("samples");
@@ -257,6 +261,7 @@ fn the_scenario_estimates_the_ramp_disturbance() {
 
 /// The firmware's period is the design's: the certificate holds at that rate only (§7).
 #[test]
+#[ignore = "needs the thumbv7em-none-eabihf target and qemu-system-arm: cargo test --test firmware -- --ignored"]
 fn the_firmware_runs_at_the_designed_rate() {
     let text = std::fs::read_to_string(root().join("generated/scara/DESIGN.json"))
         .expect("the SCARA's design record");
@@ -268,6 +273,7 @@ fn the_firmware_runs_at_the_designed_rate() {
 /// Flash bytes: every allocated section with contents in the file (the vector table, code,
 /// read-only data and the initial values of .data, which the start-up code copies to RAM).
 #[test]
+#[ignore = "needs the thumbv7em-none-eabihf target and qemu-system-arm: cargo test --test firmware -- --ignored"]
 fn the_firmware_reports_its_flash_size() {
     built();
     let bytes = std::fs::read(binary("dob-firmware-example")).expect("the firmware's ELF");
@@ -290,6 +296,7 @@ fn the_firmware_reports_its_flash_size() {
 
 /// Every crate of `generated/` has its no-panic binary, and it linked (the shared build).
 #[test]
+#[ignore = "needs the thumbv7em-none-eabihf target and qemu-system-arm: cargo test --test firmware -- --ignored"]
 fn every_emitted_crate_has_a_no_panic_proof() {
     built();
     for entry in std::fs::read_dir(root().join("generated")).expect("generated/") {

@@ -46,7 +46,7 @@ fn sim(c: &mut Criterion) {
     // The 7-DOF design at its URDF limits does not certify; its gains are simulated all the same
     // (as `dob simulate` does). 10 s of certified-bound search is plenty for the gains.
     let arm = DesignSettings {
-        budget: Duration::from_secs(10),
+        budget: 50_000,
         ..DesignSettings::default()
     };
     bench_comparison(c, "arm_7dof", arm, "arm_7dof_payload");

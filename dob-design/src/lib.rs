@@ -35,6 +35,8 @@ pub mod design;
 pub mod dynamics;
 pub mod expr;
 pub mod gains;
+#[cfg(not(feature = "openblas"))]
+mod lapack;
 pub mod rbd;
 pub mod region;
 pub mod robot;

@@ -18,13 +18,12 @@ use dob_design::rbd;
 use dob_design::region::{Region, RegionSettings, SpeedLimits};
 use dob_design::robot::{load_str, Robot, Selection};
 use nalgebra::{DMatrix, Vector3};
-use std::time::Duration;
 
 fn gravity() -> Vector3<f64> {
     Vector3::new(0.0, 0.0, -9.81)
 }
 
-fn bounds(robot: &Robot, region: Region, budget: Duration) -> RegionBounds {
+fn bounds(robot: &Robot, region: Region, budget: usize) -> RegionBounds {
     // Planned for the paper structure, whose certificate searches nothing: the whole budget goes
     // to the bounds.
     Analysis::new(
@@ -97,7 +96,7 @@ fn random_state(rng: &mut Rng, region: &Region) -> (Vec<f64>, Vec<f64>) {
 fn certified_bounds_hold_at_random_states_of_random_robots() {
     for seed in 0..16u64 {
         let (robot, region) = limited_random_robot(9100 + seed, 1 + (seed as usize % 4));
-        let b = bounds(&robot, region.clone(), Duration::from_secs(4));
+        let b = bounds(&robot, region.clone(), 20_000);
         let all = [
             ("Mm", &b.m_eig_min),
             ("MM", &b.m_eig_max),
@@ -179,7 +178,7 @@ fn a_range_of_more_than_a_turn_gives_the_extremes_of_one() {
     let mut robot = example("planar_2link");
     robot.joints[1].limits.position = Some((-7.5, 2.0));
     let region = Region::new(&robot, &RegionSettings::default()).expect("a region");
-    let b = bounds(&robot, region, Duration::from_secs(20));
+    let b = bounds(&robot, region, 100_000);
     let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
     for k in 0..=20_000 {
         let q2 = -std::f64::consts::PI + std::f64::consts::TAU * k as f64 / 20_000.0;
@@ -259,7 +258,7 @@ fn certified_bounds_of_the_two_link_arm_are_within_tolerance_of_a_scan() {
         ..RegionSettings::default()
     };
     let region = Region::new(&robot, &settings).expect("region");
-    let b = bounds(&robot, region, Duration::from_secs(20));
+    let b = bounds(&robot, region, 100_000);
     let pi = std::f64::consts::PI;
     assert_tight("2-link", &b, &scan_q2(&robot, (-pi, pi), 0.5, 2000));
 }
@@ -273,7 +272,7 @@ fn certified_bounds_of_the_scara_are_within_tolerance_of_a_scan() {
     };
     let region = Region::new(&robot, &settings).expect("region");
     let q2 = region.q_box()[1];
-    let b = bounds(&robot, region, Duration::from_secs(20));
+    let b = bounds(&robot, region, 100_000);
     assert_tight("SCARA", &b, &scan_q2(&robot, (q2.lo, q2.hi), 2.0, 2000));
 }
 

@@ -354,7 +354,6 @@ fn settings(tolerance: f64) -> SearchSettings {
         tolerance,
         absolute: 0.0,
         max_boxes: 20_000,
-        deadline: None,
         seed: None,
         decide: None,
     }

@@ -17,11 +17,9 @@ use dob_design::rbd;
 use dob_design::region::{Region, RegionSettings, SpeedLimits};
 use dob_design::robot::Robot;
 use nalgebra::{DMatrix, Vector3};
-use std::time::Duration;
 
-/// The certificate's search budget: far more than the small robots here need, so no result
-/// depends on the machine's speed.
-const BUDGET: Duration = Duration::from_secs(60);
+/// The certificate's search budget, in boxes: far more than the small robots here need.
+const BUDGET: usize = 300_000;
 
 fn gravity() -> Vector3<f64> {
     Vector3::new(0.0, 0.0, -9.81)

@@ -14,7 +14,6 @@ use dob_design::design::{design, Design, DesignError, DesignSettings};
 use dob_design::gains::weighted::{WeightedError, WeightedInfo};
 use dob_design::gains::{GainNeed, InfeasibleBy};
 use dob_design::region::{RegionSettings, SpeedLimits};
-use std::time::Duration;
 
 fn scara_at(rate_hz: f64, qd_max: f64) -> Result<Design, DesignError> {
     let mut settings = DesignSettings {
@@ -22,7 +21,7 @@ fn scara_at(rate_hz: f64, qd_max: f64) -> Result<Design, DesignError> {
             qd_max: SpeedLimits::All(qd_max),
             ..RegionSettings::default()
         },
-        budget: Duration::from_secs(5),
+        budget: 20_000,
         ..DesignSettings::default()
     };
     settings.synthesis.rate_hz = rate_hz;

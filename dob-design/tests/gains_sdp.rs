@@ -387,9 +387,11 @@ fn solving_the_same_problem_twice_gives_bit_identical_results() {
     assert_eq!(first.objective.to_bits(), second.objective.to_bits());
 }
 
+#[cfg(feature = "openblas")]
 const BITS_LINE: &str = "scara bits:";
 
 /// Run by [`the_bits_do_not_depend_on_the_number_of_blas_threads`] in a child process.
+#[cfg(feature = "openblas")]
 #[test]
 #[ignore = "a helper: run in a child process by the_bits_do_not_depend_on_the_number_of_blas_threads"]
 fn print_the_scara_bits() {
@@ -397,7 +399,9 @@ fn print_the_scara_bits() {
 }
 
 /// OpenBLAS's threaded kernels change the last bits with the number of threads; a child
-/// process told to use one thread must agree with this one (which would use all cores).
+/// process told to use one thread must agree with this one (which would use all cores). The
+/// default build's LAPACK has no threads.
+#[cfg(feature = "openblas")]
 #[test]
 fn the_bits_do_not_depend_on_the_number_of_blas_threads() {
     let output = std::process::Command::new(std::env::current_exe().unwrap())

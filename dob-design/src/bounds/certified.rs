@@ -1,11 +1,12 @@
 //! The five bounds of controller.md §5 over R, certified by branch and bound and reported
 //! beside their sampled estimates.
 //!
-//! Each bound runs its own [`search`] to a relative tolerance; all of them share one time
-//! budget, handed out by [`BudgetWeights`]: each search gets the part of what is left that its
-//! weight is of the weights still to come (its own, the later bounds' and the work after the
-//! bounds that the same budget must leave time for), so time one search does not use goes to
-//! the later ones. A bound whose search stopped on the budget is still sound (the worst bound
+//! Each bound runs its own [`search`] to a relative tolerance; all of them share one budget of
+//! box evaluations, handed out by [`BudgetWeights`]: each search gets the part of what is left
+//! that its weight is of the weights still to come (its own, the later bounds' and the work
+//! after the bounds that the same budget must leave boxes for), so boxes one search does not
+//! use go to the later ones. The budget is a count, never a time, so the bounds are the same
+//! on any machine. A bound whose search stopped on the budget is still sound (the worst bound
 //! over a cover of R), only further from its sampled value; the [`Bound`] says so.
 //!
 //! The sampled value of each bound is the better of the estimate of [`super::sampled`]
@@ -23,7 +24,6 @@ use super::Sense;
 use crate::expr::Interval;
 use crate::region::Region;
 use crate::robot::{Coord, Robot};
-use std::time::{Duration, Instant};
 
 /// A certified bound beside its sampled estimate.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
@@ -37,8 +37,6 @@ pub struct Bound {
     pub boxes: usize,
     /// Whether the relative gap reached the tolerance before the budget ran out.
     pub converged: bool,
-    /// Whether the time budget stopped the search (results may then differ from run to run).
-    pub timed_out: bool,
 }
 
 impl Bound {
@@ -68,13 +66,13 @@ pub struct RegionBounds {
     pub minv_dot_norm_max: Bound,
 }
 
-/// How one time budget is shared between the five searches and the work after them (module
+/// How one budget of boxes is shared between the five searches and the work after them (module
 /// documentation): non-negative weights, not all zero.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BudgetWeights {
     /// Mm, MM, CM, max ‖Ṁ‖₂ and δ, in the order the searches run.
     pub bounds: [f64; 5],
-    /// The work after the bounds that the budget must leave time for.
+    /// The work after the bounds that the budget must leave boxes for.
     pub after: f64,
 }
 
@@ -101,21 +99,18 @@ impl BudgetWeights {
 pub struct BoundSettings {
     /// Relative gap at which a search stops.
     pub tolerance: f64,
-    /// Boxes per search at most.
-    pub max_boxes: usize,
-    /// Time for the five searches and the work after them together.
-    pub budget: Duration,
+    /// Box evaluations for the five searches and the work after them together.
+    pub budget: usize,
     /// How the budget is shared.
     pub weights: BudgetWeights,
 }
 
 impl Default for BoundSettings {
-    /// 1 % gap, 1 000 000 boxes per bound, 60 s in all, in equal shares.
+    /// 1 % gap, 60 000 boxes in all, in equal shares.
     fn default() -> BoundSettings {
         BoundSettings {
             tolerance: 0.01,
-            max_boxes: 1_000_000,
-            budget: Duration::from_secs(60),
+            budget: 60_000,
             weights: BudgetWeights::EQUAL,
         }
     }
@@ -267,16 +262,15 @@ pub fn certified_bounds(
             sampled.minv_dot_norm_max.value,
         ),
     ];
-    let start = Instant::now();
     let mut results: Vec<Bound> = Vec::with_capacity(jobs.len());
+    let mut left = settings.budget;
     for (k, (name, objective, sense, estimate)) in jobs.into_iter().enumerate() {
-        let left = settings.budget.saturating_sub(start.elapsed());
-        let share = left.mul_f64(settings.weights.share(k));
+        // At least one box: the root's bound, which every search needs.
+        let share = ((left as f64 * settings.weights.share(k)) as usize).max(1);
         let search_settings = SearchSettings {
             tolerance: settings.tolerance,
             absolute: 0.0,
-            max_boxes: settings.max_boxes,
-            deadline: Some(Instant::now() + share),
+            max_boxes: share,
             seed: Some(estimate),
             decide: None,
         };
@@ -293,8 +287,8 @@ pub fn certified_bounds(
             sampled: r.sampled,
             boxes: r.boxes,
             converged: r.converged,
-            timed_out: r.timed_out,
         });
+        left = left.saturating_sub(r.boxes);
     }
     RegionBounds {
         m_eig_min: results[0],

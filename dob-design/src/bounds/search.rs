@@ -8,20 +8,20 @@
 //! wide, the one the objective suggests) until
 //! * the worst certified bound is within the relative `tolerance` of the best sampled value,
 //!   i.e. the certified extremum is known to that precision (`converged`);
-//! * or the box or time budget is spent: the certified bound is then the worst bound in the
-//!   queue, still sound, only looser.
+//! * or the box budget is spent: the certified bound is then the worst bound in the queue,
+//!   still sound, only looser.
 //!
 //! The certified result is always the worst bound over a cover of the root box, so it is sound
 //! whenever it stops. Boxes are split in batches of fixed size whose children are evaluated in
 //! parallel (rayon) and queued in order, so the result is the same on any number of threads.
-//! Only the time budget can make two runs differ; the result says whether it was hit.
+//! The budget is a count of boxes, never a time: the same search gives the same result on any
+//! machine, however fast.
 
 use super::forms::QBox;
 pub use super::Sense;
 use rayon::prelude::*;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
-use std::time::Instant;
 
 /// The result of a [`BoxObjective`] on one box.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -84,8 +84,6 @@ pub struct SearchSettings {
     pub absolute: f64,
     /// Evaluated boxes at most.
     pub max_boxes: usize,
-    /// Wall-clock limit.
-    pub deadline: Option<Instant>,
     /// A value known to be attained somewhere in the root box (a sampled estimate), which the
     /// best sampled value starts from.
     pub seed: Option<f64>,
@@ -111,8 +109,6 @@ pub struct SearchResult {
     /// Whether the gap reached the tolerance (or, when deciding a threshold, whether the
     /// threshold was proven); otherwise the budget ran out first.
     pub converged: bool,
-    /// Whether the time limit stopped it (the only source of run-to-run differences).
-    pub timed_out: bool,
 }
 
 /// Boxes split per round; their children are evaluated in parallel.
@@ -188,7 +184,6 @@ pub fn search(
         at: at.clone(),
         boxes: 1,
         converged: false,
-        timed_out: false,
     };
     loop {
         let worst = heap.peek().expect("the queue always covers the root box");
@@ -211,10 +206,6 @@ pub fn search(
             }
         }
         if result.boxes >= settings.max_boxes {
-            break;
-        }
-        if settings.deadline.is_some_and(|d| Instant::now() >= d) {
-            result.timed_out = true;
             break;
         }
         let mut parents = Vec::with_capacity(BATCH);
@@ -326,7 +317,6 @@ mod tests {
             tolerance,
             absolute: 0.0,
             max_boxes,
-            deadline: None,
             seed: None,
             decide: None,
         }
@@ -351,7 +341,7 @@ mod tests {
     fn a_box_budget_stops_it_soundly() {
         let root = QBox::new(vec![-1.0, -1.0], vec![2.0, 1.0]);
         let r = search(&Paraboloid, root, Sense::Max, &settings(1e-12, 17), &|_| {});
-        assert!(!r.converged && !r.timed_out);
+        assert!(!r.converged);
         assert!(r.boxes >= 17 && r.boxes < 17 + 2 * BATCH);
         assert!(r.certified >= 1.0, "sound even when stopped early: {r:?}");
     }

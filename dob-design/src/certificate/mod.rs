@@ -35,24 +35,19 @@ use crate::bounds::forms::BoundForms;
 use crate::controller::{Gains, Structure};
 use crate::region::Region;
 use crate::robot::Robot;
-use std::time::Duration;
 
 /// How hard the certificate works on the conditions that need a search of R.
 #[derive(Clone, Copy, Debug)]
 pub struct CertificateSettings {
-    /// Time for the search of the weighted observer condition.
-    pub budget: Duration,
-    /// Boxes for that search at most.
-    pub max_boxes: usize,
+    /// Box evaluations for the search of the weighted observer condition: a count, never a
+    /// time, so that whether a certificate holds does not depend on the machine's speed.
+    pub budget: usize,
 }
 
 impl Default for CertificateSettings {
-    /// 30 s and 1 000 000 boxes.
+    /// 30 000 boxes.
     fn default() -> CertificateSettings {
-        CertificateSettings {
-            budget: Duration::from_secs(30),
-            max_boxes: 1_000_000,
-        }
+        CertificateSettings { budget: 30_000 }
     }
 }
 

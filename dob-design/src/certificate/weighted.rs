@@ -28,7 +28,6 @@ use crate::bounds::taylor_model::ObserverCondition;
 use crate::bounds::Sense;
 use crate::expr::Interval;
 use nalgebra::DMatrix;
-use std::time::Instant;
 
 /// The weighted structure's [`Conditions`].
 pub struct Weighted;
@@ -64,6 +63,8 @@ pub struct ObserverTerms {
     pub nu: f64,
     pub nu_sampled: f64,
     pub at: Vec<f64>,
+    /// The boxes the search of ν evaluated.
+    pub boxes: usize,
 }
 
 /// The search of ν over R (module documentation).
@@ -80,60 +81,48 @@ pub fn observer_terms(inputs: &Inputs) -> ObserverTerms {
         matrix: RateMatrix::WeightedMassRate(t.clone()),
         qd_max,
     };
-    let start = Instant::now();
-    let budget = inputs.settings.budget;
     // ‖TṀT‖ ≤ 2ν: stop once ν is proven below 95 % of 1 − η, or refuted above it.
     let threshold = 2.0 * one_minus_eta * 0.95;
     let settings = SearchSettings {
         tolerance: 0.05,
         absolute: 0.0,
-        max_boxes: inputs.settings.max_boxes.min(NORM_BOXES),
-        deadline: Some(start + budget),
+        max_boxes: norm_boxes(inputs.settings.budget),
         seed: None,
         decide: Some(threshold),
     };
-    let root = root_box(inputs.forms, inputs.region);
-    let first = search(&objective, root.clone(), Sense::Max, &settings, &|_| {});
-    let share = budget.mul_f64(NORM_SHARE);
-    let undecided = !first.converged && !first.timed_out && first.sampled <= threshold;
-    // Undecided within its boxes and early: the search again, by time. It splits the same
-    // boxes in the same order, so it is the better result whenever it gets further.
-    let r = if undecided && start.elapsed() < share {
-        let by_time = SearchSettings {
-            max_boxes: inputs.settings.max_boxes,
-            deadline: Some(start + share),
-            ..settings
-        };
-        let again = search(&objective, root, Sense::Max, &by_time, &|_| {});
-        if again.boxes > first.boxes {
-            again
-        } else {
-            first
-        }
-    } else {
-        first
-    };
+    let r = search(
+        &objective,
+        root_box(inputs.forms, inputs.region),
+        Sense::Max,
+        &settings,
+        &|_| {},
+    );
     ObserverTerms {
         one_minus_eta,
         nu: (p(r.certified) * p(0.5)).hi,
         nu_sampled: 0.5 * r.sampled,
         at: r.at,
+        boxes: r.boxes,
     }
 }
 
-/// The norm search of ν first runs to [`NORM_BOXES`] boxes, with the certificate's whole
-/// budget as its deadline: a count rather than a time, so that whether the norm bound proves
-/// a robot that needs no more does not depend on the machine's speed (the xArm7's at
-/// 0.15 rad/s needs 2,591 boxes, and with a tenth of the budget alone it had 1,535 in one run
-/// and enough in another, so the same gains held in one run and not in the next; the Panda
-/// with fingers at 0.15 rad/s needs 3,583). When those boxes end early and undecided, it runs
-/// again until [`NORM_SHARE`] of the budget has passed, as much time as it had before it had a
-/// count. What it leaves goes to the Taylor-model decision. The norm bound decides the robots
-/// it can decide within a few thousand boxes; where it cannot, more rarely help (it adds up
-/// the worst velocity directions one by one).
+/// The boxes of the norm search of ν within a certificate's `budget`: [`NORM_BOXES`], or
+/// [`NORM_SHARE`] of the budget when that is more, and never more than the budget. What it
+/// leaves goes to the Taylor-model decisions. The norm bound decides the robots it can decide
+/// within a few thousand boxes; where it cannot, more rarely help (it adds up the worst
+/// velocity directions one by one).
+fn norm_boxes(budget: usize) -> usize {
+    NORM_BOXES
+        .max((budget as f64 * NORM_SHARE) as usize)
+        .min(budget)
+        .max(1)
+}
+
+/// The boxes the norm search of ν may always take: enough for the robots that the norm bound
+/// decides at all.
 const NORM_BOXES: usize = 4096;
 
-/// The share of the certificate's budget the norm search may run to after [`NORM_BOXES`].
+/// The share of the certificate's budget the norm search may take beyond [`NORM_BOXES`].
 const NORM_SHARE: f64 = 0.1;
 
 /// The observer condition's certified value, a lower bound of min over R of
@@ -144,10 +133,11 @@ const NORM_SHARE: f64 = 0.1;
 /// sampled minimum.
 ///
 /// The decisions run at [`THRESHOLDS`] of the sampled minimum in turn, the lowest first: a low
-/// θ needs the fewest boxes, so the condition is proven as soon as it can be, and what time
-/// is left raises the value (and with it ρ). A decision stopped by the deadline still gives a
-/// lower bound (the worst box of its cover), so the value is the largest of them all.
-fn observer_value(inputs: &Inputs, terms: &ObserverTerms, deadline: Instant) -> (f64, f64) {
+/// θ needs the fewest boxes, so the condition is proven as soon as it can be, and the boxes
+/// left raise the value (and with it ρ). Each decision gets what the norm search and the
+/// decisions before it left of the certificate's budget. A decision stopped by its boxes still
+/// gives a lower bound (the worst box of its cover), so the value is the largest of them all.
+fn observer_value(inputs: &Inputs, terms: &ObserverTerms) -> (f64, f64) {
     let p = Interval::point;
     let by_norm = (p(terms.one_minus_eta) - p(terms.nu)).lo;
     let sampled = terms.one_minus_eta - terms.nu_sampled;
@@ -159,7 +149,11 @@ fn observer_value(inputs: &Inputs, terms: &ObserverTerms, deadline: Instant) -> 
     let (alpha_l, scaling) = (g.l() * g.alpha(), observer_scaling(inputs));
     let root = root_box(inputs.forms, inputs.region);
     let (mut value, mut worst) = (by_norm, sampled);
+    let mut left = inputs.settings.budget.saturating_sub(terms.boxes);
     for fraction in THRESHOLDS {
+        if left == 0 {
+            break;
+        }
         let theta = fraction * sampled;
         let Ok(objective) = ObserverCondition::new(
             inputs.forms,
@@ -174,15 +168,15 @@ fn observer_value(inputs: &Inputs, terms: &ObserverTerms, deadline: Instant) -> 
         let settings = SearchSettings {
             tolerance: 0.0,
             absolute: 0.0,
-            max_boxes: inputs.settings.max_boxes,
-            deadline: Some(deadline),
+            max_boxes: left,
             seed: None,
             decide: Some(theta),
         };
         let r = search(&objective, root.clone(), Sense::Min, &settings, &|_| {});
         value = value.max(r.certified);
         worst = worst.min(r.sampled);
-        if !r.converged || Instant::now() >= deadline {
+        left = left.saturating_sub(r.boxes);
+        if !r.converged {
             break;
         }
     }
@@ -197,9 +191,8 @@ const MODEL_ORDER: usize = 4;
 
 impl Conditions for Weighted {
     fn conditions(&self, inputs: &Inputs) -> Vec<Condition> {
-        let start = Instant::now();
         let o = observer_terms(inputs);
-        let (lmi, sampled) = observer_value(inputs, &o, start + inputs.settings.budget);
+        let (lmi, sampled) = observer_value(inputs, &o);
         vec![
             Condition::new(
                 ConditionName::TrackingBlock,

@@ -32,7 +32,6 @@ use crate::gains::{Infeasible, SynthesisSettings};
 use crate::region::{Region, RegionError, RegionSettings};
 use crate::robot::Robot;
 use nalgebra::Vector3;
-use std::time::{Duration, Instant};
 
 /// Everything a design is asked for.
 #[derive(Clone, Debug)]
@@ -41,21 +40,22 @@ pub struct DesignSettings {
     pub synthesis: SynthesisSettings,
     pub region: RegionSettings,
     pub gravity: Vector3<f64>,
-    /// Time for the certified bounds and the certificate's search of R, together.
-    pub budget: Duration,
+    /// Box evaluations for the certified bounds and the certificate's search of R, together:
+    /// a count, never a time, so that the same inputs give the same design on any machine.
+    pub budget: usize,
     /// Sampled positions of the §7 checks and of the effort estimate.
     pub check_samples: usize,
 }
 
 impl Default for DesignSettings {
-    /// Weighted, 1 kHz, diagonal gains, URDF limits, 60 s, 24 check positions.
+    /// Weighted, 1 kHz, diagonal gains, URDF limits, 60 000 boxes, 24 check positions.
     fn default() -> DesignSettings {
         DesignSettings {
             structure: Structure::Weighted,
             synthesis: SynthesisSettings::default(),
             region: RegionSettings::default(),
             gravity: Vector3::new(0.0, 0.0, -9.81),
-            budget: Duration::from_secs(60),
+            budget: 60_000,
             check_samples: 24,
         }
     }
@@ -109,8 +109,8 @@ pub struct Analysis {
     pub bounds: RegionBounds,
     pub states: Vec<SampledState>,
     pub requirements: Requirements,
-    /// The time the certified bounds took, which the certificate's search has less.
-    pub bounds_time: Duration,
+    /// The boxes the certified bounds evaluated, which the certificate's search has less.
+    pub bounds_boxes: usize,
 }
 
 /// How the budget is shared between the certified bounds and the certificate's search, for
@@ -172,7 +172,7 @@ impl Sampled {
         self,
         robot: &Robot,
         structure: Structure,
-        budget: Duration,
+        budget: usize,
         progress: &dyn Fn(Progress),
     ) -> Analysis {
         progress(Progress::Step("certified bounds"));
@@ -183,7 +183,6 @@ impl Sampled {
         };
         let floor = mass_floor(robot, &self.region);
         let ceiling = mass_ceiling(robot, &self.region);
-        let start = Instant::now();
         let bounds = certified_bounds(
             &self.forms,
             floor,
@@ -195,7 +194,16 @@ impl Sampled {
         );
         Analysis {
             requirements: requirements(&bounds),
-            bounds_time: start.elapsed(),
+            bounds_boxes: [
+                bounds.m_eig_min,
+                bounds.m_eig_max,
+                bounds.c_norm_max,
+                bounds.mdot_norm_max,
+                bounds.minv_dot_norm_max,
+            ]
+            .iter()
+            .map(|b| b.boxes)
+            .sum(),
             region: self.region,
             forms: self.forms,
             bounds,
@@ -212,7 +220,7 @@ impl Analysis {
         region: Region,
         gravity: &Vector3<f64>,
         structure: Structure,
-        budget: Duration,
+        budget: usize,
         check_samples: usize,
         progress: &dyn Fn(Progress),
     ) -> Analysis {
@@ -227,11 +235,10 @@ impl Analysis {
         robot: &Robot,
         gains: &Gains,
         rate_hz: f64,
-        budget: Duration,
+        budget: usize,
     ) -> Certificate {
         let settings = CertificateSettings {
-            budget: budget.saturating_sub(self.bounds_time),
-            ..CertificateSettings::default()
+            budget: budget.saturating_sub(self.bounds_boxes),
         };
         let inputs = Inputs {
             robot,

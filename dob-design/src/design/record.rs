@@ -3,7 +3,8 @@
 //!
 //! Matrices are full n×n row lists, even when diagonal; `null` marks a continuous joint's
 //! missing position limits. The same inputs give a byte-identical record: no times, no
-//! host-dependent values (unless the time budget cut a search short, which the bounds say).
+//! host-dependent values (every search is limited by a count of boxes, and the semidefinite
+//! programmes run on dob's deterministic LAPACK unless built with the `openblas` feature).
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
@@ -155,7 +156,6 @@ pub struct BoundRecord {
     pub gap: f64,
     pub boxes: usize,
     pub converged: bool,
-    pub timed_out: bool,
 }
 
 /// `bounds`: the five bounds of controller.md §5 over R.
@@ -396,7 +396,6 @@ impl BoundRecord {
             gap: b.gap(),
             boxes: b.boxes,
             converged: b.converged,
-            timed_out: b.timed_out,
         }
     }
 }

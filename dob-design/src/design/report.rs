@@ -87,8 +87,6 @@ pub fn report(record: &DesignRecord) -> String {
             x.boxes,
             if x.converged {
                 "yes"
-            } else if x.timed_out {
-                "no (time budget)"
             } else {
                 "no (box budget)"
             }

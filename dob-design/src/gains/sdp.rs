@@ -27,15 +27,21 @@
 //! the LMI to hold (the certificate) must verify it themselves, rigorously.
 //!
 //! Determinism. Clarabel runs single-threaded here (its direct LDL solver, no threaded KKT
-//! backend) and so does OpenBLAS (`single_threaded_blas`); chordal decomposition is switched
-//! off because its clique merging iterates hash maps, and dob's LMIs are small dense blocks
-//! that it would not split anyway. There is no time limit. The same problem gives
-//! bit-identical results on a machine; OpenBLAS picks its kernels by CPU, so another CPU may
+//! backend); chordal decomposition is switched off because its clique merging iterates hash
+//! maps, and dob's LMIs are small dense blocks that it would not split anyway. There is no
+//! time limit. The BLAS/LAPACK routines of its PSD cones are by default dob-design's own
+//! (the `lapack` module: sequential scalar code, no threads, no kernels chosen by CPU), so the
+//! same problem gives the same bits on every x86-64 machine with the same C library (libm's
+//! `hypot`, `exp`, `log`, `pow` are the only functions not in Rust). With the `openblas`
+//! feature they are the system OpenBLAS's, run on one thread (`single_threaded_blas`):
+//! bit-identical on a machine, but OpenBLAS picks its kernels by CPU, so another CPU may
 //! differ in the last bits.
 
 use std::collections::BTreeMap;
+#[cfg(feature = "openblas")]
 use std::ffi::c_int;
 use std::fmt;
+#[cfg(feature = "openblas")]
 use std::sync::Once;
 
 use clarabel::algebra::CscMatrix;
@@ -43,8 +49,10 @@ use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, S
 use nalgebra::DMatrix;
 // Links the system OpenBLAS/LAPACK that Clarabel's PSD cone calls (eigen- and singular value
 // decompositions of the cone's blocks).
+#[cfg(feature = "openblas")]
 use openblas_src as _;
 
+#[cfg(feature = "openblas")]
 extern "C" {
     /// OpenBLAS's own setting of its thread pool (cblas.h).
     fn openblas_set_num_threads(num_threads: c_int);
@@ -54,12 +62,17 @@ extern "C" {
 /// the number of threads, so results would change with the machine's core count (and with
 /// `OPENBLAS_NUM_THREADS`); dob's blocks are far too small to gain from threads anyway, and
 /// parallel work in dob runs whole solves side by side.
+#[cfg(feature = "openblas")]
 fn single_threaded_blas() {
     static ONCE: Once = Once::new();
     // SAFETY: a plain setter of OpenBLAS's global thread count, called once, before dob makes
     // its first BLAS call through Clarabel.
     ONCE.call_once(|| unsafe { openblas_set_num_threads(1) });
 }
+
+/// dob-design's own BLAS/LAPACK routines have no threads to set.
+#[cfg(not(feature = "openblas"))]
+fn single_threaded_blas() {}
 
 /// The relative feasibility and duality-gap tolerance the solver stops at (Clarabel's
 /// default, set explicitly so that this constant is what is used).

@@ -1790,7 +1790,7 @@ mod reference {
             (0..DOF).map(|i| (q[i] - hold[i]).powi(2)).sum::<f64>().sqrt()
         };
         let start = error(&q);
-        let steps = (13.381283051804438 / h) as usize;
+        let steps = (13.381283522448838 / h) as usize;
         for _ in 0..steps {
             let tau = controller.step(&q, &qd, &reference);
             let sub = 4;

@@ -278,7 +278,7 @@ mod reference {
             (0..DOF).map(|i| (q[i] - hold[i]).powi(2)).sum::<f64>().sqrt()
         };
         let start = error(&q);
-        let steps = (0.6652248090350288 / h) as usize;
+        let steps = (0.665224809040078 / h) as usize;
         for _ in 0..steps {
             let tau = controller.step(&q, &qd, &reference);
             let sub = 4;
