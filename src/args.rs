@@ -99,6 +99,8 @@ pub struct ModelArgs {
 pub enum StructureArg {
     /// The inertia-weighted observer of controller.md §6b (the default).
     Weighted,
+    /// The momentum structure of controller.md §6c.
+    Momentum,
     /// The paper's observer and conditions (27a–c), controller.md §5.
     Paper,
 }
@@ -157,9 +159,19 @@ pub struct DesignFlags {
     /// The observer structure and its certificate.
     #[arg(long, value_enum, default_value = "weighted")]
     pub structure: StructureArg,
-    /// How K1 and L are parametrised (the paper structure's are scalar).
+    /// How K1 and L are parametrised (the weighted structure; the paper's are scalar).
     #[arg(long, value_enum, default_value = "diagonal")]
     pub gain_form: GainFormArg,
+    /// The momentum structure's observer rates aᵢ, s⁻¹: one for every joint or one per joint
+    /// (default: a quarter of the rate, h·aᵢ = ¼; bᵢ = aᵢ²/4).
+    #[arg(long, value_name = "A|A1,A2,..", allow_hyphen_values = true)]
+    pub observer_rate: Option<String>,
+    /// The momentum structure's velocity-loop rate k1, s⁻¹ (default: a quarter of the rate).
+    #[arg(long, value_name = "K", allow_hyphen_values = true)]
+    pub velocity_rate: Option<f64>,
+    /// The momentum structure's position-loop rate, Λ = L·I, s⁻¹ (default: 0.02 × the rate).
+    #[arg(long, value_name = "L", allow_hyphen_values = true)]
+    pub position_rate: Option<f64>,
     #[command(flatten)]
     pub region: RegionArgs,
 }

@@ -197,7 +197,7 @@ fn bad_gains_files_are_one_sentence_with_exit_2() {
     assert_error(
         &certify(&p),
         &format!(
-            "{}: key 'structure': 'fast' is neither 'weighted' nor 'paper'",
+            "{}: key 'structure': 'fast' is none of 'momentum', 'weighted', 'paper'",
             p.display()
         ),
     );
@@ -428,4 +428,76 @@ fn design_stats_time_every_step() {
     // Each printed time is rounded to 1 ms.
     assert!((sum - total[0].1).abs() <= 0.0005 * rows.len() as f64);
     assert!(parts.iter().all(|(_, s)| *s >= 0.0));
+}
+
+/// `dob generate --structure momentum` writes the momentum crate (controller.md §6c, §7): the
+/// gains of (2m), (4m), the dynamics functions p and Cᵀq̇, no L or K2; its record regenerates the
+/// same bytes, and a record whose gains are not of its structure is refused.
+#[test]
+fn generate_writes_a_momentum_crate() {
+    let dir = scratch("generate-momentum");
+    let out_dir = dir.join("crate");
+    let out = dob(&[
+        "generate",
+        TWO_LINK,
+        "--structure",
+        "momentum",
+        "-o",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert_exit(&out, 0);
+    let lib = std::fs::read_to_string(out_dir.join("src/lib.rs")).unwrap();
+    for item in [
+        "pub fn momentum<T: Real>",
+        "pub fn coriolis_transpose<T: Real>",
+        "pub k1: T,",
+        "pub a: [T; DOF],",
+        "pub b: [T; DOF],",
+        "pub fn applied_torque(",
+        "(2m)",
+        "(4m)",
+    ] {
+        assert!(lib.contains(item), "no {item} in the momentum crate");
+    }
+    for absent in [
+        "pub l:",
+        "pub k2:",
+        "pub enum Structure",
+        "fn model_acceleration",
+    ] {
+        assert!(!lib.contains(absent), "{absent} in the momentum crate");
+    }
+    let readme = std::fs::read_to_string(out_dir.join("README.md")).unwrap();
+    assert!(
+        readme.contains("(2m)") && readme.contains("(4m)"),
+        "{readme}"
+    );
+    assert!(!readme.contains("two-stage disturbance observer (momentum"));
+
+    let record = out_dir.join("DESIGN.json");
+    let again = dir.join("again");
+    let out = dob(&[
+        "generate",
+        record.to_str().unwrap(),
+        "-o",
+        again.to_str().unwrap(),
+    ]);
+    assert_exit(&out, 0);
+    assert_eq!(
+        std::fs::read_to_string(again.join("src/lib.rs")).unwrap(),
+        lib
+    );
+
+    let mut mismatched = json(&record);
+    mismatched["structure"] = Value::from("weighted");
+    let bad = dir.join("mismatched.json");
+    std::fs::write(&bad, serde_json::to_string_pretty(&mismatched).unwrap()).unwrap();
+    let out = dob(&[
+        "generate",
+        bad.to_str().unwrap(),
+        "-o",
+        dir.join("bad").to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2), "{}", stderr(&out));
+    assert!(!dir.join("bad").exists());
 }

@@ -111,8 +111,16 @@ fn stats_json_has_the_documented_shape() {
     assert!(json["derive_seconds"].as_f64().unwrap() > 0.0);
     let ops = json["ops"].as_object().unwrap();
     let keys: Vec<&String> = ops.keys().collect();
-    assert_eq!(keys.len(), 5);
-    for quantity in ["M", "C", "G", "tau_ref", "accel"] {
+    assert_eq!(keys.len(), 7);
+    for quantity in [
+        "M",
+        "C",
+        "G",
+        "tau_ref",
+        "accel",
+        "momentum",
+        "coriolis_transpose",
+    ] {
         let c = &ops[quantity];
         let field = |k: &str| c[k].as_u64().unwrap();
         assert_eq!(c.as_object().unwrap().len(), 5, "{quantity}: {c}");

@@ -28,7 +28,7 @@ fn table(readme: &str, caption: &str) -> Vec<Vec<String>> {
         .collect()
 }
 
-/// The operation-count table: each robot's `total` for M, C, G, τ_ref and â as
+/// The operation-count table: each robot's `total` for M, C, G, τ_ref, â, p and Cᵀq̇ as
 /// `dob model --stats --format json` reports them.
 #[test]
 fn the_operation_count_table_matches_dob_model_stats() {
@@ -40,7 +40,17 @@ fn the_operation_count_table_matches_dob_model_stats() {
         let urdf = format!("examples/urdf/{name}.urdf");
         let out = dob(&["model", &urdf, "--stats", "--format", "json"]);
         let stats: Value = serde_json::from_str(&stdout(&out)).unwrap();
-        for (cell, key) in row[2..].iter().zip(["M", "C", "G", "tau_ref", "accel"]) {
+        let keys = [
+            "M",
+            "C",
+            "G",
+            "tau_ref",
+            "accel",
+            "momentum",
+            "coriolis_transpose",
+        ];
+        assert_eq!(row.len(), 2 + keys.len(), "{name}: one column per quantity");
+        for (cell, key) in row[2..].iter().zip(keys) {
             let published: u64 = cell.parse().expect("a count");
             assert_eq!(
                 stats["ops"][key]["total"].as_u64(),

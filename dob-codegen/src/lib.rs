@@ -16,6 +16,8 @@ mod write;
 pub use spec::{valid_name, CrateSpec};
 pub use write::{write, WriteError};
 
+use dob_design::controller::Structure;
+use dob_design::design::record::GainsRecord;
 use std::collections::BTreeMap;
 
 /// Why no crate came out.
@@ -27,15 +29,41 @@ pub enum GenerateError {
     Template(#[from] tera::Error),
     #[error("cannot encode the design record ({0})")]
     Json(#[from] serde_json::Error),
+    #[error("the record's structure '{0}' is none of 'momentum', 'weighted', 'paper'")]
+    UnknownStructure(String),
+    #[error("the record's gains are not in the shape of its {0} structure")]
+    Shape(dob_design::controller::Structure),
 }
 
 /// The files of the crate, by relative path.
 pub fn generate(spec: &CrateSpec) -> Result<BTreeMap<String, String>, GenerateError> {
-    let forms = code::Forms::new(spec);
+    let structure = Structure::from_name(&spec.record.structure)
+        .ok_or_else(|| GenerateError::UnknownStructure(spec.record.structure.clone()))?;
+    let forms = code::Forms::new(spec, structure);
     let mut files = BTreeMap::new();
-    files.insert("src/lib.rs".to_string(), code::library(spec, &forms)?);
-    files.insert("tests/reference.rs".to_string(), code::test_file(spec)?);
-    files.insert("benches/step.rs".to_string(), code::bench_file(spec)?);
+    let library = match (structure, &spec.record.gains) {
+        (Structure::Momentum, GainsRecord::Momentum(g)) => {
+            let n = spec.robot.dof();
+            let (a, b) = (
+                diagonal(&g.A, n).ok_or(GenerateError::Shape(structure))?,
+                diagonal(&g.B, n).ok_or(GenerateError::Shape(structure))?,
+            );
+            code::momentum_library(spec, g, &a, &b, &forms)?
+        }
+        (Structure::Paper | Structure::Weighted, GainsRecord::Observer(g)) => {
+            code::library(spec, structure, g, &forms)?
+        }
+        (_, _) => return Err(GenerateError::Shape(structure)),
+    };
+    files.insert("src/lib.rs".to_string(), library);
+    files.insert(
+        "tests/reference.rs".to_string(),
+        code::test_file(spec, structure)?,
+    );
+    files.insert(
+        "benches/step.rs".to_string(),
+        code::bench_file(spec, structure)?,
+    );
     files.insert("Cargo.toml".to_string(), readme::cargo_toml(spec)?);
     files.insert("README.md".to_string(), readme::readme(spec, &forms)?);
     let mut record = serde_json::to_string_pretty(&spec.record)?;
@@ -43,4 +71,15 @@ pub fn generate(spec: &CrateSpec) -> Result<BTreeMap<String, String>, GenerateEr
     files.insert("DESIGN.json".to_string(), record);
     files.insert("REPORT.md".to_string(), spec.report.clone());
     Ok(files)
+}
+
+/// The diagonal of the n×n matrix `m`, or `None` when `m` is not n×n and diagonal (the
+/// momentum structure's A and B are, controller.md §6c).
+fn diagonal(m: &[Vec<f64>], n: usize) -> Option<Vec<f64>> {
+    let square = m.len() == n && m.iter().all(|row| row.len() == n);
+    let off_zero = m
+        .iter()
+        .enumerate()
+        .all(|(i, row)| row.iter().enumerate().all(|(j, &x)| i == j || x == 0.0));
+    (square && off_zero).then(|| (0..n).map(|i| m[i][i]).collect())
 }

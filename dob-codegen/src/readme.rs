@@ -64,6 +64,19 @@ pub fn readme(spec: &CrateSpec, forms: &Forms) -> Result<String, tera::Error> {
     c.insert("urdf", &spec.urdf_name);
     c.insert("sha", &r.robot.sha256);
     c.insert("structure", &r.structure);
+    let law = if r.structure == dob_design::controller::Structure::Momentum.name() {
+        "the control law (2m) of dob's\ncontroller.md §6c with the generalised-momentum \
+         disturbance observer (4m), driven by the\nmomentum rate (7) and sampled as in §7 \
+         (momentum structure: no M⁻¹, no â)"
+            .to_string()
+    } else {
+        format!(
+            "the control law (2) of dob's\ncontroller.md with the two-stage disturbance \
+             observer ({} structure)",
+            r.structure
+        )
+    };
+    c.insert("law", &law);
     c.insert("dof", &spec.robot.dof());
     c.insert("joints", &r.robot.joints.join(", "));
     c.insert(

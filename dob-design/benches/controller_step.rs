@@ -132,6 +132,18 @@ impl Dynamics for Interpreted {
         let inputs = self.inputs(q, Some(qd), None, Some((tau, tau_hat)));
         self.accel.eval(&inputs).column(0).into_owned()
     }
+
+    /// Cᵀq̇ − G from τ_ref alone: G = τ_ref(q, q̇, 0, 0), column j of C = τ_ref(q, q̇, e_j, 0) − G.
+    fn momentum_bias(&self, q: &[f64], qd: &[f64]) -> DVector<f64> {
+        let zero = vec![0.0; self.dof];
+        let gravity = self.reference_torque(q, qd, &zero, &zero);
+        let coriolis = DMatrix::from_fn(self.dof, self.dof, |i, j| {
+            let mut e = zero.clone();
+            e[j] = 1.0;
+            self.reference_torque(q, qd, &e, &zero)[i] - gravity[i]
+        });
+        coriolis.transpose() * DVector::from_column_slice(qd) - gravity
+    }
 }
 
 fn root() -> PathBuf {
@@ -205,8 +217,8 @@ fn bench_step(c: &mut Criterion) {
     };
     let mut numeric = reference_controller(&record, &robot, numeric);
     let mut interpreted = reference_controller(&record, &robot, Interpreted::new(&robot, &gravity));
-    numeric.reset(&qd).expect("a start");
-    interpreted.reset(&qd).expect("a start");
+    numeric.reset(&q, &qd).expect("a start");
+    interpreted.reset(&q, &qd).expect("a start");
 
     let array = |x: f64| [x; emitted::DOF];
     let emitted_reference = emitted::Reference {

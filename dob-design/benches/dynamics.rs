@@ -82,6 +82,13 @@ fn reference(robot: &Robot, s: &State, quantity: Quantity) -> Numeric {
         Quantity::Gravity => Numeric::Vector(rbd::gravity_torques(robot, &s.q, &gravity())),
         Quantity::TauRef => Numeric::Vector(tau_ref_from_matrices(robot, s)),
         Quantity::Accel => Numeric::Vector(accel(robot, s)),
+        Quantity::Momentum => {
+            Numeric::Vector(rbd::mass_matrix(robot, &s.q) * DVector::from_column_slice(&s.qd))
+        }
+        Quantity::CoriolisTranspose => Numeric::Vector(
+            rbd::coriolis_matrix(robot, &s.q, &s.qd).transpose()
+                * DVector::from_column_slice(&s.qd),
+        ),
     }
 }
 
@@ -127,7 +134,7 @@ fn check_agreement(name: &str, closed: &[f64], numeric: &[f64]) {
     );
 }
 
-/// Everything `ClosedForm` delivers: the derivation and the five lowered quantities.
+/// Everything `ClosedForm` delivers: the derivation and every lowered quantity.
 fn derive_and_lower(robot: &Robot) -> (ClosedForm, Vec<Ir>) {
     let cf = ClosedForm::derive(robot, &gravity());
     let irs = Quantity::ALL.iter().map(|&q| cf.ir(&[q])).collect();

@@ -67,12 +67,12 @@ fn weighted_scara_gains_satisfy_6w_at_dense_states() {
     let n = robot.dof();
     let block = DMatrix::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
         (true, true) => g.epsilon() * g.lambda()[(i, j)],
-        (false, false) => g.gamma() * g.k1()[(i - n, j - n)],
+        (false, false) => g.gamma() * g.observer().expect("observer gains").k1()[(i - n, j - n)],
         _ if i.abs_diff(j) == n => -0.5 * g.epsilon(),
         _ => 0.0,
     });
     assert!(lambda_min(&block) > 0.0);
-    let al = g.l() * g.alpha();
+    let al = g.observer().expect("observer gains").l() * g.alpha();
     for (q, qd) in states(&region, 3000, 11) {
         assert!(region.contains(&q, &qd));
         let m = &al + rbd::mass_matrix_rate(&robot, &q, &qd) * 0.5;
@@ -94,7 +94,7 @@ fn paper_two_link_gains_make_the_form_of_6_negative_at_dense_states() {
         let m = rbd::mass_matrix(&robot, &q);
         let m_inv = m.clone().try_inverse().expect("M is invertible");
         let c = rbd::coriolis_matrix(&robot, &q, &qd);
-        let velocity = &m_inv * (c + g.k1());
+        let velocity = &m_inv * (c + g.observer().expect("observer gains").k1());
         let velocity = (&velocity + velocity.transpose()) * 0.5;
         let first = DMatrix::from_fn(2 * n, 2 * n, |i, j| match (i < n, j < n) {
             (true, true) => eps * g.lambda()[(i, j)],
@@ -103,7 +103,8 @@ fn paper_two_link_gains_make_the_form_of_6_negative_at_dense_states() {
             _ => 0.0,
         });
         let inverse_rate = -(&m_inv * rbd::mass_matrix_rate(&robot, &q, &qd) * &m_inv);
-        let second = &m_inv * g.l() * &m_inv * (alpha * alpha) - inverse_rate * (0.5 * alpha);
+        let second = &m_inv * g.observer().expect("observer gains").l() * &m_inv * (alpha * alpha)
+            - inverse_rate * (0.5 * alpha);
         let state = format!("q = {q:?}, q̇ = {qd:?}");
         assert!(lambda_min(&first) > 0.0, "tracking part at {state}");
         assert!(lambda_min(&second) > 0.0, "observer part at {state}");

@@ -29,7 +29,7 @@ fn the_gain_period_check_finds_a_fast_mode_between_its_states() {
         .map(|s| lightest(&s.mass))
         .fold(f64::INFINITY, f64::min);
     let small = DMatrix::identity(n, n) * 1e-3;
-    let gains = Gains::new(GainValues {
+    let gains = Gains::from_values(GainValues {
         lambda: DMatrix::identity(n, n),
         k1: small.clone(),
         l: DMatrix::identity(n, n) * (0.45 / h * at_states),

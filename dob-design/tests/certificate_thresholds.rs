@@ -54,9 +54,9 @@ fn holds(certificate: &Certificate, name: ConditionName) -> bool {
 fn values(g: &Gains) -> GainValues {
     GainValues {
         lambda: g.lambda().clone(),
-        k1: g.k1().clone(),
-        l: g.l().clone(),
-        k2: g.k2().clone(),
+        k1: g.observer().expect("observer gains").k1().clone(),
+        l: g.observer().expect("observer gains").l().clone(),
+        k2: g.observer().expect("observer gains").k2().clone(),
         gamma: g.gamma(),
         alpha: g.alpha(),
         epsilon: g.epsilon(),
@@ -115,7 +115,7 @@ fn the_observer_lmi_is_refused_below_its_threshold_and_accepted_just_above() {
     let robot = example("scara");
     let analysis = analysis(&robot, 2.0);
     let gains = scara_design(&robot).gains;
-    let al = gains.l() * gains.alpha();
+    let al = gains.observer().expect("observer gains").l() * gains.alpha();
     let e = al.clone().symmetric_eigen();
     let t = &e.eigenvectors
         * DMatrix::from_diagonal(&e.eigenvalues.map(|x| 1.0 / x.sqrt()))
@@ -135,7 +135,7 @@ fn the_observer_lmi_is_refused_below_its_threshold_and_accepted_just_above() {
         let mut v = values(&gains);
         v.l *= s;
         v.k2 *= s * s;
-        Gains::new(v).expect("scaled gains stay valid")
+        Gains::from_values(v).expect("scaled gains stay valid")
     };
     let below = analysis.certify(&robot, &scaled(0.98 * s_lo), 1000.0, BUDGET);
     let above = analysis.certify(&robot, &scaled(1.1 * s_lo), 1000.0, BUDGET);
@@ -201,7 +201,7 @@ impl NormTwo for DMatrix<f64> {
 /// Scalar paper gains: Λ = λI, K1 = k1·I, L = l·I, K2 = ¼l²I, γ = α = 1, ε = 1.
 fn paper_gains(lambda: f64, k1: f64, l: f64) -> Gains {
     let i = DMatrix::<f64>::identity(2, 2);
-    Gains::new(GainValues {
+    Gains::from_values(GainValues {
         lambda: &i * lambda,
         k1: &i * k1,
         l: &i * l,
@@ -272,7 +272,7 @@ fn the_paper_certificate_refuses_a_non_scalar_velocity_gain() {
     let l = 2.0 * s.m_max * s.m_max * s.delta / 2.0;
     let mut v = values(&paper_gains(1.0, k1, l));
     v.k1[(1, 1)] *= 1.5;
-    let c = analysis.certify(&robot, &Gains::new(v).expect("valid"), 1e6, BUDGET);
+    let c = analysis.certify(&robot, &Gains::from_values(v).expect("valid"), 1e6, BUDGET);
     assert!(!holds(&c, ConditionName::ScalarVelocityGain));
     assert!(!c.holds);
 }

@@ -59,7 +59,7 @@ fn modest_gains(robot: &Robot, q0: &[f64], structure: Structure) -> Gains {
     let d = DMatrix::from_diagonal(&rbd::mass_matrix(robot, q0).diagonal());
     let d_inv = DMatrix::from_diagonal(&d.diagonal().map(|x| 1.0 / x));
     let alpha_l = &d * 30.0;
-    Gains::new(GainValues {
+    Gains::from_values(GainValues {
         lambda: DMatrix::identity(n, n) * 5.0,
         k1: &d * 20.0,
         l: alpha_l.clone(),
@@ -275,13 +275,20 @@ fn constant_disturbance_is_estimated_and_the_error_vanishes() {
 fn stage_one_steady_z1(robot: &Robot, gains: &Gains, rate: &DVector<f64>) -> DVector<f64> {
     let m = rbd::mass_matrix(robot, q_end().as_slice());
     let m_inv = m.clone().try_inverse().expect("M invertible");
-    let k1_inv = gains.k1().clone().try_inverse().expect("K1 invertible");
+    let k1_inv = gains
+        .observer()
+        .expect("observer gains")
+        .k1()
+        .clone()
+        .try_inverse()
+        .expect("K1 invertible");
     let w = match gains.structure() {
-        Structure::Paper => DMatrix::identity(2, 2),
         Structure::Weighted => m,
+        Structure::Paper | Structure::Momentum => DMatrix::identity(2, 2),
     };
     let coupling = gains.gamma() / gains.alpha();
-    let rate_matrix = gains.l() * gains.alpha() * m_inv + w * &k1_inv * coupling;
+    let rate_matrix = gains.observer().expect("observer gains").l() * gains.alpha() * m_inv
+        + w * &k1_inv * coupling;
     let tau_tilde = rate_matrix.try_inverse().expect("invertible") * rate;
     let lambda_inv = gains.lambda().clone().try_inverse().expect("Λ invertible");
     -(lambda_inv * k1_inv * tau_tilde)

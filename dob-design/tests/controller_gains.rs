@@ -6,7 +6,7 @@ mod common;
 use common::examples::example;
 use dob_design::controller::{
     Controller, EffortError, EffortLimits, GainMatrix, GainScalar, GainValues, Gains, GainsError,
-    NumericDynamics, Observer, SetupError, Structure, SYMMETRY_TOLERANCE,
+    NumericDynamics, Observer, ObserverGains, SetupError, Structure, SYMMETRY_TOLERANCE,
 };
 use nalgebra::{DMatrix, Vector3};
 
@@ -27,7 +27,7 @@ fn values() -> GainValues {
 #[test]
 fn valid_gains_are_kept_as_given() {
     let v = values();
-    let gains = Gains::new(v.clone()).expect("valid");
+    let gains = ObserverGains::new(v.clone()).expect("valid");
     assert_eq!(gains.dof(), 2);
     assert_eq!(gains.lambda(), &v.lambda);
     assert_eq!(gains.k1(), &v.k1);
@@ -47,7 +47,7 @@ fn nearly_symmetric_gains_are_symmetrised() {
     let mut v = values();
     let skew = 0.1 * SYMMETRY_TOLERANCE * v.k1.amax();
     v.k1[(0, 1)] += skew;
-    let gains = Gains::new(v.clone()).expect("within tolerance");
+    let gains = ObserverGains::new(v.clone()).expect("within tolerance");
     let k1 = gains.k1();
     assert_eq!(k1, &k1.transpose());
     assert!((k1[(0, 1)] - (3.0 + skew / 2.0)).abs() <= f64::EPSILON * 3.0);
@@ -57,7 +57,7 @@ fn nearly_symmetric_gains_are_symmetrised() {
 fn asymmetric_gains_are_refused() {
     let mut v = values();
     v.l[(1, 0)] = -1.0;
-    match Gains::new(v) {
+    match ObserverGains::new(v) {
         Err(GainsError::Asymmetric { matrix, asymmetry }) => {
             assert_eq!(matrix, GainMatrix::L);
             // |−2 − (−1)| / max|L| = 1/30.
@@ -74,7 +74,7 @@ fn indefinite_and_singular_gains_are_refused() {
     let mut v = values();
     v.k2 = DMatrix::from_row_slice(2, 2, &[1.0, 2.0, 2.0, 1.0]);
     assert_eq!(
-        Gains::new(v),
+        ObserverGains::new(v),
         Err(GainsError::NotPositiveDefinite {
             matrix: GainMatrix::K2
         })
@@ -82,7 +82,7 @@ fn indefinite_and_singular_gains_are_refused() {
     let mut v = values();
     v.lambda = DMatrix::from_row_slice(2, 2, &[1.0, 1.0, 1.0, 1.0]);
     assert_eq!(
-        Gains::new(v),
+        ObserverGains::new(v),
         Err(GainsError::NotPositiveDefinite {
             matrix: GainMatrix::Lambda
         })
@@ -94,7 +94,7 @@ fn wrong_sizes_are_refused() {
     let mut v = values();
     v.k1 = DMatrix::identity(3, 3);
     assert_eq!(
-        Gains::new(v),
+        ObserverGains::new(v),
         Err(GainsError::Size {
             matrix: GainMatrix::K1,
             rows: 3,
@@ -105,7 +105,7 @@ fn wrong_sizes_are_refused() {
     let mut v = values();
     v.lambda = DMatrix::zeros(2, 3);
     assert_eq!(
-        Gains::new(v),
+        ObserverGains::new(v),
         Err(GainsError::Size {
             matrix: GainMatrix::Lambda,
             rows: 2,
@@ -121,7 +121,7 @@ fn non_finite_matrix_entries_are_refused() {
         let mut v = values();
         v.l[(0, 0)] = bad;
         assert_eq!(
-            Gains::new(v),
+            ObserverGains::new(v),
             Err(GainsError::NonFinite {
                 matrix: GainMatrix::L
             })
@@ -147,8 +147,9 @@ fn non_positive_or_non_finite_scalars_are_refused() {
             GainScalar::Gamma => v.gamma = bad,
             GainScalar::Alpha => v.alpha = bad,
             GainScalar::Epsilon => v.epsilon = bad,
+            GainScalar::K1 => unreachable!("the momentum structure's k1 is not in these gains"),
         }
-        match Gains::new(v) {
+        match ObserverGains::new(v) {
             Err(GainsError::Scalar { scalar: s, value }) => {
                 assert_eq!(s, scalar);
                 assert!(value == bad || (value.is_nan() && bad.is_nan()));
@@ -177,7 +178,7 @@ fn controller_setup_checks_sizes_and_period() {
         robot: example("scara"),
         gravity: Vector3::new(0.0, 0.0, -9.81),
     };
-    let gains = Gains::new(values()).expect("valid");
+    let gains = Gains::from_values(values()).expect("valid");
     let new = |gains: Gains, effort: EffortLimits, h: f64| {
         Controller::new(dynamics(), gains, Observer::TwoStage, effort, h).map(|_| ())
     };
@@ -189,7 +190,7 @@ fn controller_setup_checks_sizes_and_period() {
     for m in [&mut v.lambda, &mut v.k1, &mut v.l, &mut v.k2] {
         *m = DMatrix::identity(4, 4);
     }
-    let gains = Gains::new(v).expect("valid");
+    let gains = Gains::from_values(v).expect("valid");
     assert_eq!(
         new(gains.clone(), EffortLimits::unlimited(3), 1e-3),
         Err(SetupError::EffortSize { limits: 3, dof: 4 })

@@ -9,7 +9,8 @@ use common::examples::example;
 use common::Rng;
 use dob_design::controller::{
     one_step_map, spectral_radius, Coefficient, Controller, Dynamics, EffortLimits, GainValues,
-    Gains, LinearisedError, Observer, ObserverState, Reference, Structure,
+    Gains, LinearisedError, MomentumGains, MomentumValues, Observer, ObserverState, Reference,
+    Structure,
 };
 use dob_design::rbd;
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -103,6 +104,10 @@ impl Dynamics for Frozen {
                 - DVector::from_column_slice(tau_hat),
         )
     }
+
+    fn momentum_bias(&self, _q: &[f64], qd: &[f64]) -> DVector<f64> {
+        self.c.transpose() * DVector::from_column_slice(qd) - &self.g
+    }
 }
 
 /// A full symmetric positive definite matrix, scale·(I + A Aᵀ/n), A uniform in [−1, 1].
@@ -124,8 +129,9 @@ fn controller_period(
 ) -> DVector<f64> {
     let n = frozen.dof();
     let block = |k: usize| s.rows(k * n, n).into_owned();
-    let alpha_l_qd = gains.l() * gains.alpha() * qd_d;
-    let k2_qd = gains.k2() * qd_d;
+    let equivalent = gains.frozen(&frozen.m);
+    let alpha_l_qd = &equivalent.alpha_l * qd_d;
+    let k2_qd = &equivalent.k2 * qd_d;
     let mut controller = Controller::new(
         frozen.clone(),
         gains.clone(),
@@ -185,9 +191,16 @@ fn one_step_map_is_the_jacobian_of_the_controller_and_plant() {
     ] {
         let frozen = Frozen::at(name, &q_star, &qd_star);
         let n = frozen.dof();
+        // The momentum structure's frozen model must keep Ṁ = C + Cᵀ = 0 (controller.md §7:
+        // a frozen M has no rate), so its C is the skew part of the robot's.
+        let skew = Frozen {
+            c: (&frozen.c - frozen.c.transpose()) * 0.5,
+            ..frozen.clone()
+        };
+        let mut cases: Vec<(&Frozen, Gains, Observer)> = Vec::new();
         for structure in STRUCTURES {
             for observer in OBSERVERS {
-                let gains = Gains::new(GainValues {
+                let gains = Gains::from_values(GainValues {
                     lambda: spd(&mut rng, n, 5.0),
                     k1: spd(&mut rng, n, 20.0),
                     l: spd(&mut rng, n, 30.0),
@@ -198,15 +211,43 @@ fn one_step_map_is_the_jacobian_of_the_controller_and_plant() {
                     structure,
                 })
                 .expect("valid gains");
+                cases.push((&frozen, gains, observer));
+            }
+        }
+        for observer in OBSERVERS {
+            let rates = |rng: &mut Rng, scale: f64| {
+                DMatrix::from_diagonal(&DVector::from_vec(
+                    rng.values(n, 1.0)
+                        .iter()
+                        .map(|x| scale * (1.5 + x))
+                        .collect(),
+                ))
+            };
+            let gains = Gains::Momentum(
+                MomentumGains::new(MomentumValues {
+                    lambda: rates(&mut rng, 5.0),
+                    k1: 20.0,
+                    a: rates(&mut rng, 30.0),
+                    b: rates(&mut rng, 200.0),
+                    gamma: 0.4,
+                    alpha: 1.5,
+                    epsilon: 1.0,
+                })
+                .expect("valid gains"),
+            );
+            cases.push((&skew, gains, observer));
+        }
+        for (frozen, gains, observer) in cases {
+            let structure = gains.structure();
+            {
                 let q_d0 = DVector::from_vec(rng.values(n, 1.0));
                 let qd_d = DVector::from_vec(rng.values(n, 1.0));
                 let map = one_step_map(&frozen.m, &frozen.c, &gains, observer, H).expect("map");
                 let size = map.nrows();
                 let blocks = if observer == Observer::TwoStage { 4 } else { 3 };
                 assert_eq!(map.shape(), (blocks * n, blocks * n));
-                let period = |s: &DVector<f64>| {
-                    controller_period(&frozen, &gains, observer, &q_d0, &qd_d, s)
-                };
+                let period =
+                    |s: &DVector<f64>| controller_period(frozen, &gains, observer, &q_d0, &qd_d, s);
                 let what = format!("{name} {structure:?} {observer:?}");
                 let at_rest = period(&DVector::zeros(size));
                 assert!(
@@ -235,7 +276,7 @@ fn one_step_map_is_the_jacobian_of_the_controller_and_plant() {
 fn gains_with_k1_rate(m: &DMatrix<f64>, k: f64, structure: Structure) -> Gains {
     let n = m.nrows();
     let d = DMatrix::from_diagonal(&m.diagonal());
-    Gains::new(GainValues {
+    Gains::from_values(GainValues {
         lambda: DMatrix::identity(n, n) * 5.0,
         k1: m * k,
         l: &d * 30.0,

@@ -43,7 +43,7 @@ fn spd(rng: &mut Rng, n: usize, scale: f64) -> DMatrix<f64> {
 
 /// Gains with full matrices, so a transposed or misplaced product shows.
 fn full_gains(rng: &mut Rng, n: usize, structure: Structure) -> Gains {
-    Gains::new(GainValues {
+    Gains::from_values(GainValues {
         lambda: spd(rng, n, 5.0),
         k1: spd(rng, n, 20.0),
         l: spd(rng, n, 30.0),
@@ -96,7 +96,7 @@ fn law_without_estimate(robot: &Robot, gains: &Gains, s: &Sample) -> (DVector<f6
     let tau = rbd::mass_matrix(robot, &s.q) * qdd_r
         + rbd::coriolis_matrix(robot, &s.q, &s.qd) * qd_r
         + rbd::gravity_torques(robot, &s.q, &gravity())
-        - gains.k1() * &z2;
+        - gains.observer().expect("observer gains").k1() * &z2;
     (tau, z2)
 }
 
@@ -167,7 +167,7 @@ fn first_step_after_reset_is_the_reference_torque_minus_k1_z2() {
                     let mut controller =
                         Controller::new(numeric(&robot), gains.clone(), observer, effort, 1e-3)
                             .expect("controller");
-                    controller.reset(&s.qd).expect("finite");
+                    controller.reset(&s.q, &s.qd).expect("finite");
                     assert_start(&gains, observer, controller.observer_state(), &s.qd);
                     let tau = controller.step(&s.q, &s.qd, &s.reference()).expect("sizes");
                     let mut wanted = expected.clone();
@@ -194,7 +194,7 @@ fn assert_start(gains: &Gains, observer: Observer, state: Option<&ObserverState>
     let state = state.expect("started");
     assert_eq!(state.chi.is_some(), observer == Observer::TwoStage);
     let qd = vector(qd);
-    let alpha_l_qd = gains.l() * gains.alpha() * &qd;
+    let alpha_l_qd = gains.observer().expect("observer gains").l() * gains.alpha() * &qd;
     assert_close(
         "τ̂d at the start",
         &state.zeta,
@@ -202,7 +202,7 @@ fn assert_start(gains: &Gains, observer: Observer, state: Option<&ObserverState>
         alpha_l_qd.amax(),
     );
     if let Some(chi) = &state.chi {
-        let k2_qd = gains.k2() * &qd;
+        let k2_qd = gains.observer().expect("observer gains").k2() * &qd;
         assert_close("η̂ at the start", chi, &k2_qd, k2_qd.amax());
     }
 }
@@ -233,7 +233,7 @@ fn an_unstarted_controller_starts_from_its_first_measurement() {
     let mut fresh = make();
     assert!(fresh.observer_state().is_none());
     let mut reset = make();
-    reset.reset(&s.qd).expect("finite");
+    reset.reset(&s.q, &s.qd).expect("finite");
     let first = fresh.step(&s.q, &s.qd, &s.reference()).expect("sizes");
     assert_eq!(
         first,
@@ -264,10 +264,10 @@ fn expected_update(
 ) -> Expected {
     let (law, z2) = law_without_estimate(robot, gains, s);
     let qd = vector(&s.qd);
-    let alpha_l = gains.l() * gains.alpha();
+    let alpha_l = gains.observer().expect("observer gains").l() * gains.alpha();
     let tau_hat = &before.zeta - &alpha_l * &qd;
     let eta_hat = match &before.chi {
-        Some(chi) => chi - gains.k2() * &qd,
+        Some(chi) => chi - gains.observer().expect("observer gains").k2() * &qd,
         None => DVector::zeros(qd.len()),
     };
     let tau = law + &tau_hat;
@@ -281,14 +281,17 @@ fn expected_update(
         .expect("M positive definite")
         .solve(&(tau_applied - &bias - &tau_hat));
     let weighted_z2 = match gains.structure() {
-        Structure::Paper => z2,
         Structure::Weighted => &m * z2,
+        Structure::Paper | Structure::Momentum => z2,
     };
     let coupling = gains.gamma() / gains.alpha();
     let rate = &eta_hat + &alpha_l * &a_hat - &weighted_z2 * coupling;
     let after = ObserverState {
         zeta: &before.zeta + &rate * h,
-        chi: before.chi.as_ref().map(|chi| chi + gains.k2() * &a_hat * h),
+        chi: before
+            .chi
+            .as_ref()
+            .map(|chi| chi + gains.observer().expect("observer gains").k2() * &a_hat * h),
     };
     let scale = [
         before.zeta.amax(),
@@ -342,7 +345,9 @@ fn observer_update_is_forward_euler_of_4_and_5_for_the_applied_torque() {
                     h,
                 )
                 .expect("controller");
-                controller.reset(&rng.values(n, 1.0)).expect("finite");
+                controller
+                    .reset(&rng.values(n, 1.0), &rng.values(n, 1.0))
+                    .expect("finite");
                 for k in 0..3 {
                     let what = format!("{name} {structure:?} {observer:?} step {k}");
                     let s = Sample::random(&mut rng, n);
@@ -518,7 +523,7 @@ fn applied_torque_without_an_update_or_with_a_bad_torque_is_refused() {
     assert_eq!(controller.observer_state().cloned(), state);
 
     controller.step(&s.q, &s.qd, &s.reference()).expect("sizes");
-    controller.reset(&s.qd).expect("finite");
+    controller.reset(&s.q, &s.qd).expect("finite");
     let state = controller.observer_state().cloned();
     assert_eq!(
         controller.applied_torque(&[1.0, 1.0]),
@@ -660,7 +665,7 @@ fn wrong_lengths_and_mismatched_states_are_errors() {
         );
     }
     assert_eq!(
-        controller.reset(&short),
+        controller.reset(&s.q, &short),
         Err(ControllerError::Length {
             signal: Signal::Velocity,
             expected: 2,

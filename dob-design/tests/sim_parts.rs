@@ -193,7 +193,7 @@ fn ctc_gains_have_the_design_poles() {
         .l()
         .try_inverse()
         .expect("R");
-    let similar = &r_inv * c.gains.k1() * r_inv.transpose();
+    let similar = &r_inv * c.gains.observer().expect("observer gains").k1() * r_inv.transpose();
     let mut poles: Vec<f64> = (&similar + similar.transpose())
         .scale(0.5)
         .symmetric_eigenvalues()

@@ -16,12 +16,19 @@ use sim_support::{comparison, example, outcomes, summary};
 /// z1 = Λ⁻¹ z2 = −Λ⁻¹ K1⁻¹ τ̃.
 fn stage_one_steady_z1(m: &DMatrix<f64>, gains: &Gains, b: &DVector<f64>) -> DVector<f64> {
     let m_inv = m.clone().try_inverse().expect("M invertible");
-    let k1_inv = gains.k1().clone().try_inverse().expect("K1 invertible");
+    let k1_inv = gains
+        .observer()
+        .expect("observer gains")
+        .k1()
+        .clone()
+        .try_inverse()
+        .expect("K1 invertible");
     let w = match gains.structure() {
-        Structure::Paper => DMatrix::identity(m.nrows(), m.nrows()),
         Structure::Weighted => m.clone(),
+        Structure::Paper | Structure::Momentum => DMatrix::identity(m.nrows(), m.nrows()),
     };
-    let rate = gains.l() * gains.alpha() * m_inv + w * &k1_inv * (gains.gamma() / gains.alpha());
+    let rate = gains.observer().expect("observer gains").l() * gains.alpha() * m_inv
+        + w * &k1_inv * (gains.gamma() / gains.alpha());
     let tau_tilde = rate.try_inverse().expect("invertible") * b;
     -(gains.lambda().clone().try_inverse().expect("Λ invertible") * k1_inv * tau_tilde)
 }

@@ -62,8 +62,22 @@ fn two_stage_tracks_the_sinusoid_as_its_closed_form_predicts() {
         .find(|o| o.kind == ControllerKind::Dob)
         .expect("ran")
         .run;
-    let k1_inv = c.gains.k1().clone().try_inverse().expect("K1 invertible");
-    let k2_inv = c.gains.k2().clone().try_inverse().expect("K2 invertible");
+    let k1_inv = c
+        .gains
+        .observer()
+        .expect("observer gains")
+        .k1()
+        .clone()
+        .try_inverse()
+        .expect("K1 invertible");
+    let k2_inv = c
+        .gains
+        .observer()
+        .expect("observer gains")
+        .k2()
+        .clone()
+        .try_inverse()
+        .expect("K2 invertible");
     let lambda_inv = c
         .gains
         .lambda()

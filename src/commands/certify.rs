@@ -14,6 +14,21 @@
 //! L = [[180.3, 0, 0, 0], [0, 34.4, 0, 0], [0, 0, 85.7, 0], [0, 0, 0, 1.31]]  # rows: full
 //! K2 = [622.0, 118.0, 306.0, 7.2]
 //! ```
+//!
+//! or, for the momentum structure (controller.md §6c), the record's keys `k1` (a number),
+//! `A` and `B` (diagonal) instead of K1, L and K2:
+//!
+//! ```toml
+//! structure = "momentum"
+//! rate_hz = 1000.0
+//! gamma = 0.14
+//! alpha = 1.0
+//! epsilon = 0.7
+//! Lambda = 20.0
+//! k1 = 250.0
+//! A = 250.0
+//! B = 15625.0
+//! ```
 
 use super::design::{failed, load};
 use crate::args::{CertifyArgs, CertifyFormat};
@@ -22,7 +37,9 @@ use crate::output::emit;
 use crate::parse::{budget, check_rate, parse_gravity, region_settings};
 use crate::progress::Display;
 use crate::Outcome;
-use dob_design::controller::{GainValues, Gains, Structure};
+use dob_design::controller::{
+    GainValues, Gains, MomentumGains, MomentumValues, ObserverGains, Structure,
+};
 use dob_design::design::record::{sha256_hex, CertificateRecord, DesignRecord};
 use dob_design::design::Analysis;
 use dob_design::region::{Region, RegionSettings, SpeedLimits};
@@ -147,19 +164,103 @@ struct GainsToml {
     alpha: f64,
     epsilon: f64,
     Lambda: MatrixText,
-    K1: MatrixText,
-    L: MatrixText,
-    K2: MatrixText,
+    /// The paper's and the weighted structure's.
+    K1: Option<MatrixText>,
+    L: Option<MatrixText>,
+    K2: Option<MatrixText>,
+    /// The momentum structure's.
+    k1: Option<f64>,
+    A: Option<MatrixText>,
+    B: Option<MatrixText>,
 }
 
 fn structure(file: &Path, name: &str) -> Result<Structure, CliError> {
-    match name {
-        "weighted" => Ok(Structure::Weighted),
-        "paper" => Ok(Structure::Paper),
-        other => Err(CliError::new(format!(
-            "{}: key 'structure': '{other}' is neither 'weighted' nor 'paper'",
+    Structure::from_name(name).ok_or_else(|| {
+        CliError::new(format!(
+            "{}: key 'structure': '{name}' is none of 'momentum', 'weighted', 'paper'",
+            file.display()
+        ))
+    })
+}
+
+/// The value of a key the structure needs, or the error naming it.
+fn required<T>(
+    file: &Path,
+    key: &str,
+    structure: Structure,
+    value: Option<T>,
+) -> Result<T, CliError> {
+    value.ok_or_else(|| {
+        CliError::new(format!(
+            "{}: key '{key}' is missing (the {structure} structure needs it)",
+            file.display()
+        ))
+    })
+}
+
+/// A key the structure does not have, refused.
+fn absent<T>(
+    file: &Path,
+    key: &str,
+    structure: Structure,
+    value: &Option<T>,
+) -> Result<(), CliError> {
+    match value {
+        None => Ok(()),
+        Some(_) => Err(CliError::new(format!(
+            "{}: key '{key}' is not a gain of the {structure} structure",
             file.display()
         ))),
+    }
+}
+
+/// The gains of a TOML file for a robot with `n` joints, in the shape of its structure.
+fn toml_gains(path: &Path, t: GainsToml, n: usize) -> Result<Gains, CliError> {
+    let invalid = |e: dob_design::controller::GainsError| {
+        CliError::new(format!("{}: the gains are invalid: {e}", path.display()))
+    };
+    let structure = structure(path, &t.structure)?;
+    match structure {
+        Structure::Momentum => {
+            absent(path, "K1", structure, &t.K1)?;
+            absent(path, "L", structure, &t.L)?;
+            absent(path, "K2", structure, &t.K2)?;
+            let a = required(path, "A", structure, t.A)?;
+            let b = required(path, "B", structure, t.B)?;
+            Ok(Gains::Momentum(
+                MomentumGains::new(MomentumValues {
+                    lambda: matrix(path, "Lambda", t.Lambda, n)?,
+                    k1: required(path, "k1", structure, t.k1)?,
+                    a: matrix(path, "A", a, n)?,
+                    b: matrix(path, "B", b, n)?,
+                    gamma: t.gamma,
+                    alpha: t.alpha,
+                    epsilon: t.epsilon,
+                })
+                .map_err(invalid)?,
+            ))
+        }
+        Structure::Paper | Structure::Weighted => {
+            absent(path, "k1", structure, &t.k1)?;
+            absent(path, "A", structure, &t.A)?;
+            absent(path, "B", structure, &t.B)?;
+            let k1 = required(path, "K1", structure, t.K1)?;
+            let l = required(path, "L", structure, t.L)?;
+            let k2 = required(path, "K2", structure, t.K2)?;
+            Ok(Gains::Observer(
+                ObserverGains::new(GainValues {
+                    lambda: matrix(path, "Lambda", t.Lambda, n)?,
+                    k1: matrix(path, "K1", k1, n)?,
+                    l: matrix(path, "L", l, n)?,
+                    k2: matrix(path, "K2", k2, n)?,
+                    gamma: t.gamma,
+                    alpha: t.alpha,
+                    epsilon: t.epsilon,
+                    structure,
+                })
+                .map_err(invalid)?,
+            ))
+        }
     }
 }
 
@@ -201,21 +302,11 @@ fn read_gains(path: &Path, n: usize) -> Result<GainsFile, CliError> {
                 e.to_string().lines().collect::<Vec<_>>().join(" ")
             ))
         })?;
-        let structure = structure(path, &t.structure)?;
-        let gains = Gains::new(GainValues {
-            lambda: matrix(path, "Lambda", t.Lambda, n)?,
-            k1: matrix(path, "K1", t.K1, n)?,
-            l: matrix(path, "L", t.L, n)?,
-            k2: matrix(path, "K2", t.K2, n)?,
-            gamma: t.gamma,
-            alpha: t.alpha,
-            epsilon: t.epsilon,
-            structure,
-        })
-        .map_err(invalid)?;
+        let rate_hz = t.rate_hz;
+        let gains = toml_gains(path, t, n)?;
         return Ok(GainsFile {
             gains,
-            rate_hz: t.rate_hz,
+            rate_hz,
             region: RegionSettings::default(),
             sha256: None,
         });

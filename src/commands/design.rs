@@ -10,6 +10,7 @@ use dob_design::controller::Structure;
 use dob_design::design::record::{sha256_hex, CertificateRecord, DesignRecord, SelectionRecord};
 use dob_design::design::{design, report, DesignError, DesignSettings};
 use dob_design::gains::form::GainForm;
+use dob_design::gains::momentum::{ObserverRates, Rates};
 use dob_design::gains::SynthesisSettings;
 use dob_design::robot::{self, Robot};
 use std::path::{Path, PathBuf};
@@ -73,7 +74,7 @@ pub fn designed(urdf: &Path, flags: &DesignFlags) -> Result<(Designed, StepTimes
             let why = format!(
                 "{}: no gains of the {} structure: {i}",
                 urdf.display(),
-                structure_word(settings.structure)
+                settings.structure
             );
             return Ok((Designed::Infeasible(why), times));
         }
@@ -179,13 +180,6 @@ pub fn failed(path: &Path, certificate: &CertificateRecord) -> String {
     )
 }
 
-fn structure_word(s: Structure) -> &'static str {
-    match s {
-        Structure::Weighted => "weighted",
-        Structure::Paper => "paper",
-    }
-}
-
 /// Loads the robot and the bytes of its file (for the record's SHA-256).
 pub fn load(
     path: &Path,
@@ -204,6 +198,7 @@ pub fn load(
 fn settings(args: &DesignFlags) -> Result<DesignSettings, CliError> {
     let defaults = DesignSettings::default();
     let structure = match args.structure {
+        StructureArg::Momentum => Structure::Momentum,
         StructureArg::Weighted => Structure::Weighted,
         StructureArg::Paper => Structure::Paper,
     };
@@ -222,6 +217,53 @@ fn settings(args: &DesignFlags) -> Result<DesignSettings, CliError> {
         region: region_settings(&args.region, defaults.region.clone())?,
         gravity: parse_gravity(&args.region.gravity)?,
         budget: budget(args.region.budget)?,
+        rates: momentum_rates(args)?,
         ..defaults
+    })
+}
+
+/// `--observer-rate`, `--velocity-rate`, `--position-rate`: positive and finite, s⁻¹.
+fn momentum_rates(args: &DesignFlags) -> Result<Rates, CliError> {
+    let positive = |flag: &str, value: f64| {
+        if value.is_finite() && value > 0.0 {
+            Ok(value)
+        } else {
+            Err(CliError::new(format!(
+                "--{flag} {value}: expected a positive rate in s⁻¹"
+            )))
+        }
+    };
+    let observer = match &args.observer_rate {
+        None => None,
+        Some(text) => {
+            let values = text
+                .split(',')
+                .map(|v| {
+                    v.trim().parse::<f64>().map_err(|_| {
+                        CliError::new(format!(
+                            "--observer-rate {text}: expected a number or a comma-separated list"
+                        ))
+                    })
+                })
+                .collect::<Result<Vec<f64>, CliError>>()?;
+            for &v in &values {
+                positive("observer-rate", v)?;
+            }
+            Some(match values.as_slice() {
+                [one] => ObserverRates::All(*one),
+                _ => ObserverRates::PerJoint(values),
+            })
+        }
+    };
+    Ok(Rates {
+        observer,
+        velocity: args
+            .velocity_rate
+            .map(|v| positive("velocity-rate", v))
+            .transpose()?,
+        position: args
+            .position_rate
+            .map(|v| positive("position-rate", v))
+            .transpose()?,
     })
 }

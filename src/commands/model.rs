@@ -6,7 +6,7 @@ use crate::output::emit;
 use crate::parse::{parse_gravity, parse_selection};
 use crate::states::{read_states, EvalOutput, EvaluatedState, State};
 use dob_design::dynamics::symbols::StateInputs;
-use dob_design::dynamics::{AccelMethod, ClosedForm, Quantity};
+use dob_design::dynamics::{AccelMethod, ClosedForm, MomentumMethod, Quantity};
 use dob_design::rbd;
 use dob_design::robot::{self, Coord, JointKind, Robot};
 use nalgebra::{DMatrix, DVector, Vector3};
@@ -314,22 +314,29 @@ fn stats(robot: &Robot, gravity: &Vector3<f64>, snap: f64, json: bool) -> Result
         AccelMethod::Ltdl => "an LTDL factorisation of M",
         AccelMethod::ArticulatedBody => "an articulated-body pass",
     };
+    let from = |m: MomentumMethod| match m {
+        MomentumMethod::Mass => "from M",
+        MomentumMethod::Pass => "by a momentum pass",
+    };
     let _ = writeln!(
         out,
-        "robot '{}': {} joints, derived in {:.4} s; accel by {method} (the cheaper)",
+        "robot '{}': {} joints, derived in {:.4} s; accel by {method}, momentum {}, \
+         coriolis_transpose {} (each the cheaper)",
         robot.name,
         robot.dof(),
-        seconds
+        seconds,
+        from(closed.momentum_method),
+        from(closed.coriolis_transpose_method),
     );
     let _ = writeln!(
         out,
-        "{:<8} {:>8} {:>8} {:>8} {:>8} {:>8}",
+        "{:<18} {:>8} {:>8} {:>8} {:>8} {:>8}",
         "quantity", "add", "mul", "div", "trig", "total"
     );
     for (q, c) in &counts {
         let _ = writeln!(
             out,
-            "{:<8} {:>8} {:>8} {:>8} {:>8} {:>8}",
+            "{:<18} {:>8} {:>8} {:>8} {:>8} {:>8}",
             q.key(),
             c.add,
             c.mul,

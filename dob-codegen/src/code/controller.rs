@@ -7,16 +7,25 @@
 //! torque phase's subexpressions), then the observer update. The phases are the operations of
 //! one lowered form split by whether they read the applied torque
 //! (`dob_design::expr::Ir::depends_on`).
+//!
+//! The momentum structure's step (controller.md §6c, §7) is one pass of one lowered form too:
+//! the reference torque read at the acceleration q̈r − k1 z2 (law (2m)), p, Cᵀq̇ and G; then the
+//! estimates and the update of the observer (4m) with the momentum rate r of eq. (7). It forms
+//! no â and no product with M.
 
-use super::dynamics::{block_value, state_input};
-use super::straight_line::statements;
-use dob_design::dynamics::symbols::{ACCEL, MASS_Z2, TAU, TAU_HAT, TAU_REF};
-use dob_design::expr::{Ir, Label};
-use proc_macro2::TokenStream;
+use super::dynamics::{block_value, block_value_with, state_input};
+use super::straight_line::{all_statements, statements};
+use dob_design::dynamics::symbols::{
+    ACCEL, CORIOLIS_TRANSPOSE, GRAVITY, MASS_Z2, MOMENTUM, QDD_R, TAU, TAU_HAT, TAU_REF,
+};
+use dob_design::expr::{Ir, Label, Var};
+use proc_macro2::{Literal, TokenStream};
 use quote::quote;
 
 /// The fixed items: `Structure`, `Reference`, `Gains` with `cast`, and the array helpers.
 pub fn items() -> TokenStream {
+    let reference = reference();
+    let helpers = helpers();
     quote! {
         /// Which observer coupling ζ̇ carries: −(γ/α)·z2 (the paper's, eq. (4)) or
         /// −(γ/α)·M(q)·z2 (the inertia-weighted one, eq. (4w)).
@@ -26,13 +35,7 @@ pub fn items() -> TokenStream {
             Weighted,
         }
 
-        /// The reference trajectory at one instant: q_d, q̇_d, q̈_d.
-        #[derive(Clone, Copy, Debug, PartialEq)]
-        pub struct Reference<T> {
-            pub q: [T; DOF],
-            pub qd: [T; DOF],
-            pub qdd: [T; DOF],
-        }
+        #reference
 
         /// The gains of the control law (2) and of the observer (4)/(4w), (5), and the effort
         /// limits (±effort per joint; infinity for none). K2 = 0 gives the stage-1 observer.
@@ -65,6 +68,37 @@ pub fn items() -> TokenStream {
             }
         }
 
+        #helpers
+
+        /// What the last step left to correct when the drive reports another torque.
+        #[derive(Clone, Copy, Debug)]
+        struct Last<T> {
+            q: [T; DOF],
+            qd: [T; DOF],
+            tau_hat: [T; DOF],
+            drift: [T; DOF],
+            zeta: [T; DOF],
+            chi: [T; DOF],
+        }
+    }
+}
+
+/// `Reference`.
+fn reference() -> TokenStream {
+    quote! {
+        /// The reference trajectory at one instant: q_d, q̇_d, q̈_d.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct Reference<T> {
+            pub q: [T; DOF],
+            pub qd: [T; DOF],
+            pub qdd: [T; DOF],
+        }
+    }
+}
+
+/// The array helpers `mat_vec`, `zip_with`, `finite`.
+fn helpers() -> TokenStream {
+    quote! {
         /// A·x.
         fn mat_vec<T: Real>(a: &[[T; DOF]; DOF], x: &[T; DOF]) -> [T; DOF] {
             let mut out = [T::from_f64(0.0); DOF];
@@ -90,12 +124,55 @@ pub fn items() -> TokenStream {
         fn finite<T: Real>(x: &[T; DOF]) -> bool {
             x.iter().all(|v| v.is_finite())
         }
+    }
+}
 
-        /// What the last step left to correct when the drive reports another torque.
+/// The fixed items of a momentum crate: `Reference`, `Gains` (Λ, the scalar k1, the diagonals
+/// of A and B, γ, α, the effort limits) with `cast`, and the array helpers.
+pub fn momentum_items() -> TokenStream {
+    let reference = reference();
+    let helpers = helpers();
+    quote! {
+        #reference
+
+        /// The gains of the control law (2m) (K1 = k1·M(q)) and of the momentum observer (4m),
+        /// and the effort limits (±effort per joint; infinity for none). `a` and `b` are the
+        /// diagonals of A (s⁻¹) and B (s⁻²); B = 0 gives the stage-1 observer.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct Gains<T> {
+            pub lambda: [[T; DOF]; DOF],
+            pub k1: T,
+            pub a: [T; DOF],
+            pub b: [T; DOF],
+            pub gamma: T,
+            pub alpha: T,
+            pub effort: [T; DOF],
+        }
+
+        impl<T: Real> Gains<T> {
+            /// The same gains in another precision.
+            pub fn cast<U: Real>(&self) -> Gains<U> {
+                let v = |a: &[T; DOF]| a.map(|x| U::from_f64(x.to_f64()));
+                Gains {
+                    lambda: self.lambda.map(|row| v(&row)),
+                    k1: U::from_f64(self.k1.to_f64()),
+                    a: v(&self.a),
+                    b: v(&self.b),
+                    gamma: U::from_f64(self.gamma.to_f64()),
+                    alpha: U::from_f64(self.alpha.to_f64()),
+                    effort: v(&self.effort),
+                }
+            }
+        }
+
+        #helpers
+
+        /// What the last step left to correct when the drive reports another torque: the
+        /// momentum rate r = τ + (Cᵀq̇ − G) − τ̂d of eq. (7) is affine in τ.
         #[derive(Clone, Copy, Debug)]
         struct Last<T> {
-            q: [T; DOF],
-            qd: [T; DOF],
+            /// Cᵀ(q, q̇) q̇ − G(q) at the step's measurement.
+            bias: [T; DOF],
             tau_hat: [T; DOF],
             drift: [T; DOF],
             zeta: [T; DOF],
@@ -285,6 +362,201 @@ pub fn controller(step: &Ir, accel: &Ir) -> TokenStream {
             pub fn fault_count(&self) -> u32 {
                 self.faults
             }
+        }
+    }
+}
+
+/// The `Controller` of a momentum crate, from the lowered form `step` with the blocks τ_ref, p,
+/// Cᵀq̇ and G (its q̈r input is read from the array `acceleration` = q̈r − k1 z2).
+pub fn momentum_controller(step: &Ir) -> TokenStream {
+    let input = |v: Var| {
+        if v.symbol() == QDD_R {
+            let i = Literal::usize_unsuffixed(v.index());
+            quote!(acceleration[#i])
+        } else {
+            state_input(v)
+        }
+    };
+    let body = all_statements(step, &input);
+    let block = |symbol| {
+        let b = step
+            .block(Label::of(symbol))
+            .expect("the momentum step computes τ_ref, p, Cᵀq̇ and G");
+        block_value_with(step, b, &input)
+    };
+    let (tau_ref, momentum, coriolis_t, gravity) = (
+        block(TAU_REF),
+        block(MOMENTUM),
+        block(CORIOLIS_TRANSPOSE),
+        block(GRAVITY),
+    );
+    quote! {
+        /// diag(d)·x.
+        fn scale<T: Real>(d: &[T; DOF], x: &[T; DOF]) -> [T; DOF] {
+            zip_with(d, x, |a, b| a * b)
+        }
+
+        /// The discrete-time controller of the momentum structure, controller.md §6c and §7:
+        /// the law (2m), τ = M(q)(q̈r − k1 z2) + C(q, q̇) q̇r + G(q) + τ̂d, with the momentum
+        /// observer (4m) on p = M(q) q̇ driven by the momentum rate r = τ + Cᵀq̇ − G − τ̂d of
+        /// eq. (7) (see the crate documentation for the start, the applied torque and faults).
+        #[derive(Clone, Debug)]
+        pub struct Controller<T> {
+            gains: Gains<T>,
+            dt: T,
+            zeta: [T; DOF],
+            chi: [T; DOF],
+            started: bool,
+            tau_hat: [T; DOF],
+            held: [T; DOF],
+            last: Option<Last<T>>,
+            faults: u32,
+        }
+
+        impl<T: Real> Controller<T> {
+            /// A controller with these gains and sampling period `dt` (s); not started: the
+            /// first `step` starts it from its own measurement, as `reset` would.
+            pub fn new(gains: Gains<T>, dt: T) -> Self {
+                let zero = [T::from_f64(0.0); DOF];
+                Controller {
+                    gains,
+                    dt,
+                    zeta: zero,
+                    chi: zero,
+                    started: false,
+                    tau_hat: zero,
+                    held: zero,
+                    last: None,
+                    faults: 0,
+                }
+            }
+
+            /// The start of §6c at the measured state: ζ = A p, χ = B p with p = M(q) q̇, so
+            /// that τ̂d = η̂ = 0 and the next step returns M(q̈r − k1 z2) + C q̇r + G (saturated).
+            /// A non-finite measurement is ignored.
+            pub fn reset(&mut self, q: &[T; DOF], qd: &[T; DOF]) {
+                if finite(q) && finite(qd) {
+                    let p = momentum(q, qd);
+                    if finite(&p) {
+                        self.zeta = scale(&self.gains.a, &p);
+                        self.chi = scale(&self.gains.b, &p);
+                        self.started = true;
+                        self.last = None;
+                    }
+                }
+            }
+
+            /// One sampling step (§7): the torque to apply (saturated to the effort limits),
+            /// and the observer advanced by one period. A non-finite measurement, reference or
+            /// result is a fault: the last returned torque (zero before any) is returned again
+            /// and the observer state is left untouched.
+            pub fn step(&mut self, q: &[T; DOF], qd: &[T; DOF], reference: &Reference<T>) -> [T; DOF] {
+                if !(finite(q) && finite(qd) && finite(&reference.q) && finite(&reference.qd) && finite(&reference.qdd)) {
+                    return self.fault();
+                }
+                let g = &self.gains;
+                // 1. Errors and reference signals (§2).
+                let z1 = zip_with(q, &reference.q, |a, b| a - b);
+                let velocity_error = zip_with(qd, &reference.qd, |a, b| a - b);
+                let lambda_z1 = mat_vec(&g.lambda, &z1);
+                let z2 = zip_with(&velocity_error, &lambda_z1, |a, b| a + b);
+                let qd_r = zip_with(&reference.qd, &lambda_z1, |a, b| a - b);
+                let qdd_r = zip_with(&reference.qdd, &mat_vec(&g.lambda, &velocity_error), |a, b| a - b);
+                // 2. The acceleration the law (2m) asks for: q̈r − k1 z2.
+                let k1 = g.k1;
+                let acceleration = zip_with(&qdd_r, &z2, |a, z| a - k1 * z);
+                // 3. One pass of the closed forms: M(q̈r − k1 z2) + C q̇r + G, p = M q̇, Cᵀq̇, G.
+                #body
+                let tau_ref: [T; DOF] = #tau_ref;
+                let p: [T; DOF] = #momentum;
+                let coriolis_t: [T; DOF] = #coriolis_t;
+                let gravity_q: [T; DOF] = #gravity;
+                // 4. Estimates (4m): τ̂d = ζ − A p, η̂ = χ − B p (the start: ζ = A p, χ = B p).
+                let (zeta, chi) = if self.started {
+                    (self.zeta, self.chi)
+                } else {
+                    (scale(&g.a, &p), scale(&g.b, &p))
+                };
+                let tau_hat = zip_with(&zeta, &scale(&g.a, &p), |a, b| a - b);
+                let eta_hat = zip_with(&chi, &scale(&g.b, &p), |a, b| a - b);
+                // 5. The law (2m), then saturation.
+                let commanded = zip_with(&tau_ref, &tau_hat, |a, b| a + b);
+                let tau = zip_with(&commanded, &g.effort, |t, e| {
+                    if t > e { e } else if t < -e { -e } else { t }
+                });
+                // 6. The momentum rate (7) for the torque actually applied, and one
+                // forward-Euler period of the observer (4m).
+                let bias = zip_with(&coriolis_t, &gravity_q, |c, gr| c - gr);
+                let rate = momentum_rate(&bias, &tau, &tau_hat);
+                let coupling = g.gamma / g.alpha;
+                let drift = zip_with(&eta_hat, &z2, |e, z| e - z * coupling);
+                let (next_zeta, next_chi) = self.advance(&zeta, &chi, &drift, &rate);
+                if !(finite(&commanded) && finite(&rate) && finite(&next_zeta) && finite(&next_chi)) {
+                    return self.fault();
+                }
+                self.last = Some(Last { bias, tau_hat, drift, zeta, chi });
+                self.zeta = next_zeta;
+                self.chi = next_chi;
+                self.started = true;
+                self.tau_hat = tau_hat;
+                self.held = tau;
+                tau
+            }
+
+            /// ζ + h(d + A r), χ + h B r.
+            fn advance(&self, zeta: &[T; DOF], chi: &[T; DOF], drift: &[T; DOF], rate: &[T; DOF]) -> ([T; DOF], [T; DOF]) {
+                let dt = self.dt;
+                let zeta_rate = zip_with(drift, &scale(&self.gains.a, rate), |a, b| a + b);
+                (
+                    zip_with(zeta, &zeta_rate, |z, r| z + r * dt),
+                    zip_with(chi, &scale(&self.gains.b, rate), |c, r| c + r * dt),
+                )
+            }
+
+            /// The fault path: the held torque, nothing else changes but the count.
+            fn fault(&mut self) -> [T; DOF] {
+                self.faults = self.faults.saturating_add(1);
+                self.last = None;
+                self.held
+            }
+
+            /// Tells the controller that the drive applied `tau` instead of the torque its
+            /// last step returned (its own limits, a measured current): the last observer
+            /// update is redone with the momentum rate r (7) at `tau`, exactly as if the step
+            /// had applied it. Returns false, changing nothing, when there is no update to
+            /// correct (before any step, after a reset or a fault) or `tau` is not finite.
+            pub fn applied_torque(&mut self, tau: &[T; DOF]) -> bool {
+                let Some(last) = self.last else {
+                    return false;
+                };
+                if !finite(tau) {
+                    return false;
+                }
+                let rate = momentum_rate(&last.bias, tau, &last.tau_hat);
+                let (zeta, chi) = self.advance(&last.zeta, &last.chi, &last.drift, &rate);
+                if !(finite(&rate) && finite(&zeta) && finite(&chi)) {
+                    return false;
+                }
+                self.zeta = zeta;
+                self.chi = chi;
+                true
+            }
+
+            /// τ̂d of the last normal step: the disturbance its torque compensated (zero
+            /// before the first).
+            pub fn disturbance_estimate(&self) -> [T; DOF] {
+                self.tau_hat
+            }
+
+            /// Faulted steps so far.
+            pub fn fault_count(&self) -> u32 {
+                self.faults
+            }
+        }
+
+        /// r = τ + (Cᵀq̇ − G) − τ̂d, the momentum rate of eq. (7) the model predicts.
+        fn momentum_rate<T: Real>(bias: &[T; DOF], tau: &[T; DOF], tau_hat: &[T; DOF]) -> [T; DOF] {
+            zip_with(&zip_with(bias, tau, |b, t| b + t), tau_hat, |a, d| a - d)
         }
     }
 }

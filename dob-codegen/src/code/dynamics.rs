@@ -1,6 +1,7 @@
 //! The dynamics functions of the emitted crate: M(q), C(q, q̇), G(q), the reference torque
 //! M q̈r + C q̇r + G (controller.md §3) and the forward dynamics M⁻¹(τ − C q̇ − G), each the
-//! straight-line code of its closed form.
+//! straight-line code of its closed form; for a momentum crate also p = M(q) q̇ and Cᵀ(q, q̇) q̇
+//! (controller.md §6c, eq. (7)).
 
 use super::straight_line::{all_statements, operand};
 use dob_design::dynamics::symbols::{Q, QD, QDD_R, QD_R, TAU, TAU_HAT, Z2};
@@ -39,8 +40,13 @@ pub fn state_input(v: Var) -> TokenStream {
 /// The value of a block as an array expression: `[[..]; n]` for matrices (both triangles of
 /// a symmetric block), `[..]` for vectors.
 pub fn block_value(ir: &Ir, block: &Block) -> TokenStream {
+    block_value_with(ir, block, &state_input)
+}
+
+/// [`block_value`] with the inputs named by `input`.
+pub fn block_value_with(ir: &Ir, block: &Block, input: &dyn Fn(Var) -> TokenStream) -> TokenStream {
     let results = block.values(ir.results());
-    let entry = |k: usize| operand(ir, results[k], &state_input);
+    let entry = |k: usize| operand(ir, results[k], input);
     match block.shape {
         Shape::Vector(n) => {
             let e = (0..n).map(entry);
@@ -143,6 +149,31 @@ pub fn functions(forms: &super::Forms) -> TokenStream {
             vector,
             &forms.accel,
             zero_hat,
+        ),
+    ];
+    quote!(#(#items)*)
+}
+
+/// The two dynamics functions of a momentum crate: p and Cᵀq̇.
+pub fn momentum_functions(forms: &super::Forms) -> TokenStream {
+    let vector = quote!([T; DOF]);
+    let none = TokenStream::new();
+    let items = [
+        function(
+            " p = M(q) q̇, the generalised momentum (controller.md §6c).",
+            "momentum",
+            &["q", "qd"],
+            vector.clone(),
+            &forms.momentum,
+            none.clone(),
+        ),
+        function(
+            " Cᵀ(q, q̇) q̇ = ∂T/∂q (T = ½ q̇ᵀ M q̇), of the momentum rate ṗ = τ + Cᵀq̇ − G − τd (controller.md eq. (7)).",
+            "coriolis_transpose",
+            &["q", "qd"],
+            vector,
+            &forms.coriolis_transpose,
+            none,
         ),
     ];
     quote!(#(#items)*)

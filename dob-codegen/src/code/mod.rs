@@ -9,6 +9,8 @@ mod tests;
 pub use tests::{bench_file, test_file};
 
 use crate::spec::CrateSpec;
+use dob_design::controller::Structure;
+use dob_design::design::record::{MomentumGainsRecord, ObserverGainsRecord};
 use dob_design::dynamics::{ClosedForm, Quantity};
 use dob_design::expr::Ir;
 use proc_macro2::{Literal, TokenStream};
@@ -21,31 +23,50 @@ pub struct Forms {
     pub gravity: Ir,
     pub tau_ref: Ir,
     pub accel: Ir,
-    /// τ_ref, M·z2 and â in one form, sharing their subexpressions.
+    /// p = M(q) q̇ (controller.md §6c).
+    pub momentum: Ir,
+    /// Cᵀ(q, q̇) q̇ (controller.md eq. (7)).
+    pub coriolis_transpose: Ir,
+    /// The whole step in one form, sharing its subexpressions: τ_ref, M·z2 and â for the
+    /// weighted and paper structures; τ_ref (read at the acceleration q̈r − k1 z2), p, Cᵀq̇
+    /// and G for the momentum structure.
     pub step: Ir,
 }
 
 impl Forms {
-    /// Derives the closed forms of the spec's robot.
-    pub fn new(spec: &CrateSpec) -> Forms {
+    /// Derives the closed forms of the spec's robot for a crate of `structure`.
+    pub fn new(spec: &CrateSpec, structure: Structure) -> Forms {
         let mut closed = ClosedForm::derive(&spec.robot, &spec.gravity);
-        let mass_z2 = closed.mass_times_z2();
-        let mut step_outputs = vec![
-            closed.output(Quantity::TauRef),
-            dob_design::expr::Output {
-                label: dob_design::expr::Label::of(dob_design::dynamics::symbols::MASS_Z2),
-                shape: dob_design::expr::Shape::Vector(closed.dof),
-                nodes: mass_z2,
-            },
-        ];
-        step_outputs.push(closed.output(Quantity::Accel));
+        let step = match structure {
+            Structure::Momentum => closed.ir(&[
+                Quantity::TauRef,
+                Quantity::Momentum,
+                Quantity::CoriolisTranspose,
+                Quantity::Gravity,
+            ]),
+            Structure::Weighted | Structure::Paper => {
+                let mass_z2 = closed.mass_times_z2();
+                let mut step_outputs = vec![
+                    closed.output(Quantity::TauRef),
+                    dob_design::expr::Output {
+                        label: dob_design::expr::Label::of(dob_design::dynamics::symbols::MASS_Z2),
+                        shape: dob_design::expr::Shape::Vector(closed.dof),
+                        nodes: mass_z2,
+                    },
+                ];
+                step_outputs.push(closed.output(Quantity::Accel));
+                Ir::lower(&closed.graph, &step_outputs)
+            }
+        };
         Forms {
             mass: closed.ir(&[Quantity::Mass]),
             coriolis: closed.ir(&[Quantity::Coriolis]),
             gravity: closed.ir(&[Quantity::Gravity]),
             tau_ref: closed.ir(&[Quantity::TauRef]),
             accel: closed.ir(&[Quantity::Accel]),
-            step: Ir::lower(&closed.graph, &step_outputs),
+            momentum: closed.ir(&[Quantity::Momentum]),
+            coriolis_transpose: closed.ir(&[Quantity::CoriolisTranspose]),
+            step,
         }
     }
 }
@@ -151,36 +172,19 @@ fn real() -> TokenStream {
     }
 }
 
-/// `src/lib.rs` of the crate.
-pub fn library(spec: &CrateSpec, forms: &Forms) -> Result<String, syn::Error> {
-    let n = spec.robot.dof();
-    let dof = Literal::usize_unsuffixed(n);
+/// The items every crate starts with: `DOF`, `JOINT_NAMES`, `Real` and the dynamics functions
+/// (with p and Cᵀq̇ for a momentum crate).
+fn preamble(spec: &CrateSpec, forms: &Forms, momentum: bool) -> TokenStream {
+    let dof = Literal::usize_unsuffixed(spec.robot.dof());
     let names = spec.robot.joints.iter().map(|j| j.name.as_str());
-    let doc = crate::spec::crate_doc(spec);
-    let g = &spec.record.gains;
-    let (lambda, k1, l, k2) = (
-        matrix_literal(&g.Lambda),
-        matrix_literal(&g.K1),
-        matrix_literal(&g.L),
-        matrix_literal(&g.K2),
-    );
-    let (gamma, alpha) = (float(g.gamma), float(g.alpha));
-    let effort = spec
-        .robot
-        .joints
-        .iter()
-        .map(|j| float(j.limits.effort.unwrap_or(f64::INFINITY)));
-    let structure = if spec.record.structure == "paper" {
-        quote!(Structure::Paper)
-    } else {
-        quote!(Structure::Weighted)
-    };
-    let dynamics = dynamics::functions(forms);
-    let items = controller::items();
-    let controller = controller::controller(&forms.step, &forms.accel);
     let real = real();
-    let doc_lines = doc.lines().map(|l| format!(" {l}").trim_end().to_string());
-    let body = quote! {
+    let dynamics = dynamics::functions(forms);
+    let momentum = if momentum {
+        dynamics::momentum_functions(forms)
+    } else {
+        TokenStream::new()
+    };
+    quote! {
         /// Number of joints (mimic joints reduced), in dob's joint order.
         pub const DOF: usize = #dof;
 
@@ -190,6 +194,64 @@ pub fn library(spec: &CrateSpec, forms: &Forms) -> Result<String, syn::Error> {
         #real
 
         #dynamics
+
+        #momentum
+    }
+}
+
+/// The effort limits of the robot's joints as literals (infinity for none).
+fn effort(spec: &CrateSpec) -> Vec<TokenStream> {
+    spec.robot
+        .joints
+        .iter()
+        .map(|j| float(j.limits.effort.unwrap_or(f64::INFINITY)))
+        .collect()
+}
+
+/// The whole file around `body`: the crate documentation, the crate attributes, and the
+/// generated module.
+fn file(spec: &CrateSpec, body: TokenStream) -> Result<String, syn::Error> {
+    let doc = crate::spec::crate_doc(spec);
+    let doc_lines = doc.lines().map(|l| format!(" {l}").trim_end().to_string());
+    format(quote! {
+        #(#![doc = #doc_lines])*
+        #![no_std]
+        #![forbid(unsafe_code)]
+
+        pub use generated::*;
+
+        #[doc = " The generated code (kept as generated: `rustfmt` leaves it alone)."]
+        #[rustfmt::skip]
+        mod generated {
+            #body
+        }
+    })
+}
+
+/// `src/lib.rs` of a crate of the weighted or the paper structure.
+pub fn library(
+    spec: &CrateSpec,
+    structure: Structure,
+    g: &ObserverGainsRecord,
+    forms: &Forms,
+) -> Result<String, syn::Error> {
+    let (lambda, k1, l, k2) = (
+        matrix_literal(&g.Lambda),
+        matrix_literal(&g.K1),
+        matrix_literal(&g.L),
+        matrix_literal(&g.K2),
+    );
+    let (gamma, alpha) = (float(g.gamma), float(g.alpha));
+    let effort = effort(spec);
+    let structure = match structure {
+        Structure::Paper => quote!(Structure::Paper),
+        Structure::Weighted | Structure::Momentum => quote!(Structure::Weighted),
+    };
+    let preamble = preamble(spec, forms, false);
+    let items = controller::items();
+    let controller = controller::controller(&forms.step, &forms.accel);
+    let body = quote! {
+        #preamble
 
         #items
 
@@ -207,17 +269,44 @@ pub fn library(spec: &CrateSpec, forms: &Forms) -> Result<String, syn::Error> {
 
         #controller
     };
-    format(quote! {
-        #(#![doc = #doc_lines])*
-        #![no_std]
-        #![forbid(unsafe_code)]
+    file(spec, body)
+}
 
-        pub use generated::*;
+/// `src/lib.rs` of a crate of the momentum structure (controller.md §6c, §7), with the
+/// diagonals `a`, `b` of the record's A and B.
+pub fn momentum_library(
+    spec: &CrateSpec,
+    g: &MomentumGainsRecord,
+    a: &[f64],
+    b: &[f64],
+    forms: &Forms,
+) -> Result<String, syn::Error> {
+    let lambda = matrix_literal(&g.Lambda);
+    let k1 = float(g.k1);
+    let a = a.iter().map(|&x| float(x));
+    let b = b.iter().map(|&x| float(x));
+    let (gamma, alpha) = (float(g.gamma), float(g.alpha));
+    let effort = effort(spec);
+    let preamble = preamble(spec, forms, true);
+    let items = controller::momentum_items();
+    let controller = controller::momentum_controller(&forms.step);
+    let body = quote! {
+        #preamble
 
-        #[doc = " The generated code (kept as generated: `rustfmt` leaves it alone)."]
-        #[rustfmt::skip]
-        mod generated {
-            #body
-        }
-    })
+        #items
+
+        /// The certified gains of the design this crate was generated from.
+        pub const GAINS: Gains<f64> = Gains {
+            lambda: #lambda,
+            k1: #k1,
+            a: [#(#a),*],
+            b: [#(#b),*],
+            gamma: #gamma,
+            alpha: #alpha,
+            effort: [#(#effort),*],
+        };
+
+        #controller
+    };
+    file(spec, body)
 }

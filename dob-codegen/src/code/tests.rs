@@ -7,7 +7,9 @@
 //! * f32 to 1e-4 relative for M, C, G and the reference torque (a few hundred roundings of
 //!   2⁻²⁴ each through sums of like-signed terms) and 1e-4·κ for the forward dynamics, κ the
 //!   condition number of M at the state (the solve amplifies relative errors by κ);
-//! * the first step after a reset returns M q̈r + C q̇r + G − K1 z2;
+//! * the first step after a reset returns M q̈r + C q̇r + G − K1 z2 (law (2)), or
+//!   M(q̈r − k1 z2) + C q̇r + G (law (2m) of the momentum structure, whose crate also checks
+//!   p = M q̇ and Cᵀq̇ against M q̇ and Cᵀ q̇ of the numeric M and C);
 //! * a closed-loop run on its own model (RK4 plant, a constant disturbance) for five time
 //!   constants of the slowest mode of the design's discretised loop (the record's spectral
 //!   radius r at period h gives the rate −ln(r)/h), at most 60 s: the tracking error and the
@@ -15,6 +17,7 @@
 
 use super::{float, matrix_literal};
 use crate::spec::CrateSpec;
+use dob_design::controller::Structure;
 use dob_design::rbd;
 use nalgebra::{DMatrix, DVector};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
@@ -51,7 +54,8 @@ fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
 }
 
 /// `tests/reference.rs` of the crate.
-pub fn test_file(spec: &CrateSpec) -> Result<String, syn::Error> {
+pub fn test_file(spec: &CrateSpec, structure: Structure) -> Result<String, syn::Error> {
+    let momentum = structure == Structure::Momentum;
     let robot = &spec.robot;
     let n = robot.dof();
     let region = &spec.record.region;
@@ -62,6 +66,7 @@ pub fn test_file(spec: &CrateSpec) -> Result<String, syn::Error> {
     let mut qdd_r = Vec::new();
     let mut tau = Vec::new();
     let (mut m, mut c, mut g, mut tr, mut acc) = (vec![], vec![], vec![], vec![], vec![]);
+    let (mut p, mut ct) = (vec![], vec![]);
     let mut kappa = Vec::new();
     for _ in 0..STATES {
         let qs: Vec<f64> = (0..n)
@@ -87,6 +92,9 @@ pub fn test_file(spec: &CrateSpec) -> Result<String, syn::Error> {
             + &cc * DVector::from_column_slice(&qdrs)
             + &gg;
         let a = rbd::forward_dynamics(robot, &qs, &qds, &taus, &spec.gravity);
+        let velocity = DVector::from_column_slice(&qds);
+        p.push(vector_literal((&mm * &velocity).as_slice()));
+        ct.push(vector_literal((cc.transpose() * &velocity).as_slice()));
         let e = mm.symmetric_eigenvalues();
         kappa.push(float(e.max() / e.min()));
         m.push(matrix_literal(&rows(&mm)));
@@ -116,6 +124,36 @@ pub fn test_file(spec: &CrateSpec) -> Result<String, syn::Error> {
     } else {
         60.0
     });
+    let (momentum_consts, momentum_f64, momentum_f32) = if momentum {
+        (
+            quote! {
+                /// p = M(q) q̇ and Cᵀ(q, q̇) q̇ (controller.md §6c, eq. (7)).
+                const MOMENTUM: [[f64; DOF]; K] = [#(#p),*];
+                const CORIOLIS_TRANSPOSE: [[f64; DOF]; K] = [#(#ct),*];
+            },
+            quote! {
+                ("p", momentum(&Q[k], &QD[k]).to_vec(), MOMENTUM[k].to_vec()),
+                ("CTqd", coriolis_transpose(&Q[k], &QD[k]).to_vec(), CORIOLIS_TRANSPOSE[k].to_vec()),
+            },
+            quote! {
+                ("p", widen(&momentum(&q, &qd)).to_vec(), MOMENTUM[k].to_vec(), 1e-4),
+                ("CTqd", widen(&coriolis_transpose(&q, &qd)).to_vec(), CORIOLIS_TRANSPOSE[k].to_vec(), 1e-4),
+            },
+        )
+    } else {
+        (TokenStream::new(), TokenStream::new(), TokenStream::new())
+    };
+    // The law's torque at the first step: M q̈r + C q̇r + G − K1 z2 (2), or
+    // M(q̈r − k1 z2) + C q̇r + G (2m).
+    let law_torque = if momentum {
+        quote! {
+            let t: f64 = (0..DOF).map(|j| m[i][j] * (qdd_r[j] - gains.k1 * z2[j]) + c[i][j] * qd_r[j]).sum::<f64>() + GRAVITY[0][i];
+        }
+    } else {
+        quote! {
+            let t: f64 = (0..DOF).map(|j| m[i][j] * qdd_r[j] + c[i][j] * qd_r[j] - gains.k1[i][j] * z2[j]).sum::<f64>() + GRAVITY[0][i];
+        }
+    };
     let body = quote! {
         use #lib::*;
 
@@ -133,6 +171,7 @@ pub fn test_file(spec: &CrateSpec) -> Result<String, syn::Error> {
         /// κ(M) at each state, the amplification of relative errors by the solve of the
         /// forward dynamics.
         const CONDITION: [f64; K] = [#(#kappa),*];
+        #momentum_consts
 
         /// The largest |entry| of `want` (at least 1e-12), and the largest |got − want|.
         fn deviation(got: &[f64], want: &[f64]) -> (f64, f64) {
@@ -162,6 +201,7 @@ pub fn test_file(spec: &CrateSpec) -> Result<String, syn::Error> {
                     ("G", gravity(&Q[k]).to_vec(), GRAVITY[k].to_vec()),
                     ("tau_ref", reference_torque(&Q[k], &QD[k], &QD_R[k], &QDD_R[k]).to_vec(), REFERENCE_TORQUE[k].to_vec()),
                     ("accel", forward_dynamics(&Q[k], &QD[k], &TAU[k]).to_vec(), ACCELERATION[k].to_vec()),
+                    #momentum_f64
                 ];
                 for (name, got, want) in checks {
                     let (scale, worst) = deviation(&got, &want);
@@ -182,6 +222,7 @@ pub fn test_file(spec: &CrateSpec) -> Result<String, syn::Error> {
                     ("G", widen(&gravity(&q)).to_vec(), GRAVITY[k].to_vec(), 1e-4),
                     ("tau_ref", widen(&reference_torque(&q, &qd, &to32(&QD_R[k]), &to32(&QDD_R[k]))).to_vec(), REFERENCE_TORQUE[k].to_vec(), 1e-4),
                     ("accel", widen(&forward_dynamics(&q, &qd, &to32(&TAU[k]))).to_vec(), ACCELERATION[k].to_vec(), 1e-4 * CONDITION[k]),
+                    #momentum_f32
                 ];
                 for (name, got, want, bound) in checks {
                     let (scale, worst) = deviation(&got, &want);
@@ -208,7 +249,7 @@ pub fn test_file(spec: &CrateSpec) -> Result<String, syn::Error> {
             let c = CORIOLIS[0];
             let want: Vec<f64> = (0..DOF)
                 .map(|i| {
-                    let t: f64 = (0..DOF).map(|j| m[i][j] * qdd_r[j] + c[i][j] * qd_r[j] - gains.k1[i][j] * z2[j]).sum::<f64>() + GRAVITY[0][i];
+                    #law_torque
                     t.clamp(-gains.effort[i], gains.effort[i])
                 })
                 .collect();
@@ -273,7 +314,21 @@ pub fn test_file(spec: &CrateSpec) -> Result<String, syn::Error> {
 
 /// `benches/step.rs` of the crate: criterion benchmarks of the step (f64 and f32) and of every
 /// dynamics function, at one state of the baked reference set.
-pub fn bench_file(spec: &CrateSpec) -> Result<String, syn::Error> {
+pub fn bench_file(spec: &CrateSpec, structure: Structure) -> Result<String, syn::Error> {
+    let (momentum64, momentum32) = if structure == Structure::Momentum {
+        (
+            quote! {
+                group.bench_function("momentum", |b| b.iter(|| momentum(black_box(&q), black_box(&qd))));
+                group.bench_function("coriolis_transpose", |b| b.iter(|| coriolis_transpose(black_box(&q), black_box(&qd))));
+            },
+            quote! {
+                group.bench_function("momentum", |b| b.iter(|| momentum(black_box(&q32), black_box(&qd32))));
+                group.bench_function("coriolis_transpose", |b| b.iter(|| coriolis_transpose(black_box(&q32), black_box(&qd32))));
+            },
+        )
+    } else {
+        (TokenStream::new(), TokenStream::new())
+    };
     let lib = Ident::new(&spec.lib_name(), Span::call_site());
     let rate = float(spec.record.rate_hz);
     let n = spec.robot.dof();
@@ -302,6 +357,7 @@ pub fn bench_file(spec: &CrateSpec) -> Result<String, syn::Error> {
             group.bench_function("gravity", |b| b.iter(|| gravity(black_box(&q))));
             group.bench_function("reference_torque", |b| b.iter(|| reference_torque(black_box(&q), black_box(&qd), black_box(&qd), black_box(&qd))));
             group.bench_function("forward_dynamics", |b| b.iter(|| forward_dynamics(black_box(&q), black_box(&qd), black_box(&qd))));
+            #momentum64
             group.finish();
             let mut group = c.benchmark_group("functions_f32");
             group.bench_function("mass_matrix", |b| b.iter(|| mass_matrix(black_box(&q32))));
@@ -309,6 +365,7 @@ pub fn bench_file(spec: &CrateSpec) -> Result<String, syn::Error> {
             group.bench_function("gravity", |b| b.iter(|| gravity(black_box(&q32))));
             group.bench_function("reference_torque", |b| b.iter(|| reference_torque(black_box(&q32), black_box(&qd32), black_box(&qd32), black_box(&qd32))));
             group.bench_function("forward_dynamics", |b| b.iter(|| forward_dynamics(black_box(&q32), black_box(&qd32), black_box(&qd32))));
+            #momentum32
             group.finish();
         }
     };

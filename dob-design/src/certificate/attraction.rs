@@ -3,7 +3,9 @@
 //!
 //! With E = [z1; z2; τ̃d; η̃], V lies between ½Bm‖E‖² and ½BM‖E‖², where
 //! * paper (§5): Bm = min(ε, γ, α/MM, α/λmax(K2)), BM = max(ε, γ, α/Mm, α/λmin(K2));
-//! * weighted (§6b): Bm = min(ε, γMm, α/MM, α/λmax(K2)), BM = max(ε, γMM, α/Mm, α/λmin(K2)).
+//! * weighted (§6b): Bm = min(ε, γMm, α/MM, α/λmax(K2)), BM = max(ε, γMM, α/Mm, α/λmin(K2));
+//! * momentum (§6c): Bm = min(ε, γMm, α, α/max bᵢ), BM = max(ε, γMM, α, α/min bᵢ), since its V
+//!   weighs τ̃d by α (not αM⁻¹) and η̃ by αB⁻¹.
 //!
 //! While V does not increase, ‖E(t)‖ ≤ √(BM/Bm)·‖E(0)‖. Since q̇ = q̇d + z2 − Λz1,
 //! ‖q̇‖₂ ≤ sup‖q̇d‖ + (1 + ‖Λ‖)‖E‖, and since q = qd + z1, |q_i − qd_i| ≤ ‖E‖. So every start
@@ -41,22 +43,35 @@ pub fn eigen_range(m: &DMatrix<f64>) -> (f64, f64) {
 
 /// Bm and BM for the gains' structure, from certified Mm ≤ λmin(M) and MM ≥ λmax(M).
 pub fn lyapunov_range(gains: &Gains, m_min: f64, m_max: f64) -> LyapunovRange {
-    let (k2_min, k2_max) = eigen_range(gains.k2());
     let p = Interval::point;
     let (eps, gamma, alpha) = (p(gains.epsilon()), p(gains.gamma()), p(gains.alpha()));
-    let (gamma_lo, gamma_hi) = match gains.structure() {
-        Structure::Paper => (gamma, gamma),
-        Structure::Weighted => (gamma * p(m_min), gamma * p(m_max)),
+    let (lower, upper) = match gains {
+        Gains::Observer(g) => {
+            let (k2_min, k2_max) = eigen_range(g.k2());
+            let (gamma_lo, gamma_hi) = match g.structure() {
+                Structure::Weighted => (gamma * p(m_min), gamma * p(m_max)),
+                Structure::Paper | Structure::Momentum => (gamma, gamma),
+            };
+            (
+                [eps, gamma_lo, alpha / p(m_max), alpha / p(k2_max)],
+                [eps, gamma_hi, alpha / p(m_min), alpha / p(k2_min)],
+            )
+        }
+        Gains::Momentum(g) => {
+            let b = g.stage_two_rates();
+            (
+                [eps, gamma * p(m_min), alpha, alpha / p(b.max())],
+                [eps, gamma * p(m_max), alpha, alpha / p(b.min())],
+            )
+        }
     };
-    let lower = [eps, gamma_lo, alpha / p(m_max), alpha / p(k2_max)]
-        .iter()
-        .map(|x| x.lo)
-        .fold(f64::INFINITY, f64::min);
-    let upper = [eps, gamma_hi, alpha / p(m_min), alpha / p(k2_min)]
-        .iter()
-        .map(|x| if x.hi.is_nan() { f64::INFINITY } else { x.hi })
-        .fold(f64::NEG_INFINITY, f64::max);
-    LyapunovRange { lower, upper }
+    LyapunovRange {
+        lower: lower.iter().map(|x| x.lo).fold(f64::INFINITY, f64::min),
+        upper: upper
+            .iter()
+            .map(|x| if x.hi.is_nan() { f64::INFINITY } else { x.hi })
+            .fold(f64::NEG_INFINITY, f64::max),
+    }
 }
 
 /// r0 and its two limits (module documentation).

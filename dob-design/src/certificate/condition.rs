@@ -26,6 +26,14 @@ pub enum ConditionName {
     GainPeriod,
     /// §7: the linearised one-step map has spectral radius below 1.
     SampledDataStability,
+    /// (6m): [[εΛ, −ε/2·I], [−ε/2·I, γ k1 M(q)]] ≻ 0 for every q, from the certified Mm.
+    MomentumBlock,
+    /// §7 for (4m): the constant one-step map of each joint's observer error,
+    /// [[1 − h aᵢ, h], [−h bᵢ, 1]], has spectral radius below 1 with a margin (exact).
+    ObserverMap,
+    /// §7 for (2m): the constant one-step map of the tracking loop, 1 − h λᵢ and 1 − h k1 per
+    /// direction, has spectral radius below 1 with a margin (exact).
+    TrackingMap,
 }
 
 impl ConditionName {
@@ -41,8 +49,27 @@ impl ConditionName {
             ConditionName::RegionOfAttraction => "region_of_attraction",
             ConditionName::GainPeriod => "gain_period_products",
             ConditionName::SampledDataStability => "sampled_data_stability",
+            ConditionName::MomentumBlock => "tracking_block_6m",
+            ConditionName::ObserverMap => "observer_map_7",
+            ConditionName::TrackingMap => "tracking_map_7",
         }
     }
+
+    /// Every condition, in the order of the record.
+    pub const ALL: [ConditionName; 12] = [
+        ConditionName::PositionGain,
+        ConditionName::VelocityGain,
+        ConditionName::ObserverGain,
+        ConditionName::ScalarVelocityGain,
+        ConditionName::TrackingBlock,
+        ConditionName::ObserverLmi,
+        ConditionName::RegionOfAttraction,
+        ConditionName::GainPeriod,
+        ConditionName::SampledDataStability,
+        ConditionName::MomentumBlock,
+        ConditionName::ObserverMap,
+        ConditionName::TrackingMap,
+    ];
 
     /// What the condition says, in words and symbols.
     pub fn statement(self) -> &'static str {
@@ -56,6 +83,9 @@ impl ConditionName {
             ConditionName::RegionOfAttraction => "r0 > 0",
             ConditionName::GainPeriod => "h·(fastest mode) ≤ 1/2",
             ConditionName::SampledDataStability => "ρ(one-step map) < 1",
+            ConditionName::MomentumBlock => "(6m) [[εΛ, −ε/2 I], [−ε/2 I, γ k1 M(q)]] ≻ 0",
+            ConditionName::ObserverMap => "§7 ρ([[1 − h aᵢ, h], [−h bᵢ, 1]]) < 1 − margin",
+            ConditionName::TrackingMap => "§7 ρ(1 − h λᵢ, 1 − h k1) < 1 − margin",
         }
     }
 }

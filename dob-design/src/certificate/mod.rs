@@ -1,10 +1,10 @@
 //! The certificate: whether given gains provably make the controller of controller.md §2–§4
-//! track on the region R, by the conditions of §5 (`paper`) or §6b (`weighted`), with the
-//! bounds of [`crate::bounds`], and how far (r0, the decay rate).
+//! track on the region R, by the conditions of §5 (`paper`), §6b (`weighted`) or §6c and §7
+//! (`momentum`), with the bounds of [`crate::bounds`], and how far (r0, the decay rate).
 //!
 //! It is independent of the synthesis: everything is recomputed from the gains, the robot's
 //! closed forms, the certified bounds of R and the rate. Each structure implements
-//! [`Conditions`]; the sampled-data checks of §7 (`sampled_data`) are shared.
+//! [`Conditions`] for its own gains; the sampled-data check of §7 (`sampled_data`) is shared.
 //!
 //! *What PASS means.* `holds` is true only when every certified condition holds, r0 > 0, and
 //! no sampled check fails. The sampled-data checks evaluate the discretised loop at sampled
@@ -18,12 +18,14 @@
 
 mod attraction;
 mod condition;
+mod momentum;
 mod paper;
 mod sampled_data;
 mod weighted;
 
 pub use attraction::{attraction, eigen_range, lyapunov_range, Attraction, LyapunovRange};
 pub use condition::{Condition, ConditionName, Evidence, Relation};
+pub use momentum::{observer_map_radius, Coverage, MAP_MARGIN};
 pub use sampled_data::{
     fastest_mode, fastest_search, largest_radius, sampled_data_conditions, GainPeriod,
     SampledState, GAIN_PERIOD_LIMIT,
@@ -32,7 +34,7 @@ pub use weighted::{observer_terms, ObserverTerms};
 
 use crate::bounds::certified::RegionBounds;
 use crate::bounds::forms::BoundForms;
-use crate::controller::{Gains, Structure};
+use crate::controller::{Gains, ObserverGains, Structure};
 use crate::region::Region;
 use crate::robot::Robot;
 
@@ -51,23 +53,38 @@ impl Default for CertificateSettings {
     }
 }
 
-/// What a structure's conditions need.
-pub struct Inputs<'a> {
+/// What a structure's conditions need: the gains `G` of its own shape ([`Gains`] where any
+/// structure's will do).
+pub struct Inputs<'a, G = Gains> {
     /// For the sampled checks of §7, which evaluate M and C with the numeric reference.
     pub robot: &'a Robot,
-    pub gains: &'a Gains,
+    pub gains: &'a G,
     pub bounds: &'a RegionBounds,
     pub forms: &'a BoundForms,
     pub region: &'a Region,
     pub settings: &'a CertificateSettings,
 }
 
-/// The conditions of one structure and the decay rate they give.
-pub trait Conditions {
-    /// The structure's conditions, certified from the bounds.
-    fn conditions(&self, inputs: &Inputs) -> Vec<Condition>;
+impl<'a, G> Inputs<'a, G> {
+    /// The same inputs with the gains `gains` (of one structure's shape).
+    fn with<H>(&self, gains: &'a H) -> Inputs<'a, H> {
+        Inputs {
+            robot: self.robot,
+            gains,
+            bounds: self.bounds,
+            forms: self.forms,
+            region: self.region,
+            settings: self.settings,
+        }
+    }
+}
+
+/// The conditions of one structure, for its gains `G`, and the decay rate they give.
+pub trait Conditions<G> {
+    /// The structure's conditions, certified from the bounds, at the sample period `h`.
+    fn conditions(&self, inputs: &Inputs<G>, h: f64) -> Vec<Condition>;
     /// ρ with V̇ ≤ −2ρV₀ (module documentation) when the conditions hold, else 0.
-    fn decay_rate(&self, inputs: &Inputs, conditions: &[Condition]) -> f64;
+    fn decay_rate(&self, inputs: &Inputs<G>, conditions: &[Condition]) -> f64;
 }
 
 /// The outcome for one set of gains.
@@ -83,19 +100,29 @@ pub struct Certificate {
     pub attraction: Attraction,
     /// λ1, λ2, λ3 of (27a–c), for the paper structure.
     pub lambdas: Option<[f64; 3]>,
+    /// The largest starts that stay in R, in physical units, for the momentum structure (§6c).
+    pub coverage: Option<Coverage>,
     /// How many sampled states the §7 checks saw (the fixed ones and the two corners of the
     /// fastest position found).
     pub sampled_states: usize,
 }
 
+/// The certificate of the paper's or the weighted structure.
+fn observer_structure(g: &ObserverGains) -> &'static dyn Conditions<ObserverGains> {
+    match g.structure() {
+        Structure::Weighted => &weighted::Weighted,
+        Structure::Paper | Structure::Momentum => &paper::Paper,
+    }
+}
+
 /// Checks `gains` on `region` with the certified `bounds` and the closed forms `forms`, at the
 /// controller rate `rate_hz`, with the sampled-data checks at `states`.
 pub fn certify(inputs: &Inputs, rate_hz: f64, states: &[SampledState]) -> Certificate {
-    let structure: &dyn Conditions = match inputs.gains.structure() {
-        Structure::Paper => &paper::Paper,
-        Structure::Weighted => &weighted::Weighted,
+    let h = 1.0 / rate_hz;
+    let mut conditions = match inputs.gains {
+        Gains::Observer(g) => observer_structure(g).conditions(&inputs.with(g), h),
+        Gains::Momentum(g) => momentum::Momentum.conditions(&inputs.with(g), h),
     };
-    let mut conditions = structure.conditions(inputs);
     let lyapunov = lyapunov_range(
         inputs.gains,
         inputs.bounds.m_eig_min.certified,
@@ -109,20 +136,24 @@ pub fn certify(inputs: &Inputs, rate_hz: f64, states: &[SampledState]) -> Certif
         0.0,
         Evidence::Certified,
     ));
-    let (sampled_data, sampled_states) = sampled_data_conditions(
-        inputs.robot,
-        inputs.region,
-        inputs.gains,
-        1.0 / rate_hz,
-        states,
-    );
+    let (sampled_data, sampled_states) =
+        sampled_data_conditions(inputs.robot, inputs.region, inputs.gains, h, states);
     conditions.extend(sampled_data);
     let holds = conditions.iter().all(|c| c.holds);
-    let decay_rate = structure.decay_rate(inputs, &conditions);
-    let lambdas = match inputs.gains.structure() {
-        Structure::Paper => Some(paper::lambdas(inputs)),
-        Structure::Weighted => None,
+    let decay_rate = match inputs.gains {
+        Gains::Observer(g) => observer_structure(g).decay_rate(&inputs.with(g), &conditions),
+        Gains::Momentum(g) => momentum::Momentum.decay_rate(&inputs.with(g), &conditions),
     };
+    let lambdas = match inputs.gains {
+        Gains::Observer(g) if g.structure() == Structure::Paper => {
+            Some(paper::lambdas(&inputs.with(g)))
+        }
+        _ => None,
+    };
+    let coverage = inputs
+        .gains
+        .momentum()
+        .map(|g| Coverage::new(&inputs.with(g)));
     Certificate {
         holds,
         decay_rate,
@@ -131,6 +162,7 @@ pub fn certify(inputs: &Inputs, rate_hz: f64, states: &[SampledState]) -> Certif
         lyapunov,
         attraction,
         lambdas,
+        coverage,
         sampled_states,
     }
 }

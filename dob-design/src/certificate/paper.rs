@@ -9,6 +9,7 @@
 use super::attraction::eigen_range;
 use super::condition::{Condition, ConditionName, Evidence, Relation};
 use super::{Conditions, Inputs};
+use crate::controller::ObserverGains;
 use crate::expr::Interval;
 
 /// The paper structure's [`Conditions`].
@@ -35,7 +36,7 @@ struct Terms {
     l_threshold: f64,
 }
 
-fn terms(inputs: &Inputs) -> Terms {
+fn terms(inputs: &Inputs<ObserverGains>) -> Terms {
     let g = inputs.gains;
     let b = inputs.bounds;
     let p = Interval::point;
@@ -56,7 +57,7 @@ fn terms(inputs: &Inputs) -> Terms {
 }
 
 /// λ1, λ2, λ3 of (27a–c), rounded down.
-pub fn lambdas(inputs: &Inputs) -> [f64; 3] {
+pub fn lambdas(inputs: &Inputs<ObserverGains>) -> [f64; 3] {
     let g = inputs.gains;
     let t = terms(inputs);
     let p = Interval::point;
@@ -68,8 +69,8 @@ pub fn lambdas(inputs: &Inputs) -> [f64; 3] {
     ]
 }
 
-impl Conditions for Paper {
-    fn conditions(&self, inputs: &Inputs) -> Vec<Condition> {
+impl Conditions<ObserverGains> for Paper {
+    fn conditions(&self, inputs: &Inputs<ObserverGains>, _h: f64) -> Vec<Condition> {
         let t = terms(inputs);
         vec![
             Condition::new(
@@ -103,7 +104,7 @@ impl Conditions for Paper {
         ]
     }
 
-    fn decay_rate(&self, inputs: &Inputs, conditions: &[Condition]) -> f64 {
+    fn decay_rate(&self, inputs: &Inputs<ObserverGains>, conditions: &[Condition]) -> f64 {
         let certified_hold = conditions
             .iter()
             .filter(|c| c.evidence == Evidence::Certified)

@@ -136,15 +136,22 @@ pub const GAIN_PERIOD_LIMIT: f64 = 0.5;
 /// The fastest mode of the loop with `gains` at the inertia `m`, s⁻¹ (times h: the gain–period
 /// product).
 pub fn fastest_mode(gains: &Gains, m: &DMatrix<f64>) -> f64 {
-    let al = gains.l() * gains.alpha();
-    [
-        gains.lambda().symmetric_eigenvalues().max(),
-        generalised_max(gains.k1(), m),
-        generalised_max(&al, m),
-        generalised_max(gains.k2(), m).max(0.0).sqrt(),
-    ]
-    .into_iter()
-    .fold(0.0, f64::max)
+    let rates = match gains {
+        Gains::Observer(g) => [
+            g.lambda().symmetric_eigenvalues().max(),
+            generalised_max(g.k1(), m),
+            generalised_max(&(g.l() * g.alpha()), m),
+            generalised_max(g.k2(), m).max(0.0).sqrt(),
+        ],
+        // M⁻¹K1 = k1 I, M⁻¹(A M) ~ A and M⁻¹(B M) ~ B (§6c): the rates do not depend on M.
+        Gains::Momentum(g) => [
+            g.lambda().diagonal().max(),
+            g.k1(),
+            g.rates().max(),
+            g.stage_two_rates().max().sqrt(),
+        ],
+    };
+    rates.into_iter().fold(0.0, f64::max)
 }
 
 /// The largest spectral radius of the one-step map of the loop with `gains` at period `h`
@@ -168,7 +175,9 @@ pub fn largest_radius<'a>(
 
 /// The two conditions for period `h` (the two-stage observer) over `states` and the two
 /// corners of the position of `region` where [`GainPeriod`] finds the fastest mode; also how
-/// many states that is.
+/// many states that is. The momentum structure's modes do not depend on the state and its
+/// one-step maps are decided exactly (`momentum`), so for it only the spectral radius of the
+/// coupled map is sampled, at `states`.
 pub fn sampled_data_conditions(
     robot: &Robot,
     region: &Region,
@@ -176,6 +185,17 @@ pub fn sampled_data_conditions(
     h: f64,
     states: &[SampledState],
 ) -> (Vec<Condition>, usize) {
+    if let Gains::Momentum(_) = gains {
+        let radius = largest_radius(gains, h, states);
+        let condition = Condition::new(
+            ConditionName::SampledDataStability,
+            radius,
+            Relation::Below,
+            1.0,
+            Evidence::Sampled,
+        );
+        return (vec![condition], states.len());
+    }
     let fastest = sample_extremum(
         region,
         &GainPeriod { robot, gains, h },

@@ -26,6 +26,7 @@ use crate::bounds::objectives::{RateMatrix, VelocityNorm};
 use crate::bounds::search::{search, SearchSettings};
 use crate::bounds::taylor_model::ObserverCondition;
 use crate::bounds::Sense;
+use crate::controller::ObserverGains;
 use crate::expr::Interval;
 use nalgebra::DMatrix;
 
@@ -33,7 +34,7 @@ use nalgebra::DMatrix;
 pub struct Weighted;
 
 /// λmin(P) of the tracking block, rigorously (lower bound).
-pub fn tracking_block_lower(inputs: &Inputs) -> f64 {
+pub fn tracking_block_lower(inputs: &Inputs<ObserverGains>) -> f64 {
     let g = inputs.gains;
     let n = g.dof();
     let p = Interval::point;
@@ -48,7 +49,7 @@ pub fn tracking_block_lower(inputs: &Inputs) -> f64 {
 }
 
 /// T ≈ (αL)^{-1/2} by the symmetric eigendecomposition of αL (floating point: any T is sound).
-pub fn observer_scaling(inputs: &Inputs) -> DMatrix<f64> {
+pub fn observer_scaling(inputs: &Inputs<ObserverGains>) -> DMatrix<f64> {
     let al = inputs.gains.l() * inputs.gains.alpha();
     let e = al.symmetric_eigen();
     let d = DMatrix::from_diagonal(&e.eigenvalues.map(|x| 1.0 / x.sqrt()));
@@ -68,7 +69,7 @@ pub struct ObserverTerms {
 }
 
 /// The search of ν over R (module documentation).
-pub fn observer_terms(inputs: &Inputs) -> ObserverTerms {
+pub fn observer_terms(inputs: &Inputs<ObserverGains>) -> ObserverTerms {
     let g = inputs.gains;
     let n = g.dof();
     let t = observer_scaling(inputs);
@@ -137,7 +138,7 @@ const NORM_SHARE: f64 = 0.1;
 /// left raise the value (and with it ρ). Each decision gets what the norm search and the
 /// decisions before it left of the certificate's budget. A decision stopped by its boxes still
 /// gives a lower bound (the worst box of its cover), so the value is the largest of them all.
-fn observer_value(inputs: &Inputs, terms: &ObserverTerms) -> (f64, f64) {
+fn observer_value(inputs: &Inputs<ObserverGains>, terms: &ObserverTerms) -> (f64, f64) {
     let p = Interval::point;
     let by_norm = (p(terms.one_minus_eta) - p(terms.nu)).lo;
     let sampled = terms.one_minus_eta - terms.nu_sampled;
@@ -189,8 +190,8 @@ const THRESHOLDS: [f64; 2] = [0.125, 0.5];
 /// Order of the Taylor models of the observer decision.
 const MODEL_ORDER: usize = 4;
 
-impl Conditions for Weighted {
-    fn conditions(&self, inputs: &Inputs) -> Vec<Condition> {
+impl Conditions<ObserverGains> for Weighted {
+    fn conditions(&self, inputs: &Inputs<ObserverGains>, _h: f64) -> Vec<Condition> {
         let o = observer_terms(inputs);
         let (lmi, sampled) = observer_value(inputs, &o);
         vec![
@@ -212,7 +213,7 @@ impl Conditions for Weighted {
         ]
     }
 
-    fn decay_rate(&self, inputs: &Inputs, conditions: &[Condition]) -> f64 {
+    fn decay_rate(&self, inputs: &Inputs<ObserverGains>, conditions: &[Condition]) -> f64 {
         let find = |name| conditions.iter().find(|c| c.name == name);
         let (Some(block), Some(lmi)) = (
             find(ConditionName::TrackingBlock),

@@ -3,7 +3,7 @@
 //!
 //! The trait is the seam between the controller and a model: the numeric reference below, a
 //! closed-form model, or a frozen-coefficient model for the linearisation of §7 implement the
-//! same four functions, so the controller is one piece of code for all of them.
+//! same functions, so the controller is one piece of code for all of them.
 
 use nalgebra::{DMatrix, DVector, Vector3};
 
@@ -26,6 +26,10 @@ pub trait Dynamics {
     /// The predicted acceleration â = M(q)⁻¹ (τ − C(q, q̇) q̇ − G(q) − τ̂d) of (3), for the torque
     /// `tau` actually applied and the disturbance estimate `tau_hat`.
     fn acceleration(&self, q: &[f64], qd: &[f64], tau: &[f64], tau_hat: &[f64]) -> DVector<f64>;
+
+    /// The part of the momentum rate (7) that the torque does not give, Cᵀ(q, q̇) q̇ − G(q)
+    /// (controller.md §6c: ṗ = τ + Cᵀq̇ − G − τd for p = M(q) q̇).
+    fn momentum_bias(&self, q: &[f64], qd: &[f64]) -> DVector<f64>;
 }
 
 /// The numeric reference model: [`crate::rbd`] for `robot` under `gravity` (the gravitational
@@ -53,6 +57,12 @@ impl Dynamics for NumericDynamics {
         rbd::mass_matrix(&self.robot, q) * DVector::from_column_slice(qdd_r)
             + rbd::coriolis_matrix(&self.robot, q, qd) * DVector::from_column_slice(qd_r)
             + rbd::gravity_torques(&self.robot, q, &self.gravity)
+    }
+
+    /// [`rbd::coriolis_matrix`]ᵀ · q̇ − [`rbd::gravity_torques`].
+    fn momentum_bias(&self, q: &[f64], qd: &[f64]) -> DVector<f64> {
+        rbd::coriolis_matrix(&self.robot, q, qd).transpose() * DVector::from_column_slice(qd)
+            - rbd::gravity_torques(&self.robot, q, &self.gravity)
     }
 
     /// [`rbd::forward_dynamics`] (ABA) of the joint forces τ − τ̂d.

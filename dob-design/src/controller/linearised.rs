@@ -15,6 +15,12 @@
 //! ζ⁺ = ζ + h (η̂ − (γ/α) W z2 + αL â),   χ⁺ = χ + h K2 â           step 5, W = I or M
 //! ```
 //!
+//! The momentum structure (§6c) is this map with the constant matrices it amounts to at the
+//! frozen M ([`Gains::frozen`]): K1 = k1 M, αL = A M, K2 = B M, W = I. With M frozen, a
+//! consistent C has Ṁ = C + Cᵀ = 0 (the frozen model keeps only the skew part of C, below), so
+//! Cᵀ = −C: its observed momentum p − p_d = M ė, and its predicted rate r = u − C ė − τ̂d = M â,
+//! which turn (4m) into (4)–(5) with those matrices term by term.
+//!
 //! ζ and χ are counted from their equilibrium values αL q̇_d and K2 q̇_d (where τ̂d = η̂ = 0 and
 //! â = 0); with q̇_d = 0 they are ζ and χ themselves. The plant (1) with frozen coefficients is
 //! M q̈ = τ − C q̇ − G, i.e. M ë = u − C ė, with u held over the period (zero-order hold). Its
@@ -32,7 +38,7 @@
 use nalgebra::balancing::balance_parlett_reinsch;
 use nalgebra::{DMatrix, Schur};
 
-use super::gains::{Gains, Structure};
+use super::gains::Gains;
 use super::observer::Observer;
 
 /// A frozen coefficient of the plant, to name it in a [`LinearisedError`].
@@ -100,25 +106,22 @@ pub fn one_step_map(
     };
     let (e, ed, zeta) = (pick(0), pick(1), pick(2));
     let lambda = gains.lambda();
-    let alpha_l = gains.l() * gains.alpha();
-    let k2 = gains.k2();
+    let frozen = gains.frozen(m);
+    let (alpha_l, k2) = (&frozen.alpha_l, &frozen.k2);
 
     let z2 = lambda * &e + &ed;
     let qdd_r = -(lambda * &ed);
     let qd_r_offset = -(lambda * &e);
-    let tau_hat = &zeta - &alpha_l * &ed;
+    let tau_hat = &zeta - alpha_l * &ed;
     let eta_hat = match observer {
         Observer::TwoStage => pick(3) - k2 * &ed,
         Observer::StageOne => DMatrix::zeros(n, size),
     };
-    let u = m * qdd_r + c * qd_r_offset - gains.k1() * &z2 + &tau_hat;
+    let u = m * qdd_r + c * qd_r_offset - &frozen.k1 * &z2 + &tau_hat;
     let a_hat = &m_inv * (&u - c * &ed - &tau_hat);
-    let weighted_z2 = match gains.structure() {
-        Structure::Paper => z2,
-        Structure::Weighted => m * z2,
-    };
+    let weighted_z2 = &frozen.weight * z2;
     let coupling = gains.gamma() / gains.alpha();
-    let zeta_next = &zeta + (eta_hat - weighted_z2 * coupling + &alpha_l * &a_hat) * h;
+    let zeta_next = &zeta + (eta_hat - weighted_z2 * coupling + alpha_l * &a_hat) * h;
 
     let (phi, gamma) = zero_order_hold(&m_inv, c, h);
     let mut x = DMatrix::zeros(2 * n, size);
@@ -158,13 +161,25 @@ fn zero_order_hold(m_inv: &DMatrix<f64>, c: &DMatrix<f64>, h: f64) -> (DMatrix<f
 /// matrix on which it would not converge at all.
 const SCHUR_ITERATIONS_PER_ROW: usize = 100;
 
+/// The relative deflation tolerance of the second attempt, for a matrix on which the first,
+/// at machine precision, does not converge: clusters of equal eigenvalues (the momentum
+/// observer's double poles 1 − h aᵢ/2 on every joint, each a Jordan block) make nalgebra's QR
+/// iteration stall at full precision. Deflating at 1e-10 moves each eigenvalue by about that
+/// much, far below what decides a spectral radius against 1.
+const CLUSTERED_TOLERANCE: f64 = 1e-10;
+
+/// How many times the first attempt's iterations the second may take.
+const CLUSTERED_SWEEPS: usize = 10;
+
 /// The spectral radius max |λ| over the complex eigenvalues λ of the square matrix `a` (zero for
 /// an empty matrix), from nalgebra's real Schur decomposition after Parlett–Reinsch balancing.
 ///
 /// Balancing (a diagonal similarity, so the eigenvalues are unchanged) matters for one-step
 /// maps: their rows mix scales from h·Λ to h·K2 (six orders of magnitude for the SCARA), and
 /// nalgebra's QR iteration, which has no balancing of its own, then needs 10⁴–10⁵ sweeps
-/// instead of a few per eigenvalue.
+/// instead of a few per eigenvalue. A matrix on which the iteration does not converge at
+/// machine precision is tried once more at [`CLUSTERED_TOLERANCE`]; both attempts are limited
+/// by counts, so the result is the same on any machine.
 pub fn spectral_radius(a: &DMatrix<f64>) -> Result<f64, LinearisedError> {
     if !a.is_square() {
         return Err(LinearisedError::NotSquare {
@@ -181,8 +196,18 @@ pub fn spectral_radius(a: &DMatrix<f64>) -> Result<f64, LinearisedError> {
     let iterations = SCHUR_ITERATIONS_PER_ROW * a.nrows();
     let mut balanced = a.clone();
     balance_parlett_reinsch(&mut balanced);
-    let schur = Schur::try_new(balanced, f64::EPSILON, iterations)
-        .ok_or(LinearisedError::NoConvergence { iterations })?;
+    let retry = || {
+        Schur::try_new(
+            balanced.clone(),
+            CLUSTERED_TOLERANCE,
+            CLUSTERED_SWEEPS * iterations,
+        )
+    };
+    let schur = Schur::try_new(balanced.clone(), f64::EPSILON, iterations)
+        .or_else(retry)
+        .ok_or(LinearisedError::NoConvergence {
+            iterations: CLUSTERED_SWEEPS * iterations,
+        })?;
     Ok(schur
         .complex_eigenvalues()
         .iter()

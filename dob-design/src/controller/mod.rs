@@ -1,5 +1,6 @@
 //! The reference discrete-time controller: the control law (2) of controller.md §3 with the
-//! two-stage disturbance observer (4)/(4w), (5) of §4 and §6b, sampled at a fixed period h (§7).
+//! two-stage disturbance observer (4)/(4w), (5) of §4 and §6b, or the law (2m) with the
+//! momentum observer (4m) of §6c, sampled at a fixed period h (§7).
 //!
 //! This f64 implementation is the semantics the emitted no_std controller is tested against
 //! step for step, whose discretisation the certificate's sampled-data check analyses
@@ -13,25 +14,30 @@
 //!
 //! 1. errors and reference signals (§2): z1 = q − q_d, z2 = (q̇ − q̇_d) + Λ z1,
 //!    q̇r = q̇_d − Λ z1, q̈r = q̈_d − Λ (q̇ − q̇_d);
-//! 2. estimates (4), (5): τ̂d = ζ − αL q̇ and η̂ = χ − K2 q̇ (stage 1: η̂ = 0, no χ);
-//! 3. the control law (2): τ = (M q̈r + C(q, q̇) q̇r + G − K1 z2) + τ̂d, and the applied torque
-//!    τ_a = τ clamped per joint to ±effort (joints without a limit are not clamped);
-//! 4. the model acceleration (3) for the torque actually applied:
-//!    â = M⁻¹ (τ_a − C(q, q̇) q̇ − G − τ̂d);
+//! 2. estimates at the observed signal y (q̇ for (4)/(4w), p = M(q) q̇ for (4m)):
+//!    τ̂d = ζ − G1 y and η̂ = χ − G2 y with (G1, G2) = (αL, K2) or (A, B) (stage 1: η̂ = 0, no χ);
+//! 3. the control law: (2) τ = (M q̈r + C(q, q̇) q̇r + G − K1 z2) + τ̂d, or (2m)
+//!    τ = (M (q̈r − k1 z2) + C(q, q̇) q̇r + G) + τ̂d (one Slotine–Li torque at the acceleration
+//!    q̈r − k1 z2), and the applied torque τ_a = τ clamped per joint to ±effort (joints without
+//!    a limit are not clamped);
+//! 4. the rate of y that the model predicts for the torque actually applied: the acceleration
+//!    (3) â = M⁻¹ (τ_a − C(q, q̇) q̇ − G − τ̂d), or the momentum rate (7)
+//!    r = τ_a + Cᵀ(q, q̇) q̇ − G − τ̂d (no M⁻¹: the momentum step factorises nothing);
 //! 5. one forward-Euler period for the observer, every term taken at t_k:
-//!    ζ ← ζ + h (d + αL â) and χ ← χ + h K2 â, with the drift d = η̂ − (γ/α) W z2 and
-//!    W = I for [`Structure::Paper`] (4), W = M(q) for [`Structure::Weighted`] (4w);
+//!    ζ ← ζ + h (d + G1 ẏ̂) and χ ← χ + h G2 ẏ̂ (ẏ̂ = â or r), with the drift d = η̂ − (γ/α) W z2
+//!    and W = I for [`Structure::Paper`] (4) and [`Structure::Momentum`] (4m), W = M(q) for
+//!    [`Structure::Weighted`] (4w);
 //! 6. τ_a is returned; the drive holds it over [t_k, t_k + h) (zero-order hold).
 //!
 //! αL is the matrix α·L formed once; every other product is a matrix–vector product in the
 //! order written. ε is not used (it is the analysis-only weight of V, §5).
 //!
-//! # Start (§4)
+//! # Start (§4, §6c)
 //!
-//! [`Controller::reset`] with the velocity q̇0 sets ζ = αL q̇0 and χ = K2 q̇0, so τ̂d = η̂ = 0 at
-//! that velocity, and the first step after it returns M q̈r + C q̇r + G − K1 z2 (saturated). A
-//! controller that was never started starts itself on its first step, from that step's q̇:
-//! the step then runs exactly as after a reset with the same q̇.
+//! [`Controller::reset`] with the measurement (q0, q̇0) sets ζ = G1 y0 and χ = G2 y0, so
+//! τ̂d = η̂ = 0 there, and the first step after it returns the law's torque without τ̂d
+//! (saturated). A controller that was never started starts itself on its first step, from that
+//! step's measurement: the step then runs exactly as after a reset with it.
 //!
 //! # The torque actually applied (§4)
 //!
@@ -39,14 +45,14 @@
 //! absorbs the torque the drive failed to deliver. Saturation by the effort limits is handled
 //! inside the step. If the drive applied τ_real instead of the returned τ_a (its own limits,
 //! slew limits, a measured current), [`Controller::applied_torque`] redoes step 5 from the
-//! state (ζ, χ) the step started from, with â of step 4 evaluated at τ_real (â is affine in τ:
-//! this replaces τ_a by τ_real exactly). Calling it again replaces the previous report; calling
+//! state (ζ, χ) the step started from, with ẏ̂ of step 4 evaluated at τ_real (â and r are affine
+//! in τ: this replaces τ_a by τ_real exactly). Calling it again replaces the previous report; calling
 //! it with no update to correct (before any step, after a start or a fault) is an error value.
 //!
 //! # Faults
 //!
 //! A step whose inputs (q, q̇ or the reference) contain a NaN or an infinity, or whose torque
-//! before saturation, â or updated (ζ, χ) is not finite, is a fault: it returns the last torque
+//! before saturation, ẏ̂ or updated (ζ, χ) is not finite, is a fault: it returns the last torque
 //! this controller returned (zero before any step), leaves (ζ, χ) untouched (a controller that
 //! was never started stays unstarted) and records the fault ([`Controller::last_fault`],
 //! [`Controller::fault_count`]); its update cannot be corrected, and
@@ -72,7 +78,8 @@ mod step;
 pub use dynamics::{Dynamics, NumericDynamics};
 pub use effort::{EffortError, EffortLimits};
 pub use gains::{
-    GainMatrix, GainScalar, GainValues, Gains, GainsError, Structure, SYMMETRY_TOLERANCE,
+    Frozen, GainMatrix, GainScalar, GainValues, Gains, GainsError, MomentumGains, MomentumValues,
+    ObserverGains, Structure, SYMMETRY_TOLERANCE,
 };
 pub use linearised::{one_step_map, spectral_radius, Coefficient, LinearisedError};
 pub use observer::{Observer, ObserverState};

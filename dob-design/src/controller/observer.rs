@@ -1,14 +1,21 @@
-//! The disturbance observer of controller.md §4 and §6b in discrete time: its state (ζ, χ), the
-//! estimates it gives at a measured velocity, and its forward-Euler update.
+//! The disturbance observer of controller.md §4, §6b and §6c in discrete time: its state (ζ, χ),
+//! the estimates it gives at a measured signal, and its forward-Euler update.
+//!
+//! The three structures' observers have one form. Each observes a signal y whose rate the model
+//! predicts as ẏ̂ for the torque applied, with a stage-1 gain G1 and a stage-2 gain G2:
 //!
 //! ```text
-//! estimates (4), (5):   τ̂d = ζ − αL q̇              η̂ = χ − K2 q̇           (stage 1: η̂ = 0)
-//! start (§4):           ζ = αL q̇0                  χ = K2 q̇0              (so τ̂d = η̂ = 0)
-//! update over h:        ζ⁺ = ζ + h (d + αL â)      χ⁺ = χ + h K2 â
-//!                       with the drift d = η̂ − (γ/α) W z2, W = I (4) or M(q) (4w)
+//!                       y        ẏ̂                               G1     G2
+//! (4)/(4w), (5):        q̇        â = M⁻¹(τ − C q̇ − G − τ̂d) (3)     αL     K2
+//! (4m):                 p = M q̇  r = τ + Cᵀq̇ − G − τ̂d (7)         A      B
+//!
+//! estimates:            τ̂d = ζ − G1 y               η̂ = χ − G2 y           (stage 1: η̂ = 0)
+//! start (§4, §6c):      ζ = G1 y0                   χ = G2 y0              (so τ̂d = η̂ = 0)
+//! update over h:        ζ⁺ = ζ + h (d + G1 ẏ̂)       χ⁺ = χ + h G2 ẏ̂
+//!                       with the drift d = η̂ − (γ/α) W z2, W = I (4), (4m) or M(q) (4w)
 //! ```
 //!
-//! αL is the matrix α·L formed once, so that the start gives τ̂d = ζ − αL q̇0 = 0 exactly.
+//! G1 is formed once (αL as the matrix α·L), so that the start gives τ̂d = ζ − G1 y0 = 0 exactly.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -19,12 +26,13 @@ use super::gains::Gains;
 pub enum Observer {
     /// Stage 1 and stage 2, (4) and (5): estimates τd and η = τ̇d, exact for a ramp.
     TwoStage,
-    /// Stage 1 alone, the K2 = 0 variant of §4: η̂ ≡ 0, no χ; leaves a steady error under a ramp.
+    /// Stage 1 alone, the K2 = 0 (B = 0) variant of §4: η̂ ≡ 0, no χ; leaves a steady error under
+    /// a ramp.
     StageOne,
 }
 
-/// The observer's integrator state: ζ of (4)/(4w) and, for [`Observer::TwoStage`], χ of (5)
-/// (`None` for [`Observer::StageOne`]).
+/// The observer's integrator state: ζ of (4)/(4w)/(4m) and, for [`Observer::TwoStage`], χ of
+/// (5)/(4m) (`None` for [`Observer::StageOne`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct ObserverState {
     pub zeta: DVector<f64>,
@@ -42,9 +50,9 @@ impl ObserverState {
 /// The disturbance and rate estimates of one step.
 #[derive(Clone, Debug, PartialEq)]
 pub(super) struct Estimates {
-    /// τ̂d = ζ − αL q̇ (4).
+    /// τ̂d = ζ − G1 y.
     pub tau_hat: DVector<f64>,
-    /// η̂ = χ − K2 q̇ (5), zero for the stage-1 observer.
+    /// η̂ = χ − G2 y, zero for the stage-1 observer.
     pub eta_hat: DVector<f64>,
 }
 
@@ -52,18 +60,24 @@ pub(super) struct Estimates {
 #[derive(Clone, Debug)]
 pub(super) struct ObserverLaw {
     observer: Observer,
-    alpha_l: DMatrix<f64>,
-    k2: DMatrix<f64>,
-    /// γ/α, the weight of the coupling term of (4)/(4w).
+    /// G1: αL or A.
+    stage_one: DMatrix<f64>,
+    /// G2: K2 or B.
+    stage_two: DMatrix<f64>,
+    /// γ/α, the weight of the coupling term.
     coupling: f64,
 }
 
 impl ObserverLaw {
     pub fn new(gains: &Gains, observer: Observer) -> ObserverLaw {
+        let (stage_one, stage_two) = match gains {
+            Gains::Observer(g) => (g.l() * g.alpha(), g.k2().clone()),
+            Gains::Momentum(g) => (g.a().clone(), g.b().clone()),
+        };
         ObserverLaw {
             observer,
-            alpha_l: gains.l() * gains.alpha(),
-            k2: gains.k2().clone(),
+            stage_one,
+            stage_two,
             coupling: gains.gamma() / gains.alpha(),
         }
     }
@@ -72,12 +86,12 @@ impl ObserverLaw {
         self.observer
     }
 
-    /// The start of §4 at velocity `qd`: ζ = αL q̇, χ = K2 q̇.
-    pub fn start(&self, qd: &DVector<f64>) -> ObserverState {
+    /// The start at the observed signal `y`: ζ = G1 y, χ = G2 y.
+    pub fn start(&self, y: &DVector<f64>) -> ObserverState {
         ObserverState {
-            zeta: &self.alpha_l * qd,
+            zeta: &self.stage_one * y,
             chi: match self.observer {
-                Observer::TwoStage => Some(&self.k2 * qd),
+                Observer::TwoStage => Some(&self.stage_two * y),
                 Observer::StageOne => None,
             },
         }
@@ -88,33 +102,37 @@ impl ObserverLaw {
         state.chi.is_some() == (self.observer == Observer::TwoStage)
     }
 
-    /// τ̂d and η̂ of (4), (5) at measured velocity `qd`.
-    pub fn estimates(&self, state: &ObserverState, qd: &DVector<f64>) -> Estimates {
+    /// τ̂d and η̂ at the observed signal `y`.
+    pub fn estimates(&self, state: &ObserverState, y: &DVector<f64>) -> Estimates {
         Estimates {
-            tau_hat: &state.zeta - &self.alpha_l * qd,
+            tau_hat: &state.zeta - &self.stage_one * y,
             eta_hat: match &state.chi {
-                Some(chi) => chi - &self.k2 * qd,
-                None => DVector::zeros(qd.len()),
+                Some(chi) => chi - &self.stage_two * y,
+                None => DVector::zeros(y.len()),
             },
         }
     }
 
-    /// The part of ζ̇ that does not depend on â: d = η̂ − (γ/α) W z2, given `weighted_z2` = W z2.
+    /// The part of ζ̇ that does not depend on the torque: d = η̂ − (γ/α) W z2, given
+    /// `weighted_z2` = W z2.
     pub fn drift(&self, estimates: &Estimates, weighted_z2: &DVector<f64>) -> DVector<f64> {
         &estimates.eta_hat - weighted_z2 * self.coupling
     }
 
-    /// One forward-Euler period h: ζ⁺ = ζ + h (d + αL â), χ⁺ = χ + h K2 â.
+    /// One forward-Euler period h: ζ⁺ = ζ + h (d + G1 ẏ̂), χ⁺ = χ + h G2 ẏ̂.
     pub fn advance(
         &self,
         state: &ObserverState,
         h: f64,
         drift: &DVector<f64>,
-        a_hat: &DVector<f64>,
+        rate: &DVector<f64>,
     ) -> ObserverState {
         ObserverState {
-            zeta: &state.zeta + (drift + &self.alpha_l * a_hat) * h,
-            chi: state.chi.as_ref().map(|chi| chi + (&self.k2 * a_hat) * h),
+            zeta: &state.zeta + (drift + &self.stage_one * rate) * h,
+            chi: state
+                .chi
+                .as_ref()
+                .map(|chi| chi + (&self.stage_two * rate) * h),
         }
     }
 }

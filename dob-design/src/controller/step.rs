@@ -1,13 +1,106 @@
-//! The controller: one sampling step of the law (2) with the observer (4)/(4w), (5), and what
-//! surrounds it (start, the torque actually applied, faults). The discretisation it implements
-//! is the contract written in the documentation of [`super`] (the `controller` module).
+//! The controller: one sampling step of the law (2) with the observer (4)/(4w), (5), or of the
+//! law (2m) with the momentum observer (4m), and what surrounds it (start, the torque actually
+//! applied, faults). The discretisation it implements is the contract written in the
+//! documentation of [`super`] (the `controller` module).
 
-use nalgebra::DVector;
+use nalgebra::{DMatrix, DVector};
 
 use super::dynamics::Dynamics;
 use super::effort::EffortLimits;
 use super::gains::{Gains, Structure};
 use super::observer::{Observer, ObserverLaw, ObserverState};
+
+/// What each structure's step computes differently (the `controller` module's contract): the
+/// signal its observer sees, the torque of its law before τ̂d, its coupling input W z2, and the
+/// rate of the observed signal that the model predicts for a torque.
+#[derive(Clone, Debug)]
+enum Law {
+    /// (2) with (4)/(4w): y = q̇, τ = M q̈r + C q̇r + G − K1 z2 + τ̂d, ẏ̂ = â (3).
+    Observer { k1: DMatrix<f64>, weighted: bool },
+    /// (2m) with (4m): y = p = M q̇, τ = M(q̈r − k1 z2) + C q̇r + G + τ̂d, ẏ̂ = r (7), W = I.
+    Momentum { k1: f64 },
+}
+
+impl Law {
+    fn new(gains: &Gains) -> Law {
+        match gains {
+            Gains::Observer(g) => Law::Observer {
+                k1: g.k1().clone(),
+                weighted: g.structure() == Structure::Weighted,
+            },
+            Gains::Momentum(g) => Law::Momentum { k1: g.k1() },
+        }
+    }
+
+    /// y: q̇, or p = M(q) q̇.
+    fn observed<D: Dynamics>(
+        &self,
+        dynamics: &D,
+        q: &[f64],
+        velocity: &DVector<f64>,
+    ) -> DVector<f64> {
+        match self {
+            Law::Observer { .. } => velocity.clone(),
+            Law::Momentum { .. } => dynamics.mass(q) * velocity,
+        }
+    }
+
+    /// The law's torque before τ̂d is added: (2) or (2m).
+    fn command<D: Dynamics>(
+        &self,
+        dynamics: &D,
+        q: &[f64],
+        qd: &[f64],
+        qd_r: &DVector<f64>,
+        qdd_r: &DVector<f64>,
+        z2: &DVector<f64>,
+    ) -> DVector<f64> {
+        match self {
+            Law::Observer { k1, .. } => {
+                dynamics.reference_torque(q, qd, qd_r.as_slice(), qdd_r.as_slice()) - k1 * z2
+            }
+            Law::Momentum { k1 } => {
+                let acceleration = qdd_r - z2 * *k1;
+                dynamics.reference_torque(q, qd, qd_r.as_slice(), acceleration.as_slice())
+            }
+        }
+    }
+
+    /// W z2: z2, or M(q) z2 for the weighted observer (4w).
+    fn coupling_input<D: Dynamics>(
+        &self,
+        dynamics: &D,
+        q: &[f64],
+        z2: DVector<f64>,
+    ) -> DVector<f64> {
+        match self {
+            Law::Observer { weighted: true, .. } => dynamics.mass(q) * z2,
+            Law::Observer {
+                weighted: false, ..
+            }
+            | Law::Momentum { .. } => z2,
+        }
+    }
+
+    /// ẏ̂ for the applied torque `tau` and the estimate `tau_hat`: â (3), or r (7). Both are
+    /// affine in `tau`.
+    fn rate<D: Dynamics>(
+        &self,
+        dynamics: &D,
+        q: &[f64],
+        qd: &[f64],
+        tau: &[f64],
+        tau_hat: &[f64],
+    ) -> DVector<f64> {
+        match self {
+            Law::Observer { .. } => dynamics.acceleration(q, qd, tau, tau_hat),
+            Law::Momentum { .. } => {
+                dynamics.momentum_bias(q, qd) + DVector::from_column_slice(tau)
+                    - DVector::from_column_slice(tau_hat)
+            }
+        }
+    }
+}
 
 /// The reference at the sampling instant: q_d, q̇_d, q̈_d (controller.md §2), one entry per joint.
 #[derive(Clone, Copy, Debug)]
@@ -116,20 +209,21 @@ struct LastStep {
     qd: Vec<f64>,
     /// (ζ_k, χ_k): the observer state the step started from.
     before: ObserverState,
-    /// τ̂d of the step (4).
+    /// τ̂d of the step.
     tau_hat: DVector<f64>,
-    /// d = η̂ − (γ/α) W z2, the part of ζ̇ that does not depend on â.
+    /// d = η̂ − (γ/α) W z2, the part of ζ̇ that does not depend on the torque.
     drift: DVector<f64>,
-    /// â (3) for the torque last known to be applied.
-    a_hat: DVector<f64>,
+    /// ẏ̂ (â (3), or r (7)) for the torque last known to be applied.
+    rate: DVector<f64>,
 }
 
-/// The reference discrete-time controller of controller.md §2–§4, §6b at period h.
+/// The reference discrete-time controller of controller.md §2–§4, §6b, §6c at period h.
 #[derive(Clone, Debug)]
 pub struct Controller<D> {
     dynamics: D,
     gains: Gains,
-    law: ObserverLaw,
+    law: Law,
+    observer_law: ObserverLaw,
     effort: EffortLimits,
     period: f64,
     /// (ζ, χ) for the next step; `None` until the start (§4).
@@ -168,7 +262,8 @@ impl<D: Dynamics> Controller<D> {
             return Err(SetupError::Period { period });
         }
         Ok(Controller {
-            law: ObserverLaw::new(&gains, observer),
+            law: Law::new(&gains),
+            observer_law: ObserverLaw::new(&gains, observer),
             dynamics,
             gains,
             effort,
@@ -181,15 +276,26 @@ impl<D: Dynamics> Controller<D> {
         })
     }
 
-    /// The start of §4 at the measured velocity `qd`: ζ = αL q̇0, χ = K2 q̇0, so that τ̂d = η̂ = 0
-    /// at that velocity (the start depends on q̇0 alone). Forgets the last step (there is no
-    /// update left to correct); keeps the held torque and the fault count.
-    pub fn reset(&mut self, qd: &[f64]) -> Result<(), ControllerError> {
+    /// The start of §4 and §6c at the measurement (`q`, `qd`): ζ = G1 y0, χ = G2 y0 with y0 = q̇0
+    /// ((4)/(4w), which ignores `q`) or p0 = M(q0) q̇0 ((4m)), so that τ̂d = η̂ = 0 there. Forgets
+    /// the last step (there is no update left to correct); keeps the held torque and the fault
+    /// count.
+    pub fn reset(&mut self, q: &[f64], qd: &[f64]) -> Result<(), ControllerError> {
+        self.check_length(Signal::Position, q.len())?;
         self.check_length(Signal::Velocity, qd.len())?;
+        check_finite(Signal::Position, q)?;
         check_finite(Signal::Velocity, qd)?;
-        self.state = Some(self.law.start(&DVector::from_column_slice(qd)));
+        self.state = Some(self.start(q, qd));
         self.last = None;
         Ok(())
+    }
+
+    /// The observer state of a start at (`q`, `qd`).
+    fn start(&self, q: &[f64], qd: &[f64]) -> ObserverState {
+        let y = self
+            .law
+            .observed(&self.dynamics, q, &DVector::from_column_slice(qd));
+        self.observer_law.start(&y)
     }
 
     /// Sets (ζ, χ) as if a step had just left them there (e.g. to resume from a saved state, or
@@ -202,9 +308,9 @@ impl<D: Dynamics> Controller<D> {
             self.check_length(Signal::Chi, chi.len())?;
             check_finite(Signal::Chi, chi.as_slice())?;
         }
-        if !self.law.fits(&state) {
+        if !self.observer_law.fits(&state) {
             return Err(ControllerError::ObserverMismatch {
-                observer: self.law.observer(),
+                observer: self.observer_law.observer(),
             });
         }
         self.state = Some(state);
@@ -232,10 +338,10 @@ impl<D: Dynamics> Controller<D> {
         }
         let before = match &self.state {
             Some(state) => state.clone(),
-            None => self.law.start(&DVector::from_column_slice(qd)),
+            None => self.start(q, qd),
         };
         let (commanded, applied, last, after) = self.compute(q, qd, reference, before);
-        let finite = commanded.iter().chain(&last.a_hat).all(|x| x.is_finite());
+        let finite = commanded.iter().chain(&last.rate).all(|x| x.is_finite());
         if !(finite && after.is_finite()) {
             return Ok(self.fault(Fault::NonFiniteResult));
         }
@@ -248,7 +354,7 @@ impl<D: Dynamics> Controller<D> {
 
     /// Tells the controller that the drive applied `tau` instead of the torque its last step
     /// returned. The last step's observer update is redone from its starting state (ζ_k, χ_k)
-    /// with â (3) evaluated at `tau`, so the result is exactly that of a step that had applied
+    /// with ẏ̂ (â (3) or r (7)) evaluated at `tau`, so the result is exactly that of a step that had applied
     /// `tau` itself. A second call replaces the first (the last report wins). Refused, with the
     /// state unchanged, when there is no update to correct: before the first step, after a
     /// [`reset`](Self::reset) or [`restore`](Self::restore), or after a faulted step.
@@ -259,16 +365,20 @@ impl<D: Dynamics> Controller<D> {
             .last
             .as_mut()
             .ok_or(ControllerError::NoUpdateToCorrect)?;
-        let a_hat = self
-            .dynamics
-            .acceleration(&last.q, &last.qd, tau, last.tau_hat.as_slice());
+        let rate = self.law.rate(
+            &self.dynamics,
+            &last.q,
+            &last.qd,
+            tau,
+            last.tau_hat.as_slice(),
+        );
         let after = self
-            .law
-            .advance(&last.before, self.period, &last.drift, &a_hat);
-        if !(a_hat.iter().all(|x| x.is_finite()) && after.is_finite()) {
+            .observer_law
+            .advance(&last.before, self.period, &last.drift, &rate);
+        if !(rate.iter().all(|x| x.is_finite()) && after.is_finite()) {
             return Err(ControllerError::NonFiniteCorrection);
         }
-        last.a_hat = a_hat;
+        last.rate = rate;
         self.state = Some(after);
         Ok(())
     }
@@ -280,9 +390,13 @@ impl<D: Dynamics> Controller<D> {
     }
 
     /// â (3) of the last step, for the torque last known to be applied (`None` as for
-    /// [`disturbance_estimate`](Self::disturbance_estimate)).
+    /// [`disturbance_estimate`](Self::disturbance_estimate), and always for the momentum
+    /// structure, whose step forms no â).
     pub fn acceleration_estimate(&self) -> Option<&DVector<f64>> {
-        self.last.as_ref().map(|last| &last.a_hat)
+        match self.law {
+            Law::Observer { .. } => self.last.as_ref().map(|last| &last.rate),
+            Law::Momentum { .. } => None,
+        }
     }
 
     /// (ζ, χ) for the next step; `None` before the start.
@@ -309,7 +423,7 @@ impl<D: Dynamics> Controller<D> {
     }
 
     pub fn observer(&self) -> Observer {
-        self.law.observer()
+        self.observer_law.observer()
     }
 
     /// The sampling period h in seconds.
@@ -334,33 +448,34 @@ impl<D: Dynamics> Controller<D> {
         let z2 = &velocity_error + lambda * &z1;
         let qd_r = DVector::from_column_slice(reference.qd) - lambda * &z1;
         let qdd_r = DVector::from_column_slice(reference.qdd) - lambda * &velocity_error;
-        // 2. Estimates (4), (5).
-        let estimates = self.law.estimates(&before, &velocity);
-        // 3. Control law (2) and saturation.
-        let commanded = self
-            .dynamics
-            .reference_torque(q, qd, qd_r.as_slice(), qdd_r.as_slice())
-            - self.gains.k1() * &z2
-            + &estimates.tau_hat;
+        // 2. Estimates at the observed signal (q̇, or p).
+        let y = self.law.observed(&self.dynamics, q, &velocity);
+        let estimates = self.observer_law.estimates(&before, &y);
+        // 3. Control law (2) or (2m), and saturation.
+        let commanded =
+            self.law.command(&self.dynamics, q, qd, &qd_r, &qdd_r, &z2) + &estimates.tau_hat;
         let applied = self.effort.clamp(&commanded);
-        // 4. Predicted acceleration (3) for the applied torque.
-        let a_hat =
-            self.dynamics
-                .acceleration(q, qd, applied.as_slice(), estimates.tau_hat.as_slice());
-        // 5. Forward Euler over one period, coupling W z2 of (4) or (4w).
-        let weighted_z2 = match self.gains.structure() {
-            Structure::Paper => z2,
-            Structure::Weighted => self.dynamics.mass(q) * z2,
-        };
-        let drift = self.law.drift(&estimates, &weighted_z2);
-        let after = self.law.advance(&before, self.period, &drift, &a_hat);
+        // 4. The predicted rate of y (â (3) or r (7)) for the applied torque.
+        let rate = self.law.rate(
+            &self.dynamics,
+            q,
+            qd,
+            applied.as_slice(),
+            estimates.tau_hat.as_slice(),
+        );
+        // 5. Forward Euler over one period, with the coupling W z2.
+        let weighted_z2 = self.law.coupling_input(&self.dynamics, q, z2);
+        let drift = self.observer_law.drift(&estimates, &weighted_z2);
+        let after = self
+            .observer_law
+            .advance(&before, self.period, &drift, &rate);
         let last = LastStep {
             q: q.to_vec(),
             qd: qd.to_vec(),
             before,
             tau_hat: estimates.tau_hat,
             drift,
-            a_hat,
+            rate,
         };
         (commanded, applied, last, after)
     }

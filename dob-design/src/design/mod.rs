@@ -25,6 +25,7 @@ use crate::bounds::search::SearchResult;
 use crate::certificate::{self, Certificate, CertificateSettings, Inputs, SampledState};
 use crate::controller::{Gains, Structure};
 use crate::dynamics::ClosedForm;
+use crate::gains::momentum;
 use crate::gains::paper::{self, PaperError};
 use crate::gains::requirements::{requirements, Requirements};
 use crate::gains::weighted::{self, WeightedError, WeightedInfo};
@@ -45,10 +46,13 @@ pub struct DesignSettings {
     pub budget: usize,
     /// Sampled positions of the §7 checks and of the effort estimate.
     pub check_samples: usize,
+    /// The momentum structure's rates where the user chose them.
+    pub rates: momentum::Rates,
 }
 
 impl Default for DesignSettings {
-    /// Weighted, 1 kHz, diagonal gains, URDF limits, 60 000 boxes, 24 check positions.
+    /// Weighted, 1 kHz, diagonal gains, URDF limits, 60 000 boxes, 24 check positions, the
+    /// momentum structure's default rates.
     fn default() -> DesignSettings {
         DesignSettings {
             structure: Structure::Weighted,
@@ -57,6 +61,7 @@ impl Default for DesignSettings {
             gravity: Vector3::new(0.0, 0.0, -9.81),
             budget: 60_000,
             check_samples: 24,
+            rates: momentum::Rates::default(),
         }
     }
 }
@@ -119,9 +124,17 @@ pub struct Analysis {
 /// and MM enter r0 and ρ; CM, ‖Ṁ‖ and δ only the report of what the other structure would
 /// need, whose sampled values say it already, so they get a token share (a search that
 /// converges early leaves its time to the next). Paper (§5): (27a–c) need Mm, MM, CM and δ,
-/// ‖Ṁ‖ only the report, and the certificate searches nothing.
+/// ‖Ṁ‖ only the report, and the certificate searches nothing. Momentum (§6c): (6m) holds with
+/// any positive Mm (its gains are sized from it) and MM enters only the coverage, so each gets
+/// a twentieth of the budget, most often used up at the first box by the floor and ceiling;
+/// CM, ‖Ṁ‖ and δ only the report, so they get their root box alone (a sound but loose bound
+/// beside the sampled value). The rest is not spent.
 fn budget_weights(structure: Structure) -> BudgetWeights {
     match structure {
+        Structure::Momentum => BudgetWeights {
+            bounds: [1.0, 1.0, 0.0, 0.0, 0.0],
+            after: 18.0,
+        },
         Structure::Weighted => BudgetWeights {
             bounds: [2.0, 2.0, 0.25, 0.25, 0.25],
             after: 8.0,
@@ -293,6 +306,18 @@ pub fn design(
             let analysis = sampled.certified(robot, settings.structure, settings.budget, progress);
             progress(Progress::Step("gain synthesis"));
             let gains = paper::synthesize(robot.dof(), &analysis.bounds, &settings.synthesis)?;
+            (gains, None, analysis)
+        }
+        Structure::Momentum => {
+            let analysis = sampled.certified(robot, settings.structure, settings.budget, progress);
+            progress(Progress::Step("gain synthesis"));
+            let gains = momentum::synthesize(
+                robot.dof(),
+                analysis.bounds.m_eig_min.certified,
+                &settings.synthesis,
+                &settings.rates,
+            )
+            .map_err(|e| DesignError::Synthesis(e.to_string()))?;
             (gains, None, analysis)
         }
     };

@@ -131,14 +131,40 @@ pub struct RegionRecord {
     pub ref_q_margin: f64,
 }
 
-/// `gains`, with α = 1 for designs (any positive α for hand-written gains).
+/// `gains`, with α = 1 for designs (any positive α for hand-written gains), in the shape of
+/// the record's structure: `{"Lambda", "K1", "L", "K2", "gamma", "alpha", "epsilon"}` for the
+/// paper's and the weighted structure, `{"Lambda", "k1", "A", "B", "gamma", "alpha",
+/// "epsilon"}` for the momentum structure (k1 a number, the rest n×n row lists).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum GainsRecord {
+    Observer(ObserverGainsRecord),
+    Momentum(MomentumGainsRecord),
+}
+
+/// The gains of (2), (4)/(4w), (5).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 #[allow(non_snake_case)]
-pub struct GainsRecord {
+pub struct ObserverGainsRecord {
     pub Lambda: Vec<Vec<f64>>,
     pub K1: Vec<Vec<f64>>,
     pub L: Vec<Vec<f64>>,
     pub K2: Vec<Vec<f64>>,
+    pub gamma: f64,
+    pub alpha: f64,
+    pub epsilon: f64,
+}
+
+/// The gains of (2m), (4m) (controller.md §6c).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(non_snake_case)]
+pub struct MomentumGainsRecord {
+    pub Lambda: Vec<Vec<f64>>,
+    pub k1: f64,
+    pub A: Vec<Vec<f64>>,
+    pub B: Vec<Vec<f64>>,
     pub gamma: f64,
     pub alpha: f64,
     pub epsilon: f64,
@@ -248,6 +274,11 @@ pub struct CertificateRecord {
     pub lambdas: Option<[f64; 3]>,
     /// In plain words: which starts, errors and disturbances the certificate covers.
     pub coverage: String,
+    /// The momentum structure's coverage in physical units (controller.md §6c): the largest
+    /// ‖z1(0)‖, ‖z2(0)‖, ‖τd(0)‖, ‖τ̇d(0)‖, each alone, whose starts stay in R (all four at once:
+    /// half of each), and the level of V whose sublevel set stays in R.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub starts: Option<Coverage>,
 }
 
 /// One joint's torque for the reference envelope against its effort limit (sampled).
@@ -285,8 +316,11 @@ pub struct DesignRecord {
 use super::effort::effort_records;
 use super::{Design, DesignSettings};
 use crate::bounds::certified::Bound;
-use crate::certificate::{Certificate, Evidence, Relation};
-use crate::controller::{GainValues, Gains, GainsError, Structure};
+use crate::certificate::{Certificate, Coverage, Evidence, Relation};
+use crate::controller::{
+    GainMatrix, GainValues, Gains, GainsError, MomentumGains, MomentumValues, ObserverGains,
+    Structure,
+};
 use crate::gains::form::GainForm;
 use crate::gains::sdp::solver_info;
 use crate::region::{JointRange, Region};
@@ -313,12 +347,15 @@ pub fn matrix(rows: &[Vec<f64>], n: usize) -> Option<DMatrix<f64>> {
         .then(|| DMatrix::from_fn(n, n, |i, j| rows[i][j]))
 }
 
-/// The structure's name in records and on the command line.
-pub fn structure_name(s: Structure) -> &'static str {
-    match s {
-        Structure::Weighted => "weighted",
-        Structure::Paper => "paper",
-    }
+/// Row lists as the n×n gain `which`, or the size error naming it (a ragged list is as wide
+/// as its widest row).
+fn gain_matrix(which: GainMatrix, rows: &[Vec<f64>], n: usize) -> Result<DMatrix<f64>, GainsError> {
+    matrix(rows, n).ok_or(GainsError::Size {
+        matrix: which,
+        rows: rows.len(),
+        cols: rows.iter().map(Vec::len).max().unwrap_or(0),
+        expected: n,
+    })
 }
 
 /// The gain form's name in records and on the command line.
@@ -356,35 +393,58 @@ impl RegionRecord {
 
 impl GainsRecord {
     /// The record of validated gains.
-    pub fn new(g: &Gains) -> GainsRecord {
-        GainsRecord {
-            Lambda: rows(g.lambda()),
-            K1: rows(g.k1()),
-            L: rows(g.l()),
-            K2: rows(g.k2()),
-            gamma: g.gamma(),
-            alpha: g.alpha(),
-            epsilon: g.epsilon(),
+    pub fn new(gains: &Gains) -> GainsRecord {
+        match gains {
+            Gains::Observer(g) => GainsRecord::Observer(ObserverGainsRecord {
+                Lambda: rows(g.lambda()),
+                K1: rows(g.k1()),
+                L: rows(g.l()),
+                K2: rows(g.k2()),
+                gamma: g.gamma(),
+                alpha: g.alpha(),
+                epsilon: g.epsilon(),
+            }),
+            Gains::Momentum(g) => GainsRecord::Momentum(MomentumGainsRecord {
+                Lambda: rows(g.lambda()),
+                k1: g.k1(),
+                A: rows(g.a()),
+                B: rows(g.b()),
+                gamma: g.gamma(),
+                alpha: g.alpha(),
+                epsilon: g.epsilon(),
+            }),
         }
     }
 
-    /// The gains of this record for a robot with `n` joints and the given structure.
+    /// The gains of this record for a robot with `n` joints and the given structure: its keys
+    /// must be those of the structure's shape, and every matrix n×n.
     pub fn gains(&self, n: usize, structure: Structure) -> Result<Gains, GainsError> {
-        let m = |r: &[Vec<f64>]| {
-            matrix(r, n).unwrap_or_else(|| {
-                DMatrix::from_fn(r.len(), r.first().map_or(0, Vec::len), |i, j| r[i][j])
-            })
-        };
-        Gains::new(GainValues {
-            lambda: m(&self.Lambda),
-            k1: m(&self.K1),
-            l: m(&self.L),
-            k2: m(&self.K2),
-            gamma: self.gamma,
-            alpha: self.alpha,
-            epsilon: self.epsilon,
-            structure,
-        })
+        match (self, structure) {
+            (GainsRecord::Observer(r), Structure::Paper | Structure::Weighted) => {
+                Ok(Gains::Observer(ObserverGains::new(GainValues {
+                    lambda: gain_matrix(GainMatrix::Lambda, &r.Lambda, n)?,
+                    k1: gain_matrix(GainMatrix::K1, &r.K1, n)?,
+                    l: gain_matrix(GainMatrix::L, &r.L, n)?,
+                    k2: gain_matrix(GainMatrix::K2, &r.K2, n)?,
+                    gamma: r.gamma,
+                    alpha: r.alpha,
+                    epsilon: r.epsilon,
+                    structure,
+                })?))
+            }
+            (GainsRecord::Momentum(r), Structure::Momentum) => {
+                Ok(Gains::Momentum(MomentumGains::new(MomentumValues {
+                    lambda: gain_matrix(GainMatrix::Lambda, &r.Lambda, n)?,
+                    k1: r.k1,
+                    a: gain_matrix(GainMatrix::A, &r.A, n)?,
+                    b: gain_matrix(GainMatrix::B, &r.B, n)?,
+                    gamma: r.gamma,
+                    alpha: r.alpha,
+                    epsilon: r.epsilon,
+                })?))
+            }
+            (_, structure) => Err(GainsError::Shape { structure }),
+        }
     }
 }
 
@@ -433,15 +493,43 @@ impl CertificateRecord {
             lyapunov_range: [c.lyapunov.lower, c.lyapunov.upper],
             lambdas: c.lambdas,
             coverage: coverage(c, region, margin),
+            starts: c.coverage,
         }
     }
 }
 
-/// What the certificate covers, in plain words (controller.md §5).
+/// What the certificate covers, in plain words (controller.md §5, and §6c for the momentum
+/// structure).
 pub fn coverage(c: &Certificate, region: &Region, margin: f64) -> String {
     if !c.holds {
         return "Nothing: the certificate does not hold, so no start is proven to track."
             .to_string();
+    }
+    if let Some(s) = &c.coverage {
+        return format!(
+            "Every start with a tracking error ‖z1(0)‖ ≤ {z1:.3e} (rad or m), or a velocity error \
+             ‖z2(0)‖ ≤ {z2:.3e} (rad/s or m/s), or an initial disturbance ‖τd(0)‖ ≤ {d:.3e} (N·m \
+             or N), or an initial disturbance rate ‖τ̇d(0)‖ ≤ {dd:.3e} (N·m/s or N/s), each alone \
+             (all four at once: half of each), keeps the state in R, for every reference with \
+             ‖q̇d‖ ≤ {v} and ‖q̈d‖ ≤ {a} that keeps {pct}% of each limited joint's range from its \
+             limits, for every disturbance with τ̈d = 0 (constant or ramp), which the two-stage \
+             observer then estimates exactly, and as long as no joint saturates (the torque the \
+             loop asks for stays within the effort limits); V₀ decays at least as \
+             e^(−2·{rho:.3e}·t). Faster disturbances leave errors bounded by τ̈d but are not \
+             covered by these numbers. The conditions hold at every state: (6m) from the \
+             certified Mm, and the constant one-step maps of the observer and of the tracking \
+             loop (controller.md §7) exactly; the coupled sampled loop is checked at {states} \
+             sampled states, an estimate, and the sampling remainders of §7 are not bounded here.",
+            z1 = s.position_error,
+            z2 = s.velocity_error,
+            d = s.disturbance,
+            dd = s.disturbance_rate,
+            v = region.ref_qd_max(),
+            a = region.ref_qdd_max(),
+            pct = margin * 100.0,
+            rho = c.decay_rate,
+            states = c.sampled_states,
+        );
     }
     format!(
         "Every start whose tracking error z1, velocity error z2, initial disturbance τd(0) and \
@@ -485,7 +573,7 @@ impl DesignRecord {
                 path: String::new(),
                 selection: SelectionRecord::default(),
             },
-            structure: structure_name(design.gains.structure()).to_string(),
+            structure: design.gains.structure().name().to_string(),
             rate_hz: settings.synthesis.rate_hz,
             gain_form: form_name(settings.synthesis.gain_form).to_string(),
             gravity: [settings.gravity.x, settings.gravity.y, settings.gravity.z],

@@ -3,7 +3,7 @@
 //! other structure would need, and the effort warnings. Written from the record alone, so it
 //! is as deterministic as the record.
 
-use super::record::DesignRecord;
+use super::record::{DesignRecord, GainsRecord};
 use std::fmt::Write;
 
 /// A number for a table: 4 significant digits in scientific notation.
@@ -94,17 +94,28 @@ pub fn report(record: &DesignRecord) -> String {
     }
 
     let _ = writeln!(out, "\n## Gains\n\n```text");
-    let g = &record.gains;
-    matrix_rows(&mut out, "Λ", &g.Lambda);
-    matrix_rows(&mut out, "K1", &g.K1);
-    matrix_rows(&mut out, "L", &g.L);
-    matrix_rows(&mut out, "K2", &g.K2);
+    let (gamma, alpha, epsilon) = match &record.gains {
+        GainsRecord::Observer(g) => {
+            matrix_rows(&mut out, "Λ", &g.Lambda);
+            matrix_rows(&mut out, "K1", &g.K1);
+            matrix_rows(&mut out, "L", &g.L);
+            matrix_rows(&mut out, "K2", &g.K2);
+            (g.gamma, g.alpha, g.epsilon)
+        }
+        GainsRecord::Momentum(g) => {
+            matrix_rows(&mut out, "Λ", &g.Lambda);
+            let _ = writeln!(out, "k1 = {} s⁻¹ (K1 = k1 M(q))", num(g.k1));
+            matrix_rows(&mut out, "A", &g.A);
+            matrix_rows(&mut out, "B", &g.B);
+            (g.gamma, g.alpha, g.epsilon)
+        }
+    };
     let _ = writeln!(
         out,
         "γ = {}, α = {}, ε = {} (ε is analysis only)\n```\n",
-        num(g.gamma),
-        num(g.alpha),
-        num(g.epsilon)
+        num(gamma),
+        num(alpha),
+        num(epsilon)
     );
 
     let _ = writeln!(out, "## Conditions\n");

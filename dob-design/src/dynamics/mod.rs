@@ -1,5 +1,6 @@
 //! Closed-form dynamics: M(q), C(q, q̇), G(q), the reference torque τ_ref = M q̈r + C q̇r + G
-//! (controller.md §3) and the model acceleration â of eq. (3), derived by tracing the
+//! (controller.md §3), the model acceleration â of eq. (3), and the generalised momentum
+//! p = M q̇ and Cᵀ q̇ of the momentum structure (§6c, eq. (7)), derived by tracing the
 //! recursive algorithms through the expression graph rather than expanding a Lagrangian, so
 //! that expression size stays linear in the tree.
 //!
@@ -12,6 +13,7 @@ mod algebra;
 mod constants;
 mod crba;
 mod kinematics;
+mod momentum;
 mod rnea;
 pub mod symbols;
 
@@ -36,15 +38,24 @@ pub enum Quantity {
     TauRef,
     /// â = M⁻¹ (τ − C q̇ − G − τ̂d), eq. (3).
     Accel,
+    /// The generalised momentum p = M(q) q̇ of the momentum structure (controller.md §6c), by
+    /// [`ClosedForm::momentum_method`], the cheaper of [`MomentumMethod`]'s two forms.
+    Momentum,
+    /// Cᵀ(q, q̇) q̇ = ∂T/∂q, T = ½ q̇ᵀ M(q) q̇: the velocity term of the momentum rate,
+    /// controller.md eq. (7); by [`ClosedForm::coriolis_transpose_method`], the cheaper of
+    /// [`MomentumMethod`]'s two forms.
+    CoriolisTranspose,
 }
 
 impl Quantity {
-    pub const ALL: [Quantity; 5] = [
+    pub const ALL: [Quantity; 7] = [
         Quantity::Mass,
         Quantity::Coriolis,
         Quantity::Gravity,
         Quantity::TauRef,
         Quantity::Accel,
+        Quantity::Momentum,
+        Quantity::CoriolisTranspose,
     ];
 
     /// The output symbol.
@@ -55,6 +66,8 @@ impl Quantity {
             Quantity::Gravity => symbols::GRAVITY,
             Quantity::TauRef => symbols::TAU_REF,
             Quantity::Accel => symbols::ACCEL,
+            Quantity::Momentum => symbols::MOMENTUM,
+            Quantity::CoriolisTranspose => symbols::CORIOLIS_TRANSPOSE,
         }
     }
 
@@ -88,6 +101,34 @@ pub enum AccelMethod {
     ArticulatedBody,
 }
 
+/// How p = M q̇ and Cᵀ q̇ = ∂T/∂q (controller.md §6c, eq. (7)) are derived (module
+/// `momentum`). [`ClosedForm::derive_snapped`] builds both forms of each in the same graph and
+/// keeps, for each quantity on its own, the one with the smaller operation count (as for â,
+/// [`AccelMethod`]). Measured on the example robots, operations from M against by the passes
+/// (p; Cᵀ q̇): from M on the 2-link arm
+/// (10 against 16; 7 against 10) and the SCARA (20 against 55; 7 against 41), whose M has a
+/// handful of terms; the passes on the 6- and 7-joint arms (243 against 272; 249 against
+/// 622, and 428 against 551; 446 against 1753), where the partials of M cost three to four
+/// times M; for the prismatic chain and the mimic gripper p from M (196
+/// against 202, 248 against 284) and Cᵀ q̇ by the passes (212 against 383, 276 against 461).
+/// A third way to Cᵀ q̇, Ṁ q̇ − C q̇ from the time derivative of p and the Newton–Euler C q̇, costs
+/// 3.6–13 times the kept form on every example (27 to 1621 operations) and is not built.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MomentumMethod {
+    /// From the closed-form M: p = M q̇, and Cᵀ q̇ by symbolic partials of ½ q̇ᵀ M q̇.
+    Mass,
+    /// One velocity pass and one momentum pass over the tree.
+    Pass,
+}
+
+impl MomentumMethod {
+    pub const ALL: [MomentumMethod; 2] = [MomentumMethod::Mass, MomentumMethod::Pass];
+}
+
+/// The two forms of one quantity of [`MomentumMethod`], in the order of
+/// [`MomentumMethod::ALL`].
+type MomentumForms = [Vec<Id>; 2];
+
 /// The closed forms of one robot, sharing one graph.
 pub struct ClosedForm {
     pub graph: Graph,
@@ -104,6 +145,12 @@ pub struct ClosedForm {
     accel_ltdl: Vec<Id>,
     /// â by ABA, unless the robot has mimic bodies.
     accel_aba: Option<Vec<Id>>,
+    /// The cheaper method of p for this robot (ties go to [`MomentumMethod::Mass`]).
+    pub momentum_method: MomentumMethod,
+    /// The cheaper method of Cᵀ q̇ for this robot (ties go to [`MomentumMethod::Mass`]).
+    pub coriolis_transpose_method: MomentumMethod,
+    momentum: MomentumForms,
+    coriolis_transpose: MomentumForms,
 }
 
 impl ClosedForm {
@@ -185,16 +232,16 @@ impl ClosedForm {
         let rhs: Vec<Id> = (0..n).map(|i| g.sub(applied[i], bias[i])).collect();
         let accel_ltdl = accel::solve(&mut g, &mass, &rhs);
         let accel_aba = aba::accelerations(&mut g, &tree, &qd, &applied, &gravity);
-        let cost = |x: &[Id]| {
-            let output = Output {
-                label: Quantity::Accel.label(),
-                shape: Shape::Vector(n),
-                nodes: x.to_vec(),
-            };
-            Ir::lower(&g, &[output]).op_count().total
-        };
+        let by_mass = momentum::by_mass(&mut g, &mass, &qd);
+        let by_pass = momentum::by_pass(&mut g, &tree, &qd);
+        let momentum = [by_mass.momentum, by_pass.momentum];
+        let coriolis_transpose = [by_mass.coriolis_transpose, by_pass.coriolis_transpose];
+        let momentum_method = cheaper(&g, Quantity::Momentum, &momentum);
+        let coriolis_transpose_method =
+            cheaper(&g, Quantity::CoriolisTranspose, &coriolis_transpose);
+        let accel_cost = |x: &[Id]| vector_cost(&g, Quantity::Accel, x);
         let accel_method = match &accel_aba {
-            Some(x) if cost(x) < cost(&accel_ltdl) => AccelMethod::ArticulatedBody,
+            Some(x) if accel_cost(x) < accel_cost(&accel_ltdl) => AccelMethod::ArticulatedBody,
             _ => AccelMethod::Ltdl,
         };
         ClosedForm {
@@ -207,6 +254,10 @@ impl ClosedForm {
             accel_method,
             accel_ltdl,
             accel_aba,
+            momentum_method,
+            coriolis_transpose_method,
+            momentum,
+            coriolis_transpose,
         }
     }
 
@@ -261,6 +312,16 @@ impl ClosedForm {
         }
     }
 
+    /// p by `method`; both forms live in [`ClosedForm::graph`].
+    pub fn momentum_by(&self, method: MomentumMethod) -> &[Id] {
+        &self.momentum[method as usize]
+    }
+
+    /// Cᵀ q̇ by `method`; both forms live in [`ClosedForm::graph`].
+    pub fn coriolis_transpose_by(&self, method: MomentumMethod) -> &[Id] {
+        &self.coriolis_transpose[method as usize]
+    }
+
     /// The output block of a quantity: M as its lower triangle ([`Shape::Symmetric`]), C as
     /// an n×n matrix, the others as vectors.
     pub fn output(&self, quantity: Quantity) -> Output {
@@ -280,6 +341,15 @@ impl ClosedForm {
             Quantity::Gravity => (Shape::Vector(n), self.gravity.clone()),
             Quantity::TauRef => (Shape::Vector(n), self.tau_ref.clone()),
             Quantity::Accel => (Shape::Vector(n), self.accel().to_vec()),
+            Quantity::Momentum => (
+                Shape::Vector(n),
+                self.momentum_by(self.momentum_method).to_vec(),
+            ),
+            Quantity::CoriolisTranspose => (
+                Shape::Vector(n),
+                self.coriolis_transpose_by(self.coriolis_transpose_method)
+                    .to_vec(),
+            ),
         };
         Output {
             label: quantity.label(),
@@ -293,5 +363,26 @@ impl ClosedForm {
     pub fn ir(&self, quantities: &[Quantity]) -> Ir {
         let outputs: Vec<Output> = quantities.iter().map(|&q| self.output(q)).collect();
         Ir::lower(&self.graph, &outputs)
+    }
+}
+
+/// The operation count of the vector `nodes` lowered alone as `quantity` (shared
+/// subexpressions counted once).
+fn vector_cost(g: &Graph, quantity: Quantity, nodes: &[Id]) -> usize {
+    let output = Output {
+        label: quantity.label(),
+        shape: Shape::Vector(nodes.len()),
+        nodes: nodes.to_vec(),
+    };
+    Ir::lower(g, &[output]).op_count().total
+}
+
+/// The method of the cheaper of `forms` of `quantity` (the first on a tie).
+fn cheaper(g: &Graph, quantity: Quantity, forms: &MomentumForms) -> MomentumMethod {
+    let [mass, pass] = forms.each_ref().map(|x| vector_cost(g, quantity, x));
+    if pass < mass {
+        MomentumMethod::Pass
+    } else {
+        MomentumMethod::Mass
     }
 }

@@ -1,4 +1,4 @@
-//! The inputs and output quantities of the closed forms (controller.md §2–§4).
+//! The inputs and output quantities of the closed forms (controller.md §2–§4, §6c).
 
 use crate::expr::{Symbol, SymbolInfo, Var};
 
@@ -111,6 +111,22 @@ pub const TAU_REF: Symbol = Symbol::new(&SymbolInfo {
 pub const ACCEL: Symbol = Symbol::new(&SymbolInfo {
     text: "accel",
     latex: "\\hat a",
+    latex_subscript: "",
+    angle: false,
+});
+
+/// The generalised momentum p = M(q) q̇ (controller.md §6c).
+pub const MOMENTUM: Symbol = Symbol::new(&SymbolInfo {
+    text: "momentum",
+    latex: "p",
+    latex_subscript: "",
+    angle: false,
+});
+
+/// Cᵀ(q, q̇) q̇ = ∂T/∂q of controller.md eq. (7).
+pub const CORIOLIS_TRANSPOSE: Symbol = Symbol::new(&SymbolInfo {
+    text: "coriolis_transpose",
+    latex: "(C^\\top \\dot q)",
     latex_subscript: "",
     angle: false,
 });

@@ -5,7 +5,7 @@
 //! * [`form`]: how a gain matrix is parametrised by an SDP's variables;
 //! * [`sdp`]: semidefinite programs on Clarabel's PSD cones;
 //! * [`pencil`]: the program of the weighted gains (rates against the inertia);
-//! * [`weighted`] and [`paper`]: the two structures' syntheses;
+//! * [`momentum`], [`weighted`] and [`paper`]: the three structures' syntheses;
 //! * [`requirements`]: what each structure needs on a robot, for the report.
 //!
 //! # Objective
@@ -19,6 +19,7 @@
 //! bounds allow (see each structure).
 
 pub mod form;
+pub mod momentum;
 pub mod paper;
 pub mod pencil;
 pub mod requirements;

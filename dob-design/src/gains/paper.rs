@@ -11,7 +11,7 @@
 use super::{GainNeed, Infeasible, InfeasibleBy, SynthesisSettings};
 use crate::bounds::certified::RegionBounds;
 use crate::certificate::ConditionName;
-use crate::controller::{GainValues, Gains, GainsError, Structure};
+use crate::controller::{GainValues, Gains, GainsError, ObserverGains, Structure};
 use nalgebra::DMatrix;
 
 /// Why the paper's synthesis failed.
@@ -62,7 +62,7 @@ pub fn synthesize(
     let gamma = 1.0 / m_max;
     let slack = allowed / m_max - cm / m_min;
     let k2 = 0.25 * allowed * allowed / m_max;
-    Ok(Gains::new(GainValues {
+    Ok(ObserverGains::new(GainValues {
         lambda: &identity * (settings.position_speed * settings.rate_hz).max(1.0),
         k1: &identity * allowed,
         l: &identity * allowed,
@@ -71,5 +71,6 @@ pub fn synthesize(
         alpha: 1.0,
         epsilon: gamma * slack,
         structure: Structure::Paper,
-    })?)
+    })?
+    .into())
 }

@@ -50,7 +50,7 @@ use crate::certificate::{
     eigen_range, fastest_search, largest_radius, ConditionName, GainPeriod, SampledState,
     GAIN_PERIOD_LIMIT,
 };
-use crate::controller::{GainValues, Gains, GainsError, Structure};
+use crate::controller::{GainValues, Gains, GainsError, ObserverGains, Structure};
 use crate::rbd;
 use crate::region::Region;
 use crate::robot::Robot;
@@ -211,7 +211,9 @@ pub fn synthesize(
             )?));
         }
         let k2 = pencil::sym(&(&l.x * &heaviest_inv * &l.x * 0.25));
-        let gains = scalars(&lambda, &k1.x, &l.x, &k2, sampled, 1.0)?;
+        let observer_gains = scalars(&lambda, &k1.x, &l.x, &k2, sampled, 1.0)?;
+        let observer_gain = observer_gains.l() * observer_gains.alpha();
+        let gains = Gains::from(observer_gains);
         // The caps hold at the programmes' positions; the position of R where the fastest
         // mode is fastest, by sampling, becomes a new position of both programmes when the
         // mode breaks the limit of §7 there.
@@ -238,7 +240,7 @@ pub fn synthesize(
         // margin is below half the target.
         let worst = sample_extremum(
             region,
-            &ObserverMargin::new(robot, &gains),
+            &ObserverMargin::new(robot, observer_gain),
             &SamplingSettings {
                 samples: REFUTATION_SAMPLES,
                 refinements: 4,
@@ -273,7 +275,7 @@ pub fn synthesize(
         {
             coupling_halvings += 1;
             let scale = 0.5_f64.powi(coupling_halvings);
-            gains = scalars(&lambda, &k1.x, &l.x, &k2, sampled, scale)?;
+            gains = scalars(&lambda, &k1.x, &l.x, &k2, sampled, scale)?.into();
         }
         let info = WeightedInfo {
             velocity_rate: k1.rho,
@@ -442,8 +444,9 @@ struct ObserverMargin<'a> {
 }
 
 impl ObserverMargin<'_> {
-    fn new<'a>(robot: &'a Robot, gains: &Gains) -> ObserverMargin<'a> {
-        let al = gains.l() * gains.alpha();
+    /// The margin of the observer gain αL = `alpha_l`.
+    fn new(robot: &Robot, alpha_l: DMatrix<f64>) -> ObserverMargin<'_> {
+        let al = alpha_l;
         let e = al.symmetric_eigen();
         let d = DMatrix::from_diagonal(&e.eigenvalues.map(|x| 1.0 / x.sqrt()));
         ObserverMargin {
@@ -511,7 +514,7 @@ fn scalars(
     k2: &DMatrix<f64>,
     sampled: &SampledBounds,
     coupling_scale: f64,
-) -> Result<Gains, GainsError> {
+) -> Result<ObserverGains, GainsError> {
     // The scalars only shape V, so they come from the sampled extremes of M, the best
     // estimates of the true ones; the certificate recomputes everything from the certified
     // bounds. (A loose certified Mm would make γ = Bm'/Mm needlessly large, and with it the
@@ -539,7 +542,7 @@ fn scalars(
         })
         .max_by(|a, b| a.1.total_cmp(&b.1))
         .map_or(low, |(e, _)| e);
-    Gains::new(GainValues {
+    ObserverGains::new(GainValues {
         lambda: lambda.clone(),
         k1: k1.clone(),
         l: l.clone(),

@@ -100,11 +100,8 @@ impl Comparison {
 
     /// The comparison of a design record for `robot` (the robot it was made for).
     pub fn from_record(robot: &Robot, record: &DesignRecord) -> Result<Comparison, SimError> {
-        let structure = match record.structure.as_str() {
-            "weighted" => Structure::Weighted,
-            "paper" => Structure::Paper,
-            other => return Err(SimError::Structure(other.to_string())),
-        };
+        let structure = Structure::from_name(&record.structure)
+            .ok_or_else(|| SimError::Structure(record.structure.clone()))?;
         let r = &record.region;
         let region = Region::new(
             robot,

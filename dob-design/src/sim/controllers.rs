@@ -119,8 +119,8 @@ pub fn build<D: Dynamics + Clone + Send + 'static>(
         ControllerKind::Ndo => Box::new(Ndo::new(law(), matched.ndo.y, period)),
         ControllerKind::Exosystem => Box::new(Exosystem::new(
             law(),
-            gains.l() * gains.alpha(),
-            gains.k2().clone(),
+            matched.exosystem.0.clone(),
+            matched.exosystem.1.clone(),
             matched.omega,
             period,
         )),

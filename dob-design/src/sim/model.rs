@@ -64,4 +64,10 @@ impl Dynamics for PolarisedDynamics {
         let net: Vec<f64> = tau.iter().zip(tau_hat).map(|(t, d)| t - d).collect();
         rbd::forward_dynamics(&self.robot, q, qd, &net, &self.gravity)
     }
+
+    /// [`rbd::coriolis_matrix`]ᵀ · q̇ − [`rbd::gravity_torques`].
+    fn momentum_bias(&self, q: &[f64], qd: &[f64]) -> DVector<f64> {
+        rbd::coriolis_matrix(&self.robot, q, qd).transpose() * DVector::from_column_slice(qd)
+            - rbd::gravity_torques(&self.robot, q, &self.gravity)
+    }
 }
