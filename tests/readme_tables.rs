@@ -194,3 +194,49 @@ fn the_fast_rows_of_where_it_holds_match_their_designs() {
         );
     }
 }
+
+/// "The momentum structure": every row measured in under a second is designed again with
+/// `--structure momentum` and gives the published result, decay rate and covered starts.
+#[test]
+fn the_fast_rows_of_the_momentum_table_match_their_designs() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let rows = table(&readme, "| robot, momentum | file |");
+    let fast: Vec<&Vec<String>> = rows
+        .iter()
+        .filter(|r| {
+            r[7].strip_suffix(" s")
+                .and_then(|t| t.parse::<f64>().ok())
+                .is_some_and(|t| t < 1.0)
+        })
+        .collect();
+    assert!(fast.len() >= 5, "most arms design in under a second");
+    let dir = common::scratch("momentum-table");
+    let short = |x: f64| {
+        let t = format!("{x:.2e}");
+        let (mantissa, exponent) = t.split_once('e').unwrap();
+        format!("{mantissa}e{}", exponent.parse::<i32>().unwrap())
+    };
+    for (k, row) in fast.into_iter().enumerate() {
+        let record = dir.join(format!("{k}.json"));
+        let mut args = vec!["design", row[1].trim_matches('`'), "--structure", "momentum"];
+        args.extend(row[2].trim_matches('`').split_whitespace());
+        args.extend(["-o", record.to_str().unwrap()]);
+        stdout(&dob(&args));
+        let record: Value =
+            serde_json::from_str(&std::fs::read_to_string(&record).unwrap()).unwrap();
+        let c = &record["certificate"];
+        assert_eq!(row[3], "holds", "{row:?}");
+        assert_eq!(c["holds"].as_bool(), Some(true), "{row:?}");
+        let decay = format!("{:.3e}", c["decay_rate"].as_f64().unwrap());
+        let starts = &c["starts"];
+        assert_eq!(
+            (
+                decay,
+                short(starts["position_error"].as_f64().unwrap()),
+                short(starts["disturbance"].as_f64().unwrap())
+            ),
+            (row[4].clone(), row[5].clone(), row[6].clone()),
+            "{row:?}"
+        );
+    }
+}
