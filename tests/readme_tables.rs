@@ -218,7 +218,12 @@ fn the_fast_rows_of_the_momentum_table_match_their_designs() {
     };
     for (k, row) in fast.into_iter().enumerate() {
         let record = dir.join(format!("{k}.json"));
-        let mut args = vec!["design", row[1].trim_matches('`'), "--structure", "momentum"];
+        let mut args = vec![
+            "design",
+            row[1].trim_matches('`'),
+            "--structure",
+            "momentum",
+        ];
         args.extend(row[2].trim_matches('`').split_whitespace());
         args.extend(["-o", record.to_str().unwrap()]);
         stdout(&dob(&args));
