@@ -157,21 +157,27 @@ fn the_quick_start_prints_what_the_readme_quotes() {
     }
 }
 
+/// The rows of the README table at `caption` whose time (column `time`, "T s") is under a
+/// second.
+fn fast_rows(caption: &str, time: usize) -> Vec<Vec<String>> {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    table(&readme, caption)
+        .into_iter()
+        .filter(|r| {
+            r[time]
+                .strip_suffix(" s")
+                .and_then(|t| t.parse::<f64>().ok())
+                .is_some_and(|t| t < 1.0)
+        })
+        .collect()
+}
+
 /// "Where it holds": every row measured in under a second is designed again and gives the
 /// published result, decay rate and r0 (the others take minutes; their commands are in the
 /// table).
 #[test]
 fn the_fast_rows_of_where_it_holds_match_their_designs() {
-    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
-    let rows = table(&readme, "| robot | file |");
-    let fast: Vec<&Vec<String>> = rows
-        .iter()
-        .filter(|r| {
-            r[6].strip_suffix(" s")
-                .and_then(|t| t.parse::<f64>().ok())
-                .is_some_and(|t| t < 1.0)
-        })
-        .collect();
+    let fast = fast_rows("| robot | file |", 6);
     assert!(fast.len() >= 3, "the 2-link arm and the SCARA twice");
     let dir = common::scratch("where-it-holds");
     for (k, row) in fast.into_iter().enumerate() {
@@ -199,16 +205,7 @@ fn the_fast_rows_of_where_it_holds_match_their_designs() {
 /// `--structure momentum` and gives the published result, decay rate and covered starts.
 #[test]
 fn the_fast_rows_of_the_momentum_table_match_their_designs() {
-    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
-    let rows = table(&readme, "| robot, momentum | file |");
-    let fast: Vec<&Vec<String>> = rows
-        .iter()
-        .filter(|r| {
-            r[7].strip_suffix(" s")
-                .and_then(|t| t.parse::<f64>().ok())
-                .is_some_and(|t| t < 1.0)
-        })
-        .collect();
+    let fast = fast_rows("| robot, momentum | file |", 7);
     assert!(fast.len() >= 5, "most arms design in under a second");
     let dir = common::scratch("momentum-table");
     let short = |x: f64| {
