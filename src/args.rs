@@ -1,7 +1,15 @@
 //! Command-line arguments (the stable contract of `architecture.md`).
 
+use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use dob_design::controller::Structure;
 use std::path::PathBuf;
+
+/// `--structure`: one of [`Structure::ALL`]'s names, parsed once into the type.
+fn structure_parser() -> impl TypedValueParser<Value = Structure> {
+    PossibleValuesParser::new(Structure::ALL.map(Structure::name))
+        .try_map(|name| Structure::from_name(&name).ok_or("not a structure"))
+}
 
 #[derive(Parser)]
 #[command(
@@ -96,16 +104,6 @@ pub struct ModelArgs {
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum StructureArg {
-    /// The inertia-weighted observer of controller.md §6b (the default).
-    Weighted,
-    /// The momentum structure of controller.md §6c.
-    Momentum,
-    /// The paper's observer and conditions (27a–c), controller.md §5.
-    Paper,
-}
-
-#[derive(Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum GainFormArg {
     Scalar,
     Diagonal,
@@ -156,10 +154,11 @@ pub struct RegionArgs {
 /// What a design is asked for, shared by `design`, `generate` and `simulate`.
 #[derive(Args, Clone)]
 pub struct DesignFlags {
-    /// The observer structure and its certificate.
-    #[arg(long, value_enum, default_value = "weighted")]
-    pub structure: StructureArg,
-    /// How K1 and L are parametrised (the weighted structure; the paper's are scalar).
+    /// The observer structure and its certificate: momentum (controller.md §6c, the default),
+    /// weighted (§6b) or paper (§5).
+    #[arg(long, default_value = "momentum", value_parser = structure_parser())]
+    pub structure: Structure,
+    /// How K1 and L are parametrised (the weighted structure only; the paper's are scalar).
     #[arg(long, value_enum, default_value = "diagonal")]
     pub gain_form: GainFormArg,
     /// The momentum structure's observer rates aᵢ, s⁻¹: one for every joint or one per joint

@@ -68,8 +68,8 @@ fn rounds_to(value: f64, published: &str) -> bool {
     (value - p).abs() <= 0.5 * 10f64.powi(-decimals) * (1.0 + 1e-9)
 }
 
-/// The table of what each structure needs on the SCARA at 2 rad/s: the design record's
-/// `requirements`, sampled and certified, row by row.
+/// The table of what each structure needs on the SCARA at 2 rad/s: the weighted design
+/// record's `requirements` (every bound searched), sampled and certified, row by row.
 #[test]
 fn the_requirements_table_matches_the_scara_design() {
     let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
@@ -82,12 +82,15 @@ fn the_requirements_table_matches_the_scara_design() {
         "examples/urdf/scara.urdf",
         "--qd-max",
         "2",
+        "--structure",
+        "weighted",
         "-o",
         record.to_str().unwrap(),
     ]);
     stdout(&out);
     let record: Value = serde_json::from_str(&std::fs::read_to_string(&record).unwrap()).unwrap();
     let keys = [
+        "momentum_m_min",
         "paper_k1",
         "paper_velocity_rate",
         "paper_alpha_l",
@@ -172,17 +175,22 @@ fn fast_rows(caption: &str, time: usize) -> Vec<Vec<String>> {
         .collect()
 }
 
-/// "Where it holds": every row measured in under a second is designed again and gives the
-/// published result, decay rate and r0 (the others take minutes; their commands are in the
-/// table).
+/// "Where it holds", the weighted structure: every row measured in under a second is designed
+/// again with `--structure weighted` and gives the published result, decay rate and r0 (the
+/// others take minutes; their commands are in the table).
 #[test]
-fn the_fast_rows_of_where_it_holds_match_their_designs() {
-    let fast = fast_rows("| robot | file |", 6);
+fn the_fast_rows_of_the_weighted_table_match_their_designs() {
+    let fast = fast_rows("| robot, weighted | file |", 6);
     assert!(fast.len() >= 3, "the 2-link arm and the SCARA twice");
-    let dir = common::scratch("where-it-holds");
+    let dir = common::scratch("weighted-table");
     for (k, row) in fast.into_iter().enumerate() {
         let record = dir.join(format!("{k}.json"));
-        let mut args = vec!["design", row[1].trim_matches('`')];
+        let mut args = vec![
+            "design",
+            row[1].trim_matches('`'),
+            "--structure",
+            "weighted",
+        ];
         args.extend(row[2].trim_matches('`').split_whitespace());
         args.extend(["-o", record.to_str().unwrap()]);
         stdout(&dob(&args));
@@ -201,13 +209,13 @@ fn the_fast_rows_of_where_it_holds_match_their_designs() {
     }
 }
 
-/// "The momentum structure": every row measured in under a second is designed again with
-/// `--structure momentum` and gives the published result, decay rate and covered starts.
+/// "Where it holds": every row measured in under a second is designed again with the default
+/// (momentum) structure and gives the published result, decay rate and covered starts.
 #[test]
-fn the_fast_rows_of_the_momentum_table_match_their_designs() {
-    let fast = fast_rows("| robot, momentum | file |", 7);
+fn the_fast_rows_of_where_it_holds_match_their_designs() {
+    let fast = fast_rows("| robot | file |", 7);
     assert!(fast.len() >= 5, "most arms design in under a second");
-    let dir = common::scratch("momentum-table");
+    let dir = common::scratch("where-it-holds");
     let short = |x: f64| {
         let t = format!("{x:.2e}");
         let (mantissa, exponent) = t.split_once('e').unwrap();
@@ -215,12 +223,7 @@ fn the_fast_rows_of_the_momentum_table_match_their_designs() {
     };
     for (k, row) in fast.into_iter().enumerate() {
         let record = dir.join(format!("{k}.json"));
-        let mut args = vec![
-            "design",
-            row[1].trim_matches('`'),
-            "--structure",
-            "momentum",
-        ];
+        let mut args = vec!["design", row[1].trim_matches('`')];
         args.extend(row[2].trim_matches('`').split_whitespace());
         args.extend(["-o", record.to_str().unwrap()]);
         stdout(&dob(&args));

@@ -1,5 +1,6 @@
 //! The same URDF and flags give a byte-identical design record on every machine: the record of
-//! the 2-link arm and of the SCARA against a pinned SHA-256, and the same bytes whatever the
+//! the 2-link arm (the default, momentum structure) and of the SCARA (the weighted structure,
+//! whose synthesis solves semidefinite programmes) against a pinned SHA-256, and the same bytes whatever the
 //! number of threads the searches run on. The pins hold for the default build, whose
 //! semidefinite programmes run on dob's pure-Rust LAPACK; the `openblas` feature hands them to
 //! the system OpenBLAS, whose kernels depend on the CPU, so this test is not built with it.
@@ -55,18 +56,18 @@ fn the_two_link_record_has_its_pinned_hash_on_one_thread_and_on_all() {
     assert_eq!(one, all, "the thread count changed the record");
     assert_eq!(
         sha256(&one),
-        "10a5c7d2185879d4b5e6f76899f9714efaf17fe0cd5cd90ba8adf0078978a11d"
+        "8a17ffdd49e996c5159692557670698ad46b28c4f27d632daf4acc73db4db5bf"
     );
 }
 
 #[test]
 fn the_scara_record_has_its_pinned_hash_on_one_thread_and_on_all() {
-    let flags = ["--qd-max", "2"];
+    let flags = ["--qd-max", "2", "--structure", "weighted"];
     let one = record("examples/urdf/scara.urdf", &flags, Some(1), "bytes-scara-1");
     let all = record("examples/urdf/scara.urdf", &flags, None, "bytes-scara-n");
     assert_eq!(one, all, "the thread count changed the record");
     assert_eq!(
         sha256(&one),
-        "2ce5a95939144ee761a0d7213c4d991d429576c334dbcbf36b92a90d5c8ed541"
+        "f194f40c8de18ce5061f7cb397b2de0363183e2ba0b8668a75a5945ffc80bb3d"
     );
 }

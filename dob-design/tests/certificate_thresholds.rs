@@ -99,6 +99,7 @@ fn scara_design(robot: &Robot) -> Design {
                 ..RegionSettings::default()
             },
             budget: BUDGET,
+            structure: Structure::Weighted,
             ..DesignSettings::default()
         },
         &|_| {},

@@ -9,7 +9,7 @@ mod common;
 use common::examples::example;
 use common::real_weighted;
 use dob_design::certificate::ConditionName;
-use dob_design::controller::Gains;
+use dob_design::controller::{Gains, Structure};
 use dob_design::design::{design, Design, DesignError, DesignSettings};
 use dob_design::gains::weighted::{WeightedError, WeightedInfo};
 use dob_design::gains::{GainNeed, InfeasibleBy};
@@ -22,6 +22,7 @@ fn scara_at(rate_hz: f64, qd_max: f64) -> Result<Design, DesignError> {
             ..RegionSettings::default()
         },
         budget: 20_000,
+        structure: Structure::Weighted,
         ..DesignSettings::default()
     };
     settings.synthesis.rate_hz = rate_hz;

@@ -193,7 +193,8 @@ fn ctc_gains_have_the_design_poles() {
         .l()
         .try_inverse()
         .expect("R");
-    let similar = &r_inv * c.gains.observer().expect("observer gains").k1() * r_inv.transpose();
+    // K1 frozen at M0: the design's own for the weighted structure, k1·M0 for the momentum one.
+    let similar = &r_inv * c.gains.frozen(&m0).k1 * r_inv.transpose();
     let mut poles: Vec<f64> = (&similar + similar.transpose())
         .scale(0.5)
         .symmetric_eigenvalues()

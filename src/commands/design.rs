@@ -1,12 +1,11 @@
 //! `dob design`: synthesise certified gains and write the design record (and a report).
 
-use crate::args::{DesignArgs, DesignFlags, GainFormArg, SelectionArgs, StructureArg};
+use crate::args::{DesignArgs, DesignFlags, GainFormArg, SelectionArgs};
 use crate::error::CliError;
 use crate::output::emit;
 use crate::parse::{budget, check_rate, parse_gravity, parse_selection, region_settings};
 use crate::progress::{Display, StepTimes};
 use crate::Outcome;
-use dob_design::controller::Structure;
 use dob_design::design::record::{sha256_hex, CertificateRecord, DesignRecord, SelectionRecord};
 use dob_design::design::{design, report, DesignError, DesignSettings};
 use dob_design::gains::form::GainForm;
@@ -197,18 +196,13 @@ pub fn load(
 
 fn settings(args: &DesignFlags) -> Result<DesignSettings, CliError> {
     let defaults = DesignSettings::default();
-    let structure = match args.structure {
-        StructureArg::Momentum => Structure::Momentum,
-        StructureArg::Weighted => Structure::Weighted,
-        StructureArg::Paper => Structure::Paper,
-    };
     let gain_form = match args.gain_form {
         GainFormArg::Scalar => GainForm::Scalar,
         GainFormArg::Diagonal => GainForm::Diagonal,
         GainFormArg::Full => GainForm::Full,
     };
     Ok(DesignSettings {
-        structure,
+        structure: args.structure,
         synthesis: SynthesisSettings {
             gain_form,
             rate_hz: check_rate(args.region.rate.unwrap_or(defaults.synthesis.rate_hz))?,

@@ -51,11 +51,11 @@ pub struct DesignSettings {
 }
 
 impl Default for DesignSettings {
-    /// Weighted, 1 kHz, diagonal gains, URDF limits, 60 000 boxes, 24 check positions, the
+    /// Momentum, 1 kHz, diagonal gains, URDF limits, 60 000 boxes, 24 check positions, the
     /// momentum structure's default rates.
     fn default() -> DesignSettings {
         DesignSettings {
-            structure: Structure::Weighted,
+            structure: Structure::Momentum,
             synthesis: SynthesisSettings::default(),
             region: RegionSettings::default(),
             gravity: Vector3::new(0.0, 0.0, -9.81),

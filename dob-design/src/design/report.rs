@@ -1,6 +1,6 @@
 //! The human report of a design record (`dob design --report FILE.md`): the region, the
-//! bounds with their gap, the gains, every condition with its margin, r0 in words, what the
-//! other structure would need, and the effort warnings. Written from the record alone, so it
+//! bounds with their gap, the gains, every condition with its margin, r0 in words, what each
+//! structure would need and give on the robot, side by side, and the effort warnings. Written from the record alone, so it
 //! is as deterministic as the record.
 
 use super::record::{DesignRecord, GainsRecord};
@@ -162,37 +162,7 @@ pub fn report(record: &DesignRecord) -> String {
         );
     }
 
-    let _ = writeln!(out, "## What each structure needs on this robot\n");
-    let req = &record.requirements;
-    let need = |k: &str| {
-        let s = req[k]["sampled"].as_f64().unwrap_or(f64::NAN);
-        let c = req[k]["certified"].as_f64().unwrap_or(f64::NAN);
-        format!("{} (sampled), {} (certified)", num(s), num(c))
-    };
-    let _ = writeln!(
-        out,
-        "* paper (27b): k1 > {}; its velocity loop then runs at {} s⁻¹;",
-        need("paper_k1"),
-        need("paper_velocity_rate")
-    );
-    let _ = writeln!(
-        out,
-        "* paper (27c): αLm > {}; its observer then runs at {} s⁻¹;",
-        need("paper_alpha_l"),
-        need("paper_observer_rate")
-    );
-    let _ = writeln!(
-        out,
-        "* weighted (6w), scalar L: αLm > {}; its observer then runs at {} s⁻¹.",
-        need("weighted_alpha_l"),
-        need("weighted_observer_rate")
-    );
-    let _ = writeln!(
-        out,
-        "\nAt {} Hz a loop faster than about {} s⁻¹ is not stable when sampled (controller.md §7).\n",
-        record.rate_hz,
-        num(record.rate_hz)
-    );
+    structures(&mut out, record);
 
     let over: Vec<_> = record.effort.iter().filter(|e| e.exceeds).collect();
     let _ = writeln!(out, "## Effort\n");
@@ -215,4 +185,76 @@ pub fn report(record: &DesignRecord) -> String {
         }
     }
     out
+}
+
+/// "What each structure needs on this robot": one row per structure, from the record's
+/// `requirements` (crate::gains::requirements), sampled and certified. A bound the design's
+/// own structure does not need may not have been searched; its row says so instead of
+/// printing a number that was never bounded.
+fn structures(out: &mut String, record: &DesignRecord) {
+    let req = &record.requirements;
+    let rate = record.rate_hz;
+    let value = |k: &str, kind: &str| req[k][kind].as_f64().filter(|x| x.is_finite());
+    let pair = |k: &str| match (value(k, "sampled"), value(k, "certified")) {
+        (Some(s), Some(c)) => format!("{} / {}", num(s), num(c)),
+        (Some(s), None) => format!("{} / not bounded by this design", num(s)),
+        _ => "not estimated".to_string(),
+    };
+    // A loop of rate ω sampled at h is within reach when h·ω stays below ½ (§7's gain–period
+    // limit), judged on the certified figure where there is one.
+    let reach = |k: &str| match value(k, "certified").or(value(k, "sampled")) {
+        Some(w) if w / rate < 0.5 => "yes",
+        Some(_) => "no",
+        None => "unknown",
+    };
+    let momentum_reach = match value("momentum_m_min", "certified") {
+        Some(m) if m > 0.0 => "yes",
+        _ => "no",
+    };
+    let fast = num(0.25 * rate);
+    let _ = writeln!(out, "## What each structure needs on this robot\n");
+    let _ = writeln!(
+        out,
+        "Sampled estimate / certified bound. A loop of rate ω is within reach at {rate} Hz when \
+         h·ω < ½ (controller.md §7).\n"
+    );
+    let _ = writeln!(
+        out,
+        "| structure | condition | needs | its loop then runs at (s⁻¹) | within reach |\n|---|---|---|---|---|"
+    );
+    let _ = writeln!(
+        out,
+        "| momentum (§6c) | (6m): λmin(M) > 0 | Mm = {} | {fast} (h·aᵢ = h·k1 = ¼, for every robot) | {momentum_reach} |",
+        pair("momentum_m_min")
+    );
+    let rows = [
+        (
+            "weighted (§6b)",
+            "(6w), scalar L: αLm >",
+            "weighted_alpha_l",
+            "weighted_observer_rate",
+        ),
+        (
+            "paper (§5)",
+            "(27b): k1 >",
+            "paper_k1",
+            "paper_velocity_rate",
+        ),
+        (
+            "paper (§5)",
+            "(27c): αLm >",
+            "paper_alpha_l",
+            "paper_observer_rate",
+        ),
+    ];
+    for (structure, condition, need, loop_rate) in rows {
+        let _ = writeln!(
+            out,
+            "| {structure} | {condition} | {} | {} | {} |",
+            pair(need),
+            pair(loop_rate),
+            reach(loop_rate)
+        );
+    }
+    let _ = writeln!(out);
 }

@@ -1,6 +1,8 @@
-//! What each structure needs on a robot, from the bounds alone (controller.md §5 and §6b): the
-//! report's comparison of the two, which shows why the weighted structure is the default.
+//! What each structure needs on a robot, from the bounds alone (controller.md §5, §6b, §6c):
+//! the report's side-by-side comparison, which shows why the momentum structure is the default.
 //!
+//! * momentum (6m): only λmin(M) ≥ Mm > 0; its loops then run at the rates of §7's constant
+//!   maps, which depend on the period alone (h·aᵢ < 4, h·k1 < 2), not on the robot;
 //! * paper (27b), with ε/(2γ) → 0: k1 > MM·CM/Mm; its velocity loop then runs at k1/Mm;
 //! * paper (27c): αLm > MM²δ/2; its observer then runs at αLm/Mm;
 //! * weighted (6w), sufficient for a scalar L: αLm > ½ sup‖Ṁ‖₂; observer rate αLm/Mm.
@@ -15,9 +17,11 @@ pub struct Need {
     pub certified: f64,
 }
 
-/// The requirements of both structures (module documentation).
+/// The requirements of every structure (module documentation).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Requirements {
+    /// (6m): the floor of λmin(M), which must be positive.
+    pub momentum_m_min: Need,
     /// (27b): the smallest k1, N·m·s/rad.
     pub paper_k1: Need,
     /// k1/Mm at that k1, s⁻¹.
@@ -43,6 +47,7 @@ pub fn requirements(bounds: &RegionBounds) -> Requirements {
     };
     let b = bounds;
     Requirements {
+        momentum_m_min: need(&|v| v(&b.m_eig_min)),
         paper_k1: need(&|v| v(&b.m_eig_max) * v(&b.c_norm_max) / v(&b.m_eig_min)),
         paper_velocity_rate: need(&|v| {
             v(&b.m_eig_max) * v(&b.c_norm_max) / (v(&b.m_eig_min) * v(&b.m_eig_min))
