@@ -201,11 +201,14 @@ fn structures(out: &mut String, record: &DesignRecord) {
         _ => "not estimated".to_string(),
     };
     // A loop of rate ω sampled at h is within reach when h·ω stays below ½ (§7's gain–period
-    // limit), judged on the certified figure where there is one.
-    let reach = |k: &str| match value(k, "certified").or(value(k, "sampled")) {
-        Some(w) if w / rate < 0.5 => "yes",
-        Some(_) => "no",
-        None => "unknown",
+    // limit). The sampled need is met at a real state, so beyond the limit it rules the
+    // structure out; only the certified need proves it within reach.
+    let limit = 0.5 * rate;
+    let reach = |k: &str| match (value(k, "sampled"), value(k, "certified")) {
+        (Some(s), _) if s >= limit => "no",
+        (_, Some(c)) if c < limit => "yes",
+        (Some(_), _) => "not decided: the sampled need is within reach, the certified bound is not",
+        (None, _) => "not estimated",
     };
     let momentum_reach = match value("momentum_m_min", "certified") {
         Some(m) if m > 0.0 => "yes",
