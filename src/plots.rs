@@ -22,6 +22,10 @@ const FAMILY: &str = "sans-serif";
 const PANEL_HEIGHT: u32 = 260;
 const WIDTH: u32 = 1200;
 
+/// Pixels to the right of each panel for its legend, which then hides no data (the end of a
+/// run, where final errors are, included).
+const LEGEND_WIDTH: u32 = 170;
+
 /// At most this many points per line: a plot cannot show more, and the SVGs stay small.
 const MAX_POINTS: usize = 1500;
 
@@ -71,12 +75,14 @@ struct Figure {
     settle: f64,
 }
 
-/// Every `stride`-th point of `values` over the samples' times, so that at most
-/// [`MAX_POINTS`] remain.
+/// Every `stride`-th point of `values` over the samples' times, and the last one (where the
+/// final error is), so that at most [`MAX_POINTS`] + 1 remain.
 fn thinned(times: &[f64], values: impl Fn(usize) -> Option<f64>) -> Vec<(f64, f64)> {
     let stride = times.len().div_ceil(MAX_POINTS).max(1);
+    let last = times.len().checked_sub(1).filter(|k| k % stride != 0);
     (0..times.len())
         .step_by(stride)
+        .chain(last)
         .filter_map(|k| values(k).filter(|v| v.is_finite()).map(|v| (times[k], v)))
         .collect()
 }
@@ -239,8 +245,10 @@ fn draw<DB: DrawingBackend>(
     let root = root.titled(&figure.title, (FAMILY, 26))?;
     let areas = root.split_evenly((figure.panels.len(), 1));
     for (area, panel) in areas.iter().zip(&figure.panels) {
+        let (width, _) = area.dim_in_pixel();
+        let (plot, legend) = area.split_horizontally(width.saturating_sub(LEGEND_WIDTH));
         let (lo, hi) = y_range(panel, figure.log);
-        let mut chart = ChartBuilder::on(area)
+        let mut chart = ChartBuilder::on(&plot)
             .caption(&panel.title, (FAMILY, 18))
             .margin(10)
             .x_label_area_size(40)
@@ -266,21 +274,35 @@ fn draw<DB: DrawingBackend>(
             BLACK.mix(0.3).stroke_width(1),
         ))?;
         // The last line is drawn on top: the lines come in the scenario's order, the design's
-        // controller first, and it is the one a reader looks for.
+        // controller first, and it is the one a reader looks for. A point outside the y range
+        // (on a log scale, more than DECADES below the panel's largest value) is drawn at its
+        // edge, since plotters does not clip a line to its chart; and each segment is drawn
+        // alone, since a wide polyline's mitred joins overshoot far beyond a sharp turn, which
+        // noisy data has at every sample.
         for line in panel.lines.iter().rev() {
             let style = line.color.stroke_width(line.width);
-            chart
-                .draw_series(LineSeries::new(line.points.iter().copied(), style))?
-                .label(&line.label)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+            let points: Vec<(f64, f64)> = line
+                .points
+                .iter()
+                .map(|&(t, y)| (t, y.clamp(lo, hi)))
+                .collect();
+            chart.draw_series(
+                points
+                    .windows(2)
+                    .map(|pair| PathElement::new(pair.to_vec(), style)),
+            )?;
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font((FAMILY, 14))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .draw()?;
+        // The legend, in the scenario's order, beside the panel, from the top of its plot.
+        for (k, line) in panel.lines.iter().enumerate() {
+            let y = 45 + 22 * k as i32;
+            let style = line.color.stroke_width(line.width.max(2));
+            legend.draw(&PathElement::new(vec![(4, y), (26, y)], style))?;
+            legend.draw(&Text::new(
+                line.label.clone(),
+                (32, y - 8),
+                (FAMILY, 14).into_font().color(&BLACK),
+            ))?;
+        }
     }
     root.present()
 }

@@ -116,6 +116,7 @@ fn a_record_gives_the_documented_files() {
             "max_error",
             "final_error",
             "rms_estimation_error",
+            "rms_torque_increment",
             "peak_torque",
             "saturated_fraction",
             "left_region",
@@ -160,6 +161,25 @@ fn a_record_gives_the_documented_files() {
         assert!(
             (rms - reported).abs() <= 1e-12 * reported.max(1e-300) + 1e-15,
             "{name}: CSV gives {rms:e}, summary {reported:e}"
+        );
+        // The torque noise, recomputed from the CSV's tau columns: RMS of ‖τ_k − τ_k−1‖ over
+        // the samples with t ≥ settle.
+        let increments: Vec<f64> = rows
+            .windows(2)
+            .filter(|pair| pair[1][0].expect("t") >= 0.5)
+            .map(|pair| {
+                (7..=8)
+                    .map(|j| (pair[1][j].expect("tau") - pair[0][j].expect("tau")).powi(2))
+                    .sum::<f64>()
+            })
+            .collect();
+        let rms = (increments.iter().sum::<f64>() / increments.len() as f64).sqrt();
+        let reported = controllers[index]["rms_torque_increment"]
+            .as_f64()
+            .expect("number");
+        assert!(
+            (rms - reported).abs() <= 1e-12 * reported.max(1e-300) + 1e-15,
+            "{name}: CSV gives a torque increment of {rms:e}, summary {reported:e}"
         );
         let estimate_empty = rows.iter().all(|r| r[11].is_none() && r[12].is_none());
         assert_eq!(estimate_empty, *name == "ctc", "{name}: tau_d_hat columns");

@@ -1,7 +1,8 @@
 //! The certificate in closed loop (controller.md §5, §6b): every start with
 //! ‖E(0)‖ = ‖[z1; z2; τd(0); τ̇d(0)]‖ ≤ r0 under a disturbance with τ̈d = 0, tracking a
 //! reference inside the envelope the design states, keeps the state in R, with ‖E(t)‖ at most
-//! the certificate's growth factor times ‖E(0)‖. The 2-link design certifies.
+//! the certificate's growth factor times ‖E(0)‖. The 2-link design (the weighted structure,
+//! whose E and growth factor these are) certifies.
 //!
 //! The start: the arm on the reference but for z1 = (r0/(2√(1 + λ²)), 0), so z2 = Λ z1 and
 //! ‖(z1, z2)‖ = r0/2; the ramp τd = s·t with τd(0) = 0 and τ̇d(0) = s = r0/2 on joint 2; so
@@ -12,6 +13,7 @@
 
 mod sim_support;
 
+use dob_design::controller::Structure;
 use dob_design::design::{design, DesignSettings};
 use dob_design::sim::{parse, Comparison, ControllerKind};
 use sim_support::example;
@@ -19,7 +21,10 @@ use sim_support::example;
 #[test]
 fn a_start_inside_r0_stays_in_the_region_and_within_the_growth_bound() {
     let robot = example("planar_2link");
-    let settings = DesignSettings::default();
+    let settings = DesignSettings {
+        structure: Structure::Weighted,
+        ..DesignSettings::default()
+    };
     let designed = design(&robot, &settings, &|_| {}).expect("the design runs");
     let certificate = &designed.certificate;
     assert!(certificate.holds, "the 2-link design certifies");

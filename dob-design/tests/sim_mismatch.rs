@@ -1,4 +1,5 @@
-//! Model mismatch (controller.md §1: τd lumps unmodelled dynamics): the plant's masses and
+//! Model mismatch (controller.md §1: τd lumps unmodelled dynamics), for the weighted design of
+//! controller.md §6b (whose closed forms the bounds below use): the plant's masses and
 //! inertias are 20 % above the model's, on the 2-link sinusoid scenario without the external
 //! disturbance. The plant is then (1.2 M) q̈ + 1.2 C q̇ + 1.2 G = τ, i.e. the model's (1) with
 //! τd = 0.2 (M q̈ + C q̇ + G): about 0.2·|G| ≈ 3 N·m on the shoulder, varying with the motion.
@@ -11,13 +12,14 @@
 
 mod sim_support;
 
+use dob_design::controller::Structure;
 use dob_design::sim::ControllerKind;
 use sim_support::{comparison, example, outcomes, summary};
 
 #[test]
 fn twenty_percent_heavier_plant_stays_bounded_and_in_the_region() {
     let robot = example("planar_2link");
-    let c = comparison(&robot, None);
+    let c = comparison(&robot, Structure::Weighted, None);
     let text = "duration = 10.0\nsettle = 2.0\ncontrollers = [\"dob\", \"dob-stage1\"]\n\
                 [reference]\nkind = \"sine\"\namplitude = [0.5, 0.4]\nomega = [1.0, 1.5]\n\
                 offset = [0.2, 0.3]\n[plant]\nmass_scale = 1.2\n";

@@ -7,7 +7,7 @@ mod sim_support;
 
 use std::f64::consts::PI;
 
-use dob_design::controller::{Dynamics, EffortLimits, NumericDynamics, Reference};
+use dob_design::controller::{Dynamics, EffortLimits, NumericDynamics, Reference, Structure};
 use dob_design::rbd;
 use dob_design::sim::baselines::{ComputedTorque, Ndo};
 use dob_design::sim::disturbance::{Disturbance, Stribeck};
@@ -170,7 +170,7 @@ fn stribeck_friction_has_its_limits() {
 #[test]
 fn ctc_gains_have_the_design_poles() {
     let robot = example("scara");
-    let c = comparison(&robot, Some(2.0));
+    let c = comparison(&robot, Structure::Weighted, Some(2.0));
     let q0 = [0.3, -0.4, 0.05, 0.2];
     let m0 = rbd::mass_matrix(&robot, &q0);
     let bounds = InertiaBounds {
@@ -322,7 +322,7 @@ fn sensor_noise_has_its_deviation_quantisation_and_seed() {
 #[test]
 fn a_payload_change_is_felt_from_its_time_on() {
     let robot = example("planar_2link");
-    let c = comparison(&robot, None);
+    let c = comparison(&robot, Structure::Weighted, None);
     let text = "duration = 5.0\ncontrollers = [\"dob\"]\n[reference]\nkind = \"hold\"\n\
                 target = [0.4, -0.9]\n[[disturbance]]\nkind = \"payload\"\nlink = \"link2\"\n\
                 mass = 0.7\ntime = 1.0\n";
@@ -355,7 +355,7 @@ fn a_payload_change_is_felt_from_its_time_on() {
 #[test]
 fn comparisons_are_deterministic() {
     let robot = example("planar_2link");
-    let c = comparison(&robot, None);
+    let c = comparison(&robot, Structure::Momentum, None);
     let text = "duration = 1.0\n[reference]\nkind = \"sine\"\namplitude = 0.3\nomega = 1.0\n\
                 [[disturbance]]\nkind = \"chirp\"\namplitude = 0.5\nomega_start = 1.0\n\
                 omega_end = 5.0\n[noise]\nseed = 3\nq_std = 1e-4\nqd_std = 1e-3\n";

@@ -13,13 +13,16 @@ use dob_design::sim::parse;
 use dob_design::sim::reference::Trajectory;
 use proptest::prelude::*;
 
-/// The example scenarios of the 2-link arm and the SCARA, and the robots they are for.
+/// The example scenarios of the 2-link arm and the SCARA (with and without sensor noise), and
+/// the robots they are for.
 fn seeds() -> Vec<(String, &'static str)> {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../examples/scenarios");
     [
         ("two_link_sine", "planar_2link"),
         ("two_link_ramp", "planar_2link"),
         ("scara_friction", "scara"),
+        ("two_link_sine_noise", "planar_2link"),
+        ("scara_friction_noise", "scara"),
     ]
     .iter()
     .map(|(file, robot)| {

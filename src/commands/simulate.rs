@@ -209,9 +209,9 @@ fn markdown(summary: &Summary, record: &DesignRecord) -> String {
     );
     let _ = writeln!(
         s,
-        "| controller | RMS ‖q − q_d‖ | max ‖q − q_d‖ | final ‖q − q_d‖ | RMS ‖τd − τ̂d‖ | peak torque per joint | saturated | left R |"
+        "| controller | RMS ‖q − q_d‖ | max ‖q − q_d‖ | final ‖q − q_d‖ | RMS ‖τd − τ̂d‖ | RMS ‖τ_k − τ_k−1‖ | peak torque per joint | saturated | left R |"
     );
-    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|");
+    let _ = writeln!(s, "|---|---|---|---|---|---|---|---|---|");
     for c in &summary.controllers {
         let estimation = c
             .rms_estimation_error
@@ -219,12 +219,13 @@ fn markdown(summary: &Summary, record: &DesignRecord) -> String {
         let peaks: Vec<String> = c.peak_torque.iter().map(|p| format!("{p:.3}")).collect();
         let _ = writeln!(
             s,
-            "| {} | {:.3e} | {:.3e} | {:.3e} | {} | {} | {:.1} % | {} |",
+            "| {} | {:.3e} | {:.3e} | {:.3e} | {} | {:.3e} | {} | {:.1} % | {} |",
             c.name,
             c.rms_error,
             c.max_error,
             c.final_error,
             estimation,
+            c.rms_torque_increment,
             peaks.join(", "),
             100.0 * c.saturated_fraction,
             if c.left_region { "yes" } else { "no" }

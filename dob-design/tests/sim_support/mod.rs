@@ -2,6 +2,7 @@
 //! `dob_design::design::design` (deterministic), and comparisons run on them.
 #![allow(dead_code)]
 
+use dob_design::controller::Structure;
 use dob_design::design::{design, DesignSettings};
 use dob_design::region::SpeedLimits;
 use dob_design::robot::Robot;
@@ -12,10 +13,13 @@ mod examples;
 
 pub use examples::example;
 
-/// The weighted design of `robot` (URDF velocity limits unless `qd_max` is given), and the
-/// comparison it gives.
-pub fn comparison(robot: &Robot, qd_max: Option<f64>) -> Comparison {
-    let mut settings = DesignSettings::default();
+/// The design of `robot` with `structure` (URDF velocity limits unless `qd_max` is given; the
+/// other settings the defaults), and the comparison it gives.
+pub fn comparison(robot: &Robot, structure: Structure, qd_max: Option<f64>) -> Comparison {
+    let mut settings = DesignSettings {
+        structure,
+        ..DesignSettings::default()
+    };
     if let Some(v) = qd_max {
         settings.region.qd_max = SpeedLimits::All(v);
     }
