@@ -13,11 +13,11 @@ mod examples;
 
 pub use examples::example;
 
-/// The weighted design of `robot` (URDF velocity limits unless `qd_max` is given), and the
-/// comparison it gives.
-pub fn comparison(robot: &Robot, qd_max: Option<f64>) -> Comparison {
+/// The design of `robot` with `structure` (URDF velocity limits unless `qd_max` is given; the
+/// other settings the defaults), and the comparison it gives.
+pub fn comparison(robot: &Robot, structure: Structure, qd_max: Option<f64>) -> Comparison {
     let mut settings = DesignSettings {
-        structure: Structure::Weighted,
+        structure,
         ..DesignSettings::default()
     };
     if let Some(v) = qd_max {
