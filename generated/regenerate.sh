@@ -6,13 +6,15 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --quiet
 dob=target/debug/dob
+# Every crate is of the momentum structure (controller.md §6c, §7).
 crate() {
     local dir=$1 name=$2
     shift 2
-    "$dob" generate "examples/urdf/$dir.urdf" -o "generated/$dir" --name "$name" --member --force "$@"
+    "$dob" generate "examples/urdf/$dir.urdf" -o "generated/$dir" --name "$name" --member --force \
+        --structure momentum "$@"
 }
 crate planar_2link dob-planar-2link
 crate scara dob-scara --qd-max 2
-# The 7-joint arm (the Panda): its weighted certificate holds at 0.3 rad/s per joint, not at
-# its URDF limits (README.md, "Where it holds").
-crate arm_7dof dob-arm-7dof --qd-max 0.3
+# The 7-joint arm (the Panda) at its URDF limits: the momentum certificate holds there
+# (README.md, "Where it holds").
+crate arm_7dof dob-arm-7dof

@@ -450,6 +450,7 @@ fn generate_writes_a_momentum_crate() {
     for item in [
         "pub fn momentum<T: Real>",
         "pub fn coriolis_transpose<T: Real>",
+        "pub lambda: [T; DOF],",
         "pub k1: T,",
         "pub a: [T; DOF],",
         "pub b: [T; DOF],",

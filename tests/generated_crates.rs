@@ -132,11 +132,7 @@ emitted!(Arm32, dob_arm_7dof, f32);
 
 /// The structure a design record names.
 fn structure(record: &DesignRecord) -> Structure {
-    if record.structure == "paper" {
-        Structure::Paper
-    } else {
-        Structure::Weighted
-    }
+    Structure::from_name(&record.structure).expect("a known structure")
 }
 
 /// The reference controller drives the loop; the emitted controllers are given the same
@@ -240,8 +236,10 @@ fn compare<A: Emitted, B: Emitted>(dir: &str, steps: usize) -> (f64, f64) {
 /// f64: the emitted closed forms and the numeric reference agree to about 1e-13 per
 /// evaluation, and the observer integrates those differences over the run; 1e-10 of the
 /// largest torque leaves three orders of magnitude for that growth. f32: 2⁻²⁴ ≈ 6e-8 per
-/// rounding through a few hundred operations of the step and κ(M) in the solve of â give
-/// relative errors of order 1e-4 in τ (the observer feeds â back); the bound is 1e-2.
+/// rounding through a few hundred operations of the step; the momentum observer's states
+/// ζ = τ̂d + A p and χ = η̂ + B p (4m) are much larger than the estimates they carry (B p with
+/// b = a²/4), so f32 keeps fewer digits of τ̂d and η̂ than of ζ and χ, and the observer feeds
+/// them back: of order 1e-3 of the largest torque on these crates; the bound is 1e-2.
 fn check<A: Emitted, B: Emitted>(dir: &str) {
     let (e64, e32) = compare::<A, B>(dir, 2000);
     assert!(

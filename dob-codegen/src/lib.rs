@@ -44,11 +44,13 @@ pub fn generate(spec: &CrateSpec) -> Result<BTreeMap<String, String>, GenerateEr
     let library = match (structure, &spec.record.gains) {
         (Structure::Momentum, GainsRecord::Momentum(g)) => {
             let n = spec.robot.dof();
-            let (a, b) = (
-                diagonal(&g.A, n).ok_or(GenerateError::Shape(structure))?,
-                diagonal(&g.B, n).ok_or(GenerateError::Shape(structure))?,
-            );
-            code::momentum_library(spec, g, &a, &b, &forms)?
+            let diagonal = |m: &[Vec<f64>]| diagonal(m, n).ok_or(GenerateError::Shape(structure));
+            let diagonals = code::Diagonals {
+                lambda: diagonal(&g.Lambda)?,
+                a: diagonal(&g.A)?,
+                b: diagonal(&g.B)?,
+            };
+            code::momentum_library(spec, g, &diagonals, &forms)?
         }
         (Structure::Paper | Structure::Weighted, GainsRecord::Observer(g)) => {
             code::library(spec, structure, g, &forms)?
@@ -74,7 +76,7 @@ pub fn generate(spec: &CrateSpec) -> Result<BTreeMap<String, String>, GenerateEr
 }
 
 /// The diagonal of the n×n matrix `m`, or `None` when `m` is not n×n and diagonal (the
-/// momentum structure's A and B are, controller.md §6c).
+/// momentum structure's Λ, A and B are, controller.md §6c).
 fn diagonal(m: &[Vec<f64>], n: usize) -> Option<Vec<f64>> {
     let square = m.len() == n && m.iter().all(|row| row.len() == n);
     let off_zero = m

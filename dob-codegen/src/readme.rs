@@ -64,7 +64,8 @@ pub fn readme(spec: &CrateSpec, forms: &Forms) -> Result<String, tera::Error> {
     c.insert("urdf", &spec.urdf_name);
     c.insert("sha", &r.robot.sha256);
     c.insert("structure", &r.structure);
-    let law = if r.structure == dob_design::controller::Structure::Momentum.name() {
+    let momentum = r.structure == dob_design::controller::Structure::Momentum.name();
+    let law = if momentum {
         "the control law (2m) of dob's\ncontroller.md §6c with the generalised-momentum \
          disturbance observer (4m), driven by the\nmomentum rate (7) and sampled as in §7 \
          (momentum structure: no M⁻¹, no â)"
@@ -125,6 +126,14 @@ pub fn readme(spec: &CrateSpec, forms: &Forms) -> Result<String, tera::Error> {
     c.insert("ref_qdd_max", &num(r.region.ref_qdd_max));
     c.insert("margin", &(r.region.ref_q_margin * 100.0));
     c.insert("step_ops", &forms.step.op_count().total);
+    c.insert(
+        "gain_products",
+        if momentum {
+            "per-joint gain products (Λ, A, B diagonal)"
+        } else {
+            "the gain matrix–vector products"
+        },
+    );
     c.insert("timing", &"");
     render("README.md", README, &c)
 }

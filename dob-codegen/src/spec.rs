@@ -116,7 +116,8 @@ z1 = q − q_d, z2 = (q̇ − q̇_d) + Λz1, q̇r = q̇_d − Λz1, q̈r = q̈_d
 p = M(q) q̇, the generalised momentum; τ̂d = ζ − A p, η̂ = χ − B p (4m);
 τ = M(q)(q̈r − k1 z2) + C(q, q̇) q̇r + G(q) + τ̂d (2m), clamped to the effort limits;
 r = τ + Cᵀ(q, q̇) q̇ − G(q) − τ̂d for the clamped τ, the momentum rate of (7); then
-ζ ← ζ + h(η̂ − (γ/α) z2 + A r), χ ← χ + h B r, with A = diag(a) and B = diag(b).
+ζ ← ζ + h(η̂ − (γ/α) z2 + A r), χ ← χ + h B r, with Λ = diag(λ), A = diag(a) and
+B = diag(b): every gain product is one multiplication per joint.
 One pass of the closed forms gives the reference torque at the acceleration q̈r − k1 z2,
 p, Cᵀq̇ and G: the step forms neither M⁻¹ nor â nor a product with M. The first step after
 `Controller::reset` (or of a new controller) has τ̂d = η̂ = 0 (ζ = A p, χ = B p).";

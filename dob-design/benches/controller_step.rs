@@ -1,17 +1,18 @@
 //! One controller step of the 7-DOF example arm (`generated/arm_7dof`: the design's certified
-//! gains, weighted structure (4w), 1000 Hz) computed three ways in one criterion run:
+//! gains, 1000 Hz, of the structure its record names: momentum (2m), (4m) or weighted (4w))
+//! computed three ways in one criterion run:
 //!
 //! * `emitted_f64`, `emitted_f32`: the step `dob generate` emitted (crate `dob-arm-7dof`):
 //!   straight-line code of the whole-step closed form;
-//! * `interpreted`: the reference controller [`Controller`] over the closed forms M, τ_ref and
-//!   â run by the IR interpreter ([`Program`] on [`ClosedForm::ir`], one program each);
+//! * `interpreted`: the reference controller [`Controller`] over the closed forms run by the IR
+//!   interpreter ([`Program`] on [`ClosedForm::ir`], one program each: M, τ_ref, â, Cᵀq̇, G);
 //! * `numeric`: the reference controller over [`NumericDynamics`] (the spatial-algebra CRBA,
 //!   Christoffel C and ABA of `rbd`).
 //!
-//! All three implement the discretisation of controller.md §2–§4, §6b and §7 (the contract in
-//! `dob_design::controller`), and the bench checks that their first steps agree before it
-//! times them. The same step in Pinocchio is `benches/pinocchio/` (C++). Numbers and how to
-//! run: `benches/README.md`.
+//! All three implement the discretisation of controller.md §2–§4, §6b, §6c and §7 (the contract
+//! in `dob_design::controller`), and the bench checks that their first steps agree before it
+//! times them (and prints the emitted one, to compare with Pinocchio's). The same step in
+//! Pinocchio is `benches/pinocchio/` (C++). Numbers and how to run: `benches/README.md`.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use dob_design::controller::{
@@ -78,6 +79,8 @@ struct Interpreted {
     mass: Form,
     tau_ref: Form,
     accel: Form,
+    coriolis_transpose: Form,
+    gravity: Form,
 }
 
 impl Interpreted {
@@ -89,6 +92,8 @@ impl Interpreted {
             mass: Form::new(&closed, Quantity::Mass),
             tau_ref: Form::new(&closed, Quantity::TauRef),
             accel: Form::new(&closed, Quantity::Accel),
+            coriolis_transpose: Form::new(&closed, Quantity::CoriolisTranspose),
+            gravity: Form::new(&closed, Quantity::Gravity),
         }
     }
 
@@ -133,16 +138,11 @@ impl Dynamics for Interpreted {
         self.accel.eval(&inputs).column(0).into_owned()
     }
 
-    /// Cᵀq̇ − G from τ_ref alone: G = τ_ref(q, q̇, 0, 0), column j of C = τ_ref(q, q̇, e_j, 0) − G.
     fn momentum_bias(&self, q: &[f64], qd: &[f64]) -> DVector<f64> {
-        let zero = vec![0.0; self.dof];
-        let gravity = self.reference_torque(q, qd, &zero, &zero);
-        let coriolis = DMatrix::from_fn(self.dof, self.dof, |i, j| {
-            let mut e = zero.clone();
-            e[j] = 1.0;
-            self.reference_torque(q, qd, &e, &zero)[i] - gravity[i]
-        });
-        coriolis.transpose() * DVector::from_column_slice(qd) - gravity
+        let inputs = self.inputs(q, Some(qd), None, None);
+        (self.coriolis_transpose.eval(&inputs) - self.gravity.eval(&inputs))
+            .column(0)
+            .into_owned()
     }
 }
 
@@ -166,13 +166,10 @@ fn reference_controller<D: Dynamics>(
     robot: &Robot,
     dynamics: D,
 ) -> Controller<D> {
-    assert_eq!(
-        record.structure, "weighted",
-        "the bench times the (4w) step"
-    );
+    let structure = Structure::from_name(&record.structure).expect("a known structure");
     let gains = record
         .gains
-        .gains(robot.dof(), Structure::Weighted)
+        .gains(robot.dof(), structure)
         .expect("valid gains");
     let effort = EffortLimits::new(robot.joints.iter().map(|j| j.limits.effort).collect())
         .expect("valid limits");
@@ -248,6 +245,12 @@ fn bench_step(c: &mut Criterion) {
         .clone()
         .step(&array(Q), &array(QD), &emitted_reference);
     check_agreement("emitted", &first, expected.as_slice());
+    let digits: Vec<String> = first.iter().map(|x| format!("{x:?}")).collect();
+    println!(
+        "{} step, emitted first-step torque: {}",
+        record.structure,
+        digits.join(" ")
+    );
 
     // The steps repeat at one frozen state, as in the emitted crates' own benchmark, and the
     // observer state evolves from step to step; the fault counts checked at the end show that

@@ -98,6 +98,7 @@ fn reference() -> TokenStream {
 
 /// The array helpers `mat_vec`, `zip_with`, `finite`.
 fn helpers() -> TokenStream {
+    let entrywise = entrywise_helpers();
     quote! {
         /// A·x.
         fn mat_vec<T: Real>(a: &[[T; DOF]; DOF], x: &[T; DOF]) -> [T; DOF] {
@@ -111,6 +112,13 @@ fn helpers() -> TokenStream {
             out
         }
 
+        #entrywise
+    }
+}
+
+/// The entrywise array helpers `zip_with`, `finite`.
+fn entrywise_helpers() -> TokenStream {
+    quote! {
         /// The entrywise combination f(a_i, b_i).
         fn zip_with<T: Real>(a: &[T; DOF], b: &[T; DOF], f: impl Fn(T, T) -> T) -> [T; DOF] {
             let mut out = [T::from_f64(0.0); DOF];
@@ -120,27 +128,29 @@ fn helpers() -> TokenStream {
             out
         }
 
-        /// Whether every entry is finite.
+        /// Whether every entry is finite (every entry tested, no early exit: the test
+        /// vectorises).
         fn finite<T: Real>(x: &[T; DOF]) -> bool {
-            x.iter().all(|v| v.is_finite())
+            x.iter().fold(true, |all, v| all & v.is_finite())
         }
     }
 }
 
-/// The fixed items of a momentum crate: `Reference`, `Gains` (Λ, the scalar k1, the diagonals
-/// of A and B, γ, α, the effort limits) with `cast`, and the array helpers.
+/// The fixed items of a momentum crate: `Reference`, `Gains` (the diagonal of Λ, the scalar
+/// k1, the diagonals of A and B, γ, α, the effort limits) with `cast`, and the entrywise array
+/// helpers (every gain of the structure is diagonal or scalar: no matrix product is formed).
 pub fn momentum_items() -> TokenStream {
     let reference = reference();
-    let helpers = helpers();
+    let helpers = entrywise_helpers();
     quote! {
         #reference
 
         /// The gains of the control law (2m) (K1 = k1·M(q)) and of the momentum observer (4m),
-        /// and the effort limits (±effort per joint; infinity for none). `a` and `b` are the
-        /// diagonals of A (s⁻¹) and B (s⁻²); B = 0 gives the stage-1 observer.
+        /// and the effort limits (±effort per joint; infinity for none). `lambda`, `a` and `b`
+        /// are the diagonals of Λ (s⁻¹), A (s⁻¹) and B (s⁻²); B = 0 gives the stage-1 observer.
         #[derive(Clone, Copy, Debug, PartialEq)]
         pub struct Gains<T> {
-            pub lambda: [[T; DOF]; DOF],
+            pub lambda: [T; DOF],
             pub k1: T,
             pub a: [T; DOF],
             pub b: [T; DOF],
@@ -154,7 +164,7 @@ pub fn momentum_items() -> TokenStream {
             pub fn cast<U: Real>(&self) -> Gains<U> {
                 let v = |a: &[T; DOF]| a.map(|x| U::from_f64(x.to_f64()));
                 Gains {
-                    lambda: self.lambda.map(|row| v(&row)),
+                    lambda: v(&self.lambda),
                     k1: U::from_f64(self.k1.to_f64()),
                     a: v(&self.a),
                     b: v(&self.b),
@@ -167,13 +177,18 @@ pub fn momentum_items() -> TokenStream {
 
         #helpers
 
+        /// diag(d)·x.
+        fn scale<T: Real>(d: &[T; DOF], x: &[T; DOF]) -> [T; DOF] {
+            zip_with(d, x, |a, b| a * b)
+        }
+
         /// What the last step left to correct when the drive reports another torque: the
-        /// momentum rate r = τ + (Cᵀq̇ − G) − τ̂d of eq. (7) is affine in τ.
+        /// momentum rate r = τ + (Cᵀq̇ − G − τ̂d) of eq. (7) is τ plus a part the torque does not
+        /// change.
         #[derive(Clone, Copy, Debug)]
         struct Last<T> {
-            /// Cᵀ(q, q̇) q̇ − G(q) at the step's measurement.
-            bias: [T; DOF],
-            tau_hat: [T; DOF],
+            /// Cᵀ(q, q̇) q̇ − G(q) − τ̂d at the step's measurement.
+            unforced: [T; DOF],
             drift: [T; DOF],
             zeta: [T; DOF],
             chi: [T; DOF],
@@ -391,11 +406,6 @@ pub fn momentum_controller(step: &Ir) -> TokenStream {
         block(GRAVITY),
     );
     quote! {
-        /// diag(d)·x.
-        fn scale<T: Real>(d: &[T; DOF], x: &[T; DOF]) -> [T; DOF] {
-            zip_with(d, x, |a, b| a * b)
-        }
-
         /// The discrete-time controller of the momentum structure, controller.md §6c and §7:
         /// the law (2m), τ = M(q)(q̈r − k1 z2) + C(q, q̇) q̇r + G(q) + τ̂d, with the momentum
         /// observer (4m) on p = M(q) q̇ driven by the momentum rate r = τ + Cᵀq̇ − G − τ̂d of
@@ -403,6 +413,8 @@ pub fn momentum_controller(step: &Ir) -> TokenStream {
         #[derive(Clone, Debug)]
         pub struct Controller<T> {
             gains: Gains<T>,
+            /// γ/α, the weight of the coupling term of (4m), formed once.
+            coupling: T,
             dt: T,
             zeta: [T; DOF],
             chi: [T; DOF],
@@ -419,6 +431,7 @@ pub fn momentum_controller(step: &Ir) -> TokenStream {
             pub fn new(gains: Gains<T>, dt: T) -> Self {
                 let zero = [T::from_f64(0.0); DOF];
                 Controller {
+                    coupling: gains.gamma / gains.alpha,
                     gains,
                     dt,
                     zeta: zero,
@@ -455,13 +468,13 @@ pub fn momentum_controller(step: &Ir) -> TokenStream {
                     return self.fault();
                 }
                 let g = &self.gains;
-                // 1. Errors and reference signals (§2).
+                // 1. Errors and reference signals (§2), Λ = diag(λ).
                 let z1 = zip_with(q, &reference.q, |a, b| a - b);
                 let velocity_error = zip_with(qd, &reference.qd, |a, b| a - b);
-                let lambda_z1 = mat_vec(&g.lambda, &z1);
+                let lambda_z1 = scale(&g.lambda, &z1);
                 let z2 = zip_with(&velocity_error, &lambda_z1, |a, b| a + b);
                 let qd_r = zip_with(&reference.qd, &lambda_z1, |a, b| a - b);
-                let qdd_r = zip_with(&reference.qdd, &mat_vec(&g.lambda, &velocity_error), |a, b| a - b);
+                let qdd_r = zip_with(&reference.qdd, &scale(&g.lambda, &velocity_error), |a, b| a - b);
                 // 2. The acceleration the law (2m) asks for: q̈r − k1 z2.
                 let k1 = g.k1;
                 let acceleration = zip_with(&qdd_r, &z2, |a, z| a - k1 * z);
@@ -471,14 +484,13 @@ pub fn momentum_controller(step: &Ir) -> TokenStream {
                 let p: [T; DOF] = #momentum;
                 let coriolis_t: [T; DOF] = #coriolis_t;
                 let gravity_q: [T; DOF] = #gravity;
-                // 4. Estimates (4m): τ̂d = ζ − A p, η̂ = χ − B p (the start: ζ = A p, χ = B p).
-                let (zeta, chi) = if self.started {
-                    (self.zeta, self.chi)
-                } else {
-                    (scale(&g.a, &p), scale(&g.b, &p))
-                };
-                let tau_hat = zip_with(&zeta, &scale(&g.a, &p), |a, b| a - b);
-                let eta_hat = zip_with(&chi, &scale(&g.b, &p), |a, b| a - b);
+                // 4. Estimates (4m): τ̂d = ζ − A p, η̂ = χ − B p, with A p and B p formed once;
+                // the start ζ = A p, χ = B p makes them exactly zero.
+                let a_p = scale(&g.a, &p);
+                let b_p = scale(&g.b, &p);
+                let (zeta, chi) = if self.started { (self.zeta, self.chi) } else { (a_p, b_p) };
+                let tau_hat = zip_with(&zeta, &a_p, |z, x| z - x);
+                let eta_hat = zip_with(&chi, &b_p, |c, x| c - x);
                 // 5. The law (2m), then saturation.
                 let commanded = zip_with(&tau_ref, &tau_hat, |a, b| a + b);
                 let tau = zip_with(&commanded, &g.effort, |t, e| {
@@ -487,14 +499,16 @@ pub fn momentum_controller(step: &Ir) -> TokenStream {
                 // 6. The momentum rate (7) for the torque actually applied, and one
                 // forward-Euler period of the observer (4m).
                 let bias = zip_with(&coriolis_t, &gravity_q, |c, gr| c - gr);
-                let rate = momentum_rate(&bias, &tau, &tau_hat);
-                let coupling = g.gamma / g.alpha;
+                let unforced = zip_with(&bias, &tau_hat, |b, d| b - d);
+                let rate = zip_with(&unforced, &tau, |u, t| u + t);
+                let coupling = self.coupling;
                 let drift = zip_with(&eta_hat, &z2, |e, z| e - z * coupling);
                 let (next_zeta, next_chi) = self.advance(&zeta, &chi, &drift, &rate);
-                if !(finite(&commanded) && finite(&rate) && finite(&next_zeta) && finite(&next_chi)) {
+                // r needs no check of its own: χ⁺ = χ + h B r is finite only where r is.
+                if !(finite(&commanded) && finite(&next_zeta) && finite(&next_chi)) {
                     return self.fault();
                 }
-                self.last = Some(Last { bias, tau_hat, drift, zeta, chi });
+                self.last = Some(Last { unforced, drift, zeta, chi });
                 self.zeta = next_zeta;
                 self.chi = next_chi;
                 self.started = true;
@@ -532,9 +546,9 @@ pub fn momentum_controller(step: &Ir) -> TokenStream {
                 if !finite(tau) {
                     return false;
                 }
-                let rate = momentum_rate(&last.bias, tau, &last.tau_hat);
+                let rate = zip_with(&last.unforced, tau, |u, t| u + t);
                 let (zeta, chi) = self.advance(&last.zeta, &last.chi, &last.drift, &rate);
-                if !(finite(&rate) && finite(&zeta) && finite(&chi)) {
+                if !(finite(&zeta) && finite(&chi)) {
                     return false;
                 }
                 self.zeta = zeta;
@@ -552,11 +566,6 @@ pub fn momentum_controller(step: &Ir) -> TokenStream {
             pub fn fault_count(&self) -> u32 {
                 self.faults
             }
-        }
-
-        /// r = τ + (Cᵀq̇ − G) − τ̂d, the momentum rate of eq. (7) the model predicts.
-        fn momentum_rate<T: Real>(bias: &[T; DOF], tau: &[T; DOF], tau_hat: &[T; DOF]) -> [T; DOF] {
-            zip_with(&zip_with(bias, tau, |b, t| b + t), tau_hat, |a, d| a - d)
         }
     }
 }

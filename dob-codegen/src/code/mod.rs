@@ -80,6 +80,12 @@ pub fn matrix_literal(m: &[Vec<f64>]) -> TokenStream {
     quote!([#(#rows),*])
 }
 
+/// `[a, b, …]` of f64 literals.
+pub fn vector_literal(v: &[f64]) -> TokenStream {
+    let e = v.iter().map(|&x| float(x));
+    quote!([#(#e),*])
+}
+
 /// An f64 literal (negative ones with a leading minus; infinities as constants).
 pub fn float(x: f64) -> TokenStream {
     if x.is_infinite() {
@@ -106,8 +112,8 @@ pub fn format(tokens: TokenStream) -> Result<String, syn::Error> {
 /// The `Real` trait and its two implementations.
 fn real() -> TokenStream {
     quote! {
-        /// The scalar types the controller runs in: f64 and f32, with libm's sin, cos and
-        /// sqrt (the same code on every target, no std needed).
+        /// The scalar types the controller runs in: f64 and f32, with libm's sin, cos,
+        /// sincos and sqrt (the same code on every target, no std needed).
         pub trait Real:
             Copy
             + PartialOrd
@@ -124,6 +130,8 @@ fn real() -> TokenStream {
             fn to_f64(self) -> f64;
             fn sin(self) -> Self;
             fn cos(self) -> Self;
+            /// (sin, cos), with one argument reduction: the same values as `sin` and `cos`.
+            fn sin_cos(self) -> (Self, Self);
             fn sqrt(self) -> Self;
             fn is_finite(self) -> bool;
         }
@@ -140,6 +148,9 @@ fn real() -> TokenStream {
             }
             fn cos(self) -> f64 {
                 libm::cos(self)
+            }
+            fn sin_cos(self) -> (f64, f64) {
+                libm::sincos(self)
             }
             fn sqrt(self) -> f64 {
                 libm::sqrt(self)
@@ -161,6 +172,9 @@ fn real() -> TokenStream {
             }
             fn cos(self) -> f32 {
                 libm::cosf(self)
+            }
+            fn sin_cos(self) -> (f32, f32) {
+                libm::sincosf(self)
             }
             fn sqrt(self) -> f32 {
                 libm::sqrtf(self)
@@ -272,19 +286,27 @@ pub fn library(
     file(spec, body)
 }
 
+/// The diagonals of the momentum structure's Λ, A and B (controller.md §6c).
+pub struct Diagonals {
+    pub lambda: Vec<f64>,
+    pub a: Vec<f64>,
+    pub b: Vec<f64>,
+}
+
 /// `src/lib.rs` of a crate of the momentum structure (controller.md §6c, §7), with the
-/// diagonals `a`, `b` of the record's A and B.
+/// diagonals of the record's Λ, A and B.
 pub fn momentum_library(
     spec: &CrateSpec,
     g: &MomentumGainsRecord,
-    a: &[f64],
-    b: &[f64],
+    diagonals: &Diagonals,
     forms: &Forms,
 ) -> Result<String, syn::Error> {
-    let lambda = matrix_literal(&g.Lambda);
+    let (lambda, a, b) = (
+        vector_literal(&diagonals.lambda),
+        vector_literal(&diagonals.a),
+        vector_literal(&diagonals.b),
+    );
     let k1 = float(g.k1);
-    let a = a.iter().map(|&x| float(x));
-    let b = b.iter().map(|&x| float(x));
     let (gamma, alpha) = (float(g.gamma), float(g.alpha));
     let effort = effort(spec);
     let preamble = preamble(spec, forms, true);
@@ -299,8 +321,8 @@ pub fn momentum_library(
         pub const GAINS: Gains<f64> = Gains {
             lambda: #lambda,
             k1: #k1,
-            a: [#(#a),*],
-            b: [#(#b),*],
+            a: #a,
+            b: #b,
             gamma: #gamma,
             alpha: #alpha,
             effort: [#(#effort),*],

@@ -1,7 +1,10 @@
 //! The lowered form as Rust statements: one `let t_k = …;` per operation, constants as
 //! `T::from_f64(c)` (so the same code serves f32 and f64), inputs as the caller names them.
 //! Flat and deterministic, as generated code people audit should be: the statements follow
-//! the operations of the [`Ir`] one to one.
+//! the operations of the [`Ir`] one to one, except that the sine and the cosine of one
+//! operand are one statement, `let (t_s, t_c) = x.sin_cos();` where the first of the two
+//! stood (one argument reduction instead of two; libm's `sincos` gives the bits of its `sin`
+//! and `cos`).
 
 use dob_design::expr::{Ir, Op, Operand, Var};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
@@ -40,9 +43,27 @@ pub fn statements(
     which: impl Iterator<Item = usize>,
     input: &dyn Fn(Var) -> TokenStream,
 ) -> TokenStream {
-    let lines = which.map(|k| {
+    let which: Vec<usize> = which.collect();
+    let o = |x: Operand| operand(ir, x, input);
+    // The sine's cosine or the cosine's sine among `which`: its position there and its index.
+    let partner = |position: usize| {
+        let (sine, a) = match ir.ops()[which[position]] {
+            Op::Sin(a) => (true, a),
+            Op::Cos(a) => (false, a),
+            _ => return None,
+        };
+        which
+            .iter()
+            .copied()
+            .enumerate()
+            .find(|&(_, k)| match ir.ops()[k] {
+                Op::Cos(b) => sine && b == a,
+                Op::Sin(b) => !sine && b == a,
+                _ => false,
+            })
+    };
+    let lines = which.iter().enumerate().filter_map(|(position, &k)| {
         let t = temp(k);
-        let o = |x: Operand| operand(ir, x, input);
         let value = match ir.ops()[k] {
             Op::Add(a, b) => {
                 let (a, b) = (o(a), o(b));
@@ -68,16 +89,23 @@ pub fn statements(
                 let a = o(a);
                 quote!(#a.sqrt())
             }
-            Op::Sin(a) => {
-                let a = o(a);
-                quote!(#a.sin())
-            }
-            Op::Cos(a) => {
-                let a = o(a);
-                quote!(#a.cos())
+            Op::Sin(a) | Op::Cos(a) => {
+                let sine = matches!(ir.ops()[k], Op::Sin(_));
+                let x = o(a);
+                return match partner(position) {
+                    // Emitted with its partner, which came first.
+                    Some((p, _)) if p < position => None,
+                    Some((_, other)) => {
+                        let other = temp(other);
+                        let (s, c) = if sine { (&t, &other) } else { (&other, &t) };
+                        Some(quote!(let (#s, #c) = #x.sin_cos();))
+                    }
+                    None if sine => Some(quote!(let #t = #x.sin();)),
+                    None => Some(quote!(let #t = #x.cos();)),
+                };
             }
         };
-        quote!(let #t = #value;)
+        Some(quote!(let #t = #value;))
     });
     quote!(#(#lines)*)
 }

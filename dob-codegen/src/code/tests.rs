@@ -15,7 +15,7 @@
 //!   radius r at period h gives the rate −ln(r)/h), at most 60 s: the tracking error and the
 //!   estimation error must have fallen by 10× (the slowest mode alone would give e⁵ ≈ 150×).
 
-use super::{float, matrix_literal};
+use super::{float, matrix_literal, vector_literal};
 use crate::spec::CrateSpec;
 use dob_design::controller::Structure;
 use dob_design::rbd;
@@ -42,11 +42,6 @@ impl Rng {
     fn within(&mut self, lo: f64, hi: f64) -> f64 {
         lo + (hi - lo) * self.unit()
     }
-}
-
-fn vector_literal(v: &[f64]) -> TokenStream {
-    let e = v.iter().map(|&x| float(x));
-    quote!([#(#e),*])
 }
 
 fn rows(m: &DMatrix<f64>) -> Vec<Vec<f64>> {
@@ -144,15 +139,25 @@ pub fn test_file(spec: &CrateSpec, structure: Structure) -> Result<String, syn::
         (TokenStream::new(), TokenStream::new(), TokenStream::new())
     };
     // The law's torque at the first step: M q̈r + C q̇r + G − K1 z2 (2), or
-    // M(q̈r − k1 z2) + C q̇r + G (2m).
-    let law_torque = if momentum {
-        quote! {
-            let t: f64 = (0..DOF).map(|j| m[i][j] * (qdd_r[j] - gains.k1 * z2[j]) + c[i][j] * qd_r[j]).sum::<f64>() + GRAVITY[0][i];
-        }
+    // M(q̈r − k1 z2) + C q̇r + G (2m); Λ v, with the momentum structure's Λ as its diagonal.
+    let (law_torque, lambda) = if momentum {
+        (
+            quote! {
+                let t: f64 = (0..DOF).map(|j| m[i][j] * (qdd_r[j] - gains.k1 * z2[j]) + c[i][j] * qd_r[j]).sum::<f64>() + GRAVITY[0][i];
+            },
+            quote! {
+                let lambda = |v: &[f64], i: usize| gains.lambda[i] * v[i];
+            },
+        )
     } else {
-        quote! {
-            let t: f64 = (0..DOF).map(|j| m[i][j] * qdd_r[j] + c[i][j] * qd_r[j] - gains.k1[i][j] * z2[j]).sum::<f64>() + GRAVITY[0][i];
-        }
+        (
+            quote! {
+                let t: f64 = (0..DOF).map(|j| m[i][j] * qdd_r[j] + c[i][j] * qd_r[j] - gains.k1[i][j] * z2[j]).sum::<f64>() + GRAVITY[0][i];
+            },
+            quote! {
+                let lambda = |v: &[f64], i: usize| (0..DOF).map(|j| gains.lambda[i][j] * v[j]).sum::<f64>();
+            },
+        )
     };
     let body = quote! {
         use #lib::*;
@@ -240,7 +245,7 @@ pub fn test_file(spec: &CrateSpec, structure: Structure) -> Result<String, syn::
             controller.reset(&q, &qd);
             let tau = controller.step(&q, &qd, &reference);
             let z1: Vec<f64> = (0..DOF).map(|i| q[i] - reference.q[i]).collect();
-            let lambda = |v: &[f64], i: usize| (0..DOF).map(|j| gains.lambda[i][j] * v[j]).sum::<f64>();
+            #lambda
             let ed: Vec<f64> = (0..DOF).map(|i| qd[i] - reference.qd[i]).collect();
             let z2: Vec<f64> = (0..DOF).map(|i| ed[i] + lambda(&z1, i)).collect();
             let qd_r: [f64; DOF] = core::array::from_fn(|i| reference.qd[i] - lambda(&z1, i));

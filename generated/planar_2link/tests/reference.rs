@@ -140,6 +140,27 @@ mod reference {
         2.6183627184788247,
         6.997509729407855,
     ];
+    /// p = M(q) q̇ and Cᵀ(q, q̇) q̇ (controller.md §6c, eq. (7)).
+    const MOMENTUM: [[f64; DOF]; K] = [
+        [0.7214584923933468, 0.4812200640516796],
+        [-1.5717945842528391, -0.4692767513616958],
+        [-0.7884026113914627, 0.21783906414037832],
+        [-1.4215756847310177, -0.6271996404172628],
+        [-0.5702390041423522, 0.1399687765599852],
+        [-3.896490629519653, -1.0444348906245493],
+        [-0.9725320468003471, 0.615463745673801],
+        [0.701363502237728, 0.21729937505169766],
+    ];
+    const CORIOLIS_TRANSPOSE: [[f64; DOF]; K] = [
+        [0.0, 0.8084947081912357],
+        [-0.000000000000000001734723475976807, -0.02157198326755734],
+        [0.000000000000000027755575615628914, -0.03574249692627063],
+        [0.0, 0.17846513833072844],
+        [0.0, -0.07549356870324862],
+        [0.0, 6.024556044662585],
+        [0.0, 0.10503064356928227],
+        [0.0, 0.11561744690747633],
+    ];
     /// The largest |entry| of `want` (at least 1e-12), and the largest |got − want|.
     fn deviation(got: &[f64], want: &[f64]) -> (f64, f64) {
         let scale = want.iter().fold(1e-12_f64, |m, x| m.max(x.abs()));
@@ -171,6 +192,12 @@ mod reference {
                     "accel",
                     forward_dynamics(&Q[k], &QD[k], &TAU[k]).to_vec(),
                     ACCELERATION[k].to_vec(),
+                ),
+                ("p", momentum(&Q[k], &QD[k]).to_vec(), MOMENTUM[k].to_vec()),
+                (
+                    "CTqd",
+                    coriolis_transpose(&Q[k], &QD[k]).to_vec(),
+                    CORIOLIS_TRANSPOSE[k].to_vec(),
                 ),
             ];
             for (name, got, want) in checks {
@@ -204,6 +231,13 @@ mod reference {
                     ACCELERATION[k].to_vec(),
                     1e-4 * CONDITION[k],
                 ),
+                ("p", widen(&momentum(&q, &qd)).to_vec(), MOMENTUM[k].to_vec(), 1e-4),
+                (
+                    "CTqd",
+                    widen(&coriolis_transpose(&q, &qd)).to_vec(),
+                    CORIOLIS_TRANSPOSE[k].to_vec(),
+                    1e-4,
+                ),
             ];
             for (name, got, want, bound) in checks {
                 let (scale, worst) = deviation(&got, &want);
@@ -227,9 +261,7 @@ mod reference {
         controller.reset(&q, &qd);
         let tau = controller.step(&q, &qd, &reference);
         let z1: Vec<f64> = (0..DOF).map(|i| q[i] - reference.q[i]).collect();
-        let lambda = |v: &[f64], i: usize| {
-            (0..DOF).map(|j| gains.lambda[i][j] * v[j]).sum::<f64>()
-        };
+        let lambda = |v: &[f64], i: usize| gains.lambda[i] * v[i];
         let ed: Vec<f64> = (0..DOF).map(|i| qd[i] - reference.qd[i]).collect();
         let z2: Vec<f64> = (0..DOF).map(|i| ed[i] + lambda(&z1, i)).collect();
         let qd_r: [f64; DOF] = core::array::from_fn(|i| {
@@ -243,9 +275,7 @@ mod reference {
         let want: Vec<f64> = (0..DOF)
             .map(|i| {
                 let t: f64 = (0..DOF)
-                    .map(|j| {
-                        m[i][j] * qdd_r[j] + c[i][j] * qd_r[j] - gains.k1[i][j] * z2[j]
-                    })
+                    .map(|j| m[i][j] * (qdd_r[j] - gains.k1 * z2[j]) + c[i][j] * qd_r[j])
                     .sum::<f64>() + GRAVITY[0][i];
                 t.clamp(-gains.effort[i], gains.effort[i])
             })
@@ -278,7 +308,7 @@ mod reference {
             (0..DOF).map(|i| (q[i] - hold[i]).powi(2)).sum::<f64>().sqrt()
         };
         let start = error(&q);
-        let steps = (0.665224809040078 / h) as usize;
+        let steps = (0.2502075632077141 / h) as usize;
         for _ in 0..steps {
             let tau = controller.step(&q, &qd, &reference);
             let sub = 4;

@@ -83,6 +83,16 @@ mod step {
                         ))
                 },
             );
+        group
+            .bench_function(
+                "momentum",
+                |b| b.iter(|| momentum(black_box(&q), black_box(&qd))),
+            );
+        group
+            .bench_function(
+                "coriolis_transpose",
+                |b| b.iter(|| coriolis_transpose(black_box(&q), black_box(&qd))),
+            );
         group.finish();
         let mut group = c.benchmark_group("functions_f32");
         group.bench_function("mass_matrix", |b| b.iter(|| mass_matrix(black_box(&q32))));
@@ -116,6 +126,16 @@ mod step {
                             black_box(&qd32),
                         ))
                 },
+            );
+        group
+            .bench_function(
+                "momentum",
+                |b| b.iter(|| momentum(black_box(&q32), black_box(&qd32))),
+            );
+        group
+            .bench_function(
+                "coriolis_transpose",
+                |b| b.iter(|| coriolis_transpose(black_box(&q32), black_box(&qd32))),
             );
         group.finish();
     }

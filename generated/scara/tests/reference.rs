@@ -466,6 +466,72 @@ mod reference {
         251.38789299477853,
         102.88925600349499,
     ];
+    /// p = M(q) q̇ and Cᵀ(q, q̇) q̇ (controller.md §6c, eq. (7)).
+    const MOMENTUM: [[f64; DOF]; K] = [
+        [
+            11.469619621531132,
+            4.3361466926746575,
+            -1.5050658257316556,
+            -0.08180450170996827,
+        ],
+        [-9.7517955090959, 1.222275074292113, 0.12181800755341232, 0.09440319458391896],
+        [5.332781237501714, 2.764221424226518, 11.275538084356668, -0.1636701274790915],
+        [-3.781236472234241, -3.356342649535841, 1.472491752531666, 0.19952875753989593],
+        [
+            -3.295290163852646,
+            -0.7773377694937637,
+            -5.629188074635806,
+            -0.021175835171158452,
+        ],
+        [
+            10.147816834689493,
+            1.073415820258146,
+            -0.2945153362753299,
+            -0.15846816825272664,
+        ],
+        [9.07987404013615, 4.1128081610158125, 10.743621933029123, -0.08141742471790737],
+        [2.48252165710509, 0.2252771126263372, 3.37643189113774, 0.053286368749484794],
+    ];
+    const CORIOLIS_TRANSPOSE: [[f64; DOF]; K] = [
+        [
+            0.000000000000000020127560921041275,
+            9.454649562975249,
+            0.0,
+            0.000000000000000053673495789443403,
+        ],
+        [
+            -0.0000000000000017832433570123577,
+            0.33248730812135546,
+            0.0,
+            0.00000000000000016736207995119756,
+        ],
+        [0.000000000000000025049982055942972, -2.0922729891776544, 0.0, 0.0],
+        [
+            -0.00000000000000011102230246251565,
+            -1.2400126445424062,
+            0.0,
+            -0.0000000000000002216149004239528,
+        ],
+        [
+            -0.000000000000000005483483718494894,
+            0.2574706448300488,
+            0.0,
+            0.000000000000000005483483718494894,
+        ],
+        [0.0, -3.4591045019295676, 0.0, 0.0],
+        [
+            0.0000000000000000016203968478272513,
+            0.459215224830075,
+            0.0,
+            0.00000000000000005064509824086132,
+        ],
+        [
+            0.00000000000000000004215593834736593,
+            0.3714110963769533,
+            0.0,
+            -0.00000000000000003718863755491679,
+        ],
+    ];
     /// The largest |entry| of `want` (at least 1e-12), and the largest |got − want|.
     fn deviation(got: &[f64], want: &[f64]) -> (f64, f64) {
         let scale = want.iter().fold(1e-12_f64, |m, x| m.max(x.abs()));
@@ -497,6 +563,12 @@ mod reference {
                     "accel",
                     forward_dynamics(&Q[k], &QD[k], &TAU[k]).to_vec(),
                     ACCELERATION[k].to_vec(),
+                ),
+                ("p", momentum(&Q[k], &QD[k]).to_vec(), MOMENTUM[k].to_vec()),
+                (
+                    "CTqd",
+                    coriolis_transpose(&Q[k], &QD[k]).to_vec(),
+                    CORIOLIS_TRANSPOSE[k].to_vec(),
                 ),
             ];
             for (name, got, want) in checks {
@@ -530,6 +602,13 @@ mod reference {
                     ACCELERATION[k].to_vec(),
                     1e-4 * CONDITION[k],
                 ),
+                ("p", widen(&momentum(&q, &qd)).to_vec(), MOMENTUM[k].to_vec(), 1e-4),
+                (
+                    "CTqd",
+                    widen(&coriolis_transpose(&q, &qd)).to_vec(),
+                    CORIOLIS_TRANSPOSE[k].to_vec(),
+                    1e-4,
+                ),
             ];
             for (name, got, want, bound) in checks {
                 let (scale, worst) = deviation(&got, &want);
@@ -553,9 +632,7 @@ mod reference {
         controller.reset(&q, &qd);
         let tau = controller.step(&q, &qd, &reference);
         let z1: Vec<f64> = (0..DOF).map(|i| q[i] - reference.q[i]).collect();
-        let lambda = |v: &[f64], i: usize| {
-            (0..DOF).map(|j| gains.lambda[i][j] * v[j]).sum::<f64>()
-        };
+        let lambda = |v: &[f64], i: usize| gains.lambda[i] * v[i];
         let ed: Vec<f64> = (0..DOF).map(|i| qd[i] - reference.qd[i]).collect();
         let z2: Vec<f64> = (0..DOF).map(|i| ed[i] + lambda(&z1, i)).collect();
         let qd_r: [f64; DOF] = core::array::from_fn(|i| {
@@ -569,9 +646,7 @@ mod reference {
         let want: Vec<f64> = (0..DOF)
             .map(|i| {
                 let t: f64 = (0..DOF)
-                    .map(|j| {
-                        m[i][j] * qdd_r[j] + c[i][j] * qd_r[j] - gains.k1[i][j] * z2[j]
-                    })
+                    .map(|j| m[i][j] * (qdd_r[j] - gains.k1 * z2[j]) + c[i][j] * qd_r[j])
                     .sum::<f64>() + GRAVITY[0][i];
                 t.clamp(-gains.effort[i], gains.effort[i])
             })
@@ -604,7 +679,7 @@ mod reference {
             (0..DOF).map(|i| (q[i] - hold[i]).powi(2)).sum::<f64>().sqrt()
         };
         let start = error(&q);
-        let steps = (0.557617933859263 / h) as usize;
+        let steps = (0.2502075751239068 / h) as usize;
         for _ in 0..steps {
             let tau = controller.step(&q, &qd, &reference);
             let sub = 4;
