@@ -6,7 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --quiet
 dob=target/debug/dob
-# Every crate is of the momentum structure (controller.md §6c, §7).
+# Every crate is of the default, momentum structure (controller.md §6c, §7).
 crate() {
     local dir=$1 name=$2
     shift 2
