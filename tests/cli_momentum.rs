@@ -69,6 +69,61 @@ fn the_example_arms_hold_at_their_own_limits_and_certify() {
     }
 }
 
+/// The whole Allegro hand and the whole Baxter tree hold at their own limits and certify,
+/// bounded subtree by subtree: the hand's certified Mm, and with it its scalar gains and the
+/// position error and disturbance it covers, are those of its index finger designed alone
+/// (the finger with the smallest λmin(M)); its MM, the thumb's, is larger than the finger's.
+#[test]
+fn the_whole_trees_hold_with_the_bounds_of_their_subtrees() {
+    let dir = scratch("momentum-trees");
+    let (out, record) = design("tests/data/real/allegro_left_hand.urdf", &dir);
+    stdout(&out);
+    let hand = json(&record);
+    let finger_record = dir.join("finger.json");
+    stdout(&dob(&[
+        "design",
+        "tests/data/real/allegro_left_hand.urdf",
+        "--structure",
+        "momentum",
+        "--tip",
+        "link_3.0_tip",
+        "-o",
+        finger_record.to_str().expect("utf-8"),
+    ]));
+    let finger = json(&finger_record);
+    assert_eq!(hand["certificate"]["holds"], Value::Bool(true));
+    let bound = |r: &Value, key: &str| r["bounds"][key]["certified"].as_f64().expect("a bound");
+    assert_eq!(bound(&hand, "M_eig_min"), bound(&finger, "M_eig_min"));
+    assert!(bound(&hand, "M_eig_max") > bound(&finger, "M_eig_max"));
+    for key in ["k1", "gamma", "alpha", "epsilon"] {
+        assert_eq!(hand["gains"][key], finger["gains"][key], "{key}");
+    }
+    for key in ["position_error", "disturbance", "disturbance_rate"] {
+        let start = |r: &Value| r["certificate"]["starts"][key].clone();
+        assert_eq!(start(&hand), start(&finger), "{key}");
+    }
+    let certify = |urdf: &str, record: &Path| {
+        dob(&["certify", urdf, "--gains", record.to_str().expect("utf-8")])
+    };
+    let out = certify("tests/data/real/allegro_left_hand.urdf", &record);
+    assert_eq!(
+        exit(&out),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (out, record) = design("tests/data/real/baxter.urdf", &dir);
+    stdout(&out);
+    assert_eq!(json(&record)["certificate"]["holds"], Value::Bool(true));
+    let out = certify("tests/data/real/baxter.urdf", &record);
+    assert_eq!(
+        exit(&out),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
 const GAINS: &str = r#"structure = "momentum"
 rate_hz = 1000.0
 gamma = 0.14

@@ -55,6 +55,7 @@ fn bench_synthesis(c: &mut Criterion, robot: &str, settings: DesignSettings) {
         &model,
         region,
         &settings.gravity,
+        settings.structure,
         settings.check_samples,
         &|_| {},
     );

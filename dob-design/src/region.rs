@@ -210,6 +210,24 @@ impl Region {
         })
     }
 
+    /// The part of R on the coordinates `coordinates` (indices of this region's, e.g. those of
+    /// one [`crate::robot::Subtree`]), in their order, with the same reference envelope: the
+    /// region of that part alone, whose position and velocity boxes are the sides of these.
+    ///
+    /// # Panics
+    /// If a coordinate is out of range.
+    pub fn restrict(&self, coordinates: &[usize]) -> Region {
+        Region {
+            joints: coordinates
+                .iter()
+                .map(|&i| self.joints[i].clone())
+                .collect(),
+            ref_qd_max: self.ref_qd_max,
+            ref_qdd_max: self.ref_qdd_max,
+            position_margin: self.position_margin,
+        }
+    }
+
     /// Number of independent coordinates n.
     pub fn dof(&self) -> usize {
         self.joints.len()

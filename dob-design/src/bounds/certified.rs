@@ -211,84 +211,97 @@ fn mass_eigen<'a>(
     }
 }
 
-/// The five bounds over `region`. `floor` and `ceiling` are bounds of λmin(M) and λmax(M)
-/// valid everywhere ([`super::energy_ratio`], [`mass_ceiling`]), under every box's bound of
-/// Mm and over every box's bound of MM.
-/// `progress(name, partial)` is called as each search goes.
+/// One diagonal block of M over its part of R: the closed forms, the region and the sampled
+/// estimates of an independent subtree ([`super::subtrees`]), or of the whole robot when it is
+/// one part, with its `floor` and `ceiling`, bounds of λmin(M) and λmax(M) of the block valid
+/// everywhere ([`super::energy_ratio`], [`mass_ceiling`]), under every box's bound of Mm and
+/// over every box's bound of MM.
+pub struct Block<'a> {
+    pub forms: &'a BoundForms,
+    pub region: &'a Region,
+    pub sampled: &'a SampledBounds,
+    pub floor: f64,
+    pub ceiling: f64,
+}
+
+impl BoundName {
+    /// The order the searches run in.
+    const ALL: [BoundName; 5] = [
+        BoundName::MEigMin,
+        BoundName::MEigMax,
+        BoundName::CNormMax,
+        BoundName::MdotNormMax,
+        BoundName::MinvDotNormMax,
+    ];
+
+    fn sense(self) -> Sense {
+        match self {
+            BoundName::MEigMin => Sense::Min,
+            _ => Sense::Max,
+        }
+    }
+}
+
+impl Block<'_> {
+    /// The sampled estimate of the bound `name` on this block.
+    fn estimate(&self, name: BoundName) -> f64 {
+        let s = self.sampled;
+        match name {
+            BoundName::MEigMin => s.m_eig_min.value,
+            BoundName::MEigMax => s.m_eig_max.value,
+            BoundName::CNormMax => s.c_norm_max.value,
+            BoundName::MdotNormMax => s.mdot_norm_max.value,
+            BoundName::MinvDotNormMax => s.minv_dot_norm_max.value,
+        }
+    }
+
+    /// The branch-and-bound objective of the bound `name` on this block.
+    fn objective(&self, name: BoundName) -> Box<dyn BoxObjective + '_> {
+        let norm = |matrix| {
+            Box::new(VelocityNorm {
+                forms: self.forms,
+                matrix,
+                qd_max: self.region.joints().iter().map(|j| j.qd_max()).collect(),
+            })
+        };
+        match name {
+            BoundName::MEigMin => mass_eigen(self.forms, Extreme::Smallest, Sense::Min, self.floor),
+            BoundName::MEigMax => {
+                mass_eigen(self.forms, Extreme::Largest, Sense::Max, self.ceiling)
+            }
+            BoundName::CNormMax => norm(RateMatrix::Coriolis),
+            BoundName::MdotNormMax => norm(RateMatrix::MassRate),
+            BoundName::MinvDotNormMax => norm(RateMatrix::InverseRate),
+        }
+    }
+}
+
+/// The five bounds over R, from the diagonal blocks of M (`blocks`: the whole robot's one, or
+/// one per independent subtree). `progress(name, partial)` is called as each search goes.
+///
+/// M is block diagonal over the subtrees, and so are C, Ṁ and d/dt M⁻¹, each block a function
+/// of its subtree's state alone; R is the product of the subtrees' parts. So λmin(M) over R is
+/// the least of the blocks' λmin over their parts, λmax(M) and every norm the largest of the
+/// blocks': each certified bound is the worst of the blocks' certified bounds, each sampled
+/// value the best of theirs (a value attained at the state made of each block's own).
+/// Within one bound's share of the budget, the block whose estimate is the extremum is
+/// searched first, to the tolerance; each other block only until its certified bound is
+/// within the tolerance of the extremum sampled so far (the whole's gap then meets it too),
+/// which its root box alone most often proves. A block whose search meets a sampled value
+/// beyond that threshold has the extremum after all and is searched again to the tolerance.
 pub fn certified_bounds(
-    forms: &BoundForms,
-    floor: f64,
-    ceiling: f64,
-    region: &Region,
-    sampled: &SampledBounds,
+    blocks: &[Block],
     settings: &BoundSettings,
     progress: &dyn Fn(BoundName, &SearchResult),
 ) -> RegionBounds {
-    let qd_max: Vec<f64> = region.joints().iter().map(|j| j.qd_max()).collect();
-    let norm = |matrix| VelocityNorm {
-        forms,
-        matrix,
-        qd_max: qd_max.clone(),
-    };
-    let jobs: [(BoundName, Box<dyn BoxObjective + '_>, Sense, f64); 5] = [
-        (
-            BoundName::MEigMin,
-            mass_eigen(forms, Extreme::Smallest, Sense::Min, floor),
-            Sense::Min,
-            sampled.m_eig_min.value,
-        ),
-        (
-            BoundName::MEigMax,
-            mass_eigen(forms, Extreme::Largest, Sense::Max, ceiling),
-            Sense::Max,
-            sampled.m_eig_max.value,
-        ),
-        (
-            BoundName::CNormMax,
-            Box::new(norm(RateMatrix::Coriolis)),
-            Sense::Max,
-            sampled.c_norm_max.value,
-        ),
-        (
-            BoundName::MdotNormMax,
-            Box::new(norm(RateMatrix::MassRate)),
-            Sense::Max,
-            sampled.mdot_norm_max.value,
-        ),
-        (
-            BoundName::MinvDotNormMax,
-            Box::new(norm(RateMatrix::InverseRate)),
-            Sense::Max,
-            sampled.minv_dot_norm_max.value,
-        ),
-    ];
-    let mut results: Vec<Bound> = Vec::with_capacity(jobs.len());
+    let mut results: Vec<Bound> = Vec::with_capacity(BoundName::ALL.len());
     let mut left = settings.budget;
-    for (k, (name, objective, sense, estimate)) in jobs.into_iter().enumerate() {
+    for (k, name) in BoundName::ALL.into_iter().enumerate() {
         // At least one box: the root's bound, which every search needs.
         let share = ((left as f64 * settings.weights.share(k)) as usize).max(1);
-        let search_settings = SearchSettings {
-            tolerance: settings.tolerance,
-            absolute: 0.0,
-            max_boxes: share,
-            seed: Some(estimate),
-            decide: None,
-        };
-        let r = search(
-            objective.as_ref(),
-            root_box(forms, region),
-            sense,
-            &search_settings,
-            &|partial| progress(name, partial),
-        );
-        results.push(Bound {
-            sense,
-            certified: r.certified,
-            sampled: r.sampled,
-            boxes: r.boxes,
-            converged: r.converged,
-        });
-        left = left.saturating_sub(r.boxes);
+        let bound = over_blocks(blocks, name, settings.tolerance, share, progress);
+        left = left.saturating_sub(bound.boxes);
+        results.push(bound);
     }
     RegionBounds {
         m_eig_min: results[0],
@@ -297,4 +310,91 @@ pub fn certified_bounds(
         mdot_norm_max: results[3],
         minv_dot_norm_max: results[4],
     }
+}
+
+/// One bound over `blocks` within `share` boxes (see [`certified_bounds`]).
+fn over_blocks(
+    blocks: &[Block],
+    name: BoundName,
+    tolerance: f64,
+    share: usize,
+    progress: &dyn Fn(BoundName, &SearchResult),
+) -> Bound {
+    let sense = name.sense();
+    let bound = |r: SearchResult| Bound {
+        sense,
+        certified: r.certified,
+        sampled: r.sampled,
+        boxes: r.boxes,
+        converged: r.converged,
+    };
+    let run = |block: &Block, decide: Option<f64>, max_boxes: usize| {
+        let settings = SearchSettings {
+            tolerance,
+            absolute: 0.0,
+            max_boxes: max_boxes.max(1),
+            seed: Some(block.estimate(name)),
+            decide,
+        };
+        search(
+            block.objective(name).as_ref(),
+            root_box(block.forms, block.region),
+            sense,
+            &settings,
+            &|partial| progress(name, partial),
+        )
+    };
+    if let [block] = blocks {
+        return bound(run(block, None, share));
+    }
+    // For a lower bound of a minimum and for its sampled value alike the extremum over the
+    // blocks is the smallest, for a maximum the largest.
+    let extremum = |a: f64, b: f64| match sense {
+        Sense::Max => a.max(b),
+        Sense::Min => a.min(b),
+    };
+    // The block with the extremum first; a stable sort keeps ties in the blocks' order.
+    let mut order: Vec<&Block> = blocks.iter().collect();
+    order.sort_by(|a, b| {
+        let (x, y) = (a.estimate(name), b.estimate(name));
+        match sense {
+            Sense::Min => x.total_cmp(&y),
+            Sense::Max => y.total_cmp(&x),
+        }
+    });
+    let mut sampled = order[0].estimate(name);
+    let mut certified = None;
+    let mut boxes = 0;
+    for (rank, block) in order.into_iter().enumerate() {
+        let threshold = match sense {
+            Sense::Min => sampled - tolerance * sampled.abs(),
+            Sense::Max => sampled + tolerance * sampled.abs(),
+        };
+        let decide = (rank > 0 && threshold.is_finite()).then_some(threshold);
+        let mut r = run(block, decide, share.saturating_sub(boxes));
+        boxes += r.boxes;
+        if decide.is_some() && extremum(r.sampled, threshold) != threshold {
+            // A value beyond the threshold: this block has the extremum after all. Both
+            // searches' bounds are sound; the second's is the tighter unless the share ran out.
+            let again = run(block, None, share.saturating_sub(boxes));
+            boxes += again.boxes;
+            let tighter = match sense {
+                Sense::Max => r.certified.min(again.certified),
+                Sense::Min => r.certified.max(again.certified),
+            };
+            r.certified = tighter;
+            r.sampled = extremum(r.sampled, again.sampled);
+        }
+        sampled = extremum(sampled, r.sampled);
+        certified = Some(certified.map_or(r.certified, |c| extremum(c, r.certified)));
+    }
+    let certified = certified.expect("a robot has a block");
+    bound(SearchResult {
+        sense,
+        certified,
+        sampled,
+        at: Vec::new(),
+        boxes,
+        converged: (certified - sampled).abs() <= tolerance * sampled.abs(),
+    })
 }

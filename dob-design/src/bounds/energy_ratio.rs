@@ -49,6 +49,7 @@ use crate::expr::Interval;
 use crate::gains::sdp::{Lmi, Sdp};
 use crate::robot::Robot;
 use nalgebra::DMatrix;
+use rayon::prelude::*;
 
 /// The smallest eigenvalue the programme leaves its matrix, in the coordinates where 𝓘 has a
 /// unit diagonal: far above the widths of the enclosures, far below what it costs the bound.
@@ -72,11 +73,19 @@ const BACK_OFF: [i32; 19] = [
 pub fn inertia_floor(robot: &Robot, stroke: &dyn Fn(usize) -> Interval) -> f64 {
     let stack = VelocityStack::new(robot, stroke);
     let programme = Programme::new(&stack);
-    CAPS.iter()
+    // The programmes of the caps are independent, each solved sequentially: the same floors
+    // on any number of threads.
+    let floors: Vec<f64> = CAPS
+        .par_iter()
         .filter_map(|&cap| programme.solve(Sense::Min, cap))
-        .map(|(_, multipliers)| multipliers)
-        .chain(std::iter::once(vec![0.0; stack.invariants.len()]))
-        .map(|multipliers| proven_floor(&stack, &multipliers))
+        .map(|(_, multipliers)| proven_floor(&stack, &multipliers))
+        .collect();
+    floors
+        .into_iter()
+        .chain(std::iter::once(proven_floor(
+            &stack,
+            &vec![0.0; stack.invariants.len()],
+        )))
         .fold(0.0, f64::max)
 }
 
@@ -85,10 +94,12 @@ pub fn inertia_floor(robot: &Robot, stroke: &dyn Fn(usize) -> Interval) -> f64 {
 pub fn energy_ceiling(robot: &Robot, stroke: &dyn Fn(usize) -> Interval) -> Option<f64> {
     let stack = VelocityStack::new(robot, stroke);
     let programme = Programme::new(&stack);
-    CAPS.iter()
+    let ceilings: Vec<f64> = CAPS
+        .par_iter()
         .filter_map(|&cap| programme.solve(Sense::Max, cap))
         .filter_map(|(t, multipliers)| proven_ceiling(&stack, t * programme.scale, &multipliers))
-        .min_by(f64::total_cmp)
+        .collect();
+    ceilings.into_iter().min_by(f64::total_cmp)
 }
 
 /// 𝓘 − cQ + Σ μ_k G_k ≻ 0 proven for the largest c that `multipliers` allow, lowered from

@@ -13,6 +13,9 @@
 //!   attained at points of R, so an estimate of a maximum is a lower bound of it and an
 //!   estimate of a minimum an upper bound: never a proof, and the independent check that a
 //!   certified enclosure contains them.
+//!
+//! A tree whose subtrees hang from the base independently has a block-diagonal M, and both
+//! kinds are computed block by block and joined ([`subtrees`]).
 
 pub mod centred;
 pub mod certified;
@@ -25,6 +28,7 @@ pub mod objectives;
 pub mod sampled;
 pub mod search;
 pub(crate) mod sequence;
+pub mod subtrees;
 pub mod taylor;
 pub mod taylor_model;
 pub mod velocity_stack;

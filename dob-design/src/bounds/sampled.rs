@@ -33,7 +33,7 @@ use serde::Serialize;
 use super::sequence::Halton;
 use crate::region::Region;
 
-pub use dynamics::{sampled_bounds, SampledBounds};
+pub use dynamics::{sampled_bounds, sampled_bounds_with, SampledBounds, Sampling};
 pub use vertices::MAX_VERTICES;
 
 pub use super::Sense;

@@ -16,12 +16,13 @@ pub use record::DesignRecord;
 pub use report::report;
 
 use crate::bounds::certified::{
-    certified_bounds, mass_ceiling, mass_floor, BoundName, BoundSettings, BudgetWeights,
+    certified_bounds, mass_ceiling, mass_floor, Block, BoundName, BoundSettings, BudgetWeights,
     RegionBounds,
 };
 use crate::bounds::forms::BoundForms;
-use crate::bounds::sampled::{sampled_bounds, SampledBounds, SamplingSettings};
+use crate::bounds::sampled::{sampled_bounds_with, SampledBounds, Sampling, SamplingSettings};
 use crate::bounds::search::SearchResult;
+use crate::bounds::subtrees::SubtreeBlocks;
 use crate::certificate::{self, Certificate, CertificateSettings, Inputs, SampledState};
 use crate::controller::{Gains, Structure};
 use crate::dynamics::ClosedForm;
@@ -33,6 +34,7 @@ use crate::gains::{Infeasible, SynthesisSettings};
 use crate::region::{Region, RegionError, RegionSettings};
 use crate::robot::Robot;
 use nalgebra::Vector3;
+use rayon::prelude::*;
 
 /// Everything a design is asked for.
 #[derive(Clone, Debug)]
@@ -126,14 +128,18 @@ pub struct Analysis {
 /// converges early leaves its time to the next). Paper (§5): (27a–c) need Mm, MM, CM and δ,
 /// ‖Ṁ‖ only the report, and the certificate searches nothing. Momentum (§6c): (6m) holds with
 /// any positive Mm (its gains are sized from it) and MM enters only the coverage, so each gets
-/// a twentieth of the budget, most often used up at the first box by the floor and ceiling;
-/// CM, ‖Ṁ‖ and δ only the report, so they get their root box alone (a sound but loose bound
-/// beside the sampled value). The rest is not spent.
+/// a two-thousandth of the budget (10 boxes of the default 20 000, three rounds of splits).
+/// The floor and ceiling of `bounds::energy_ratio` most often decide at the first box; where
+/// they do not (Baxter's arm, 2 % under its sampled Mm; the Stanford arm, 8 % over its MM), a
+/// thousand boxes did not improve on them either: a search beats the floor only once every box
+/// of its cover does. A larger `budget` buys more. CM, ‖Ṁ‖ and δ only the report, so they get
+/// their root box alone (a sound but loose bound beside the sampled value). The rest is not
+/// spent.
 fn budget_weights(structure: Structure) -> BudgetWeights {
     match structure {
         Structure::Momentum => BudgetWeights {
             bounds: [1.0, 1.0, 0.0, 0.0, 0.0],
-            after: 18.0,
+            after: 1998.0,
         },
         Structure::Weighted => BudgetWeights {
             bounds: [2.0, 2.0, 0.25, 0.25, 0.25],
@@ -146,36 +152,85 @@ fn budget_weights(structure: Structure) -> BudgetWeights {
     }
 }
 
+/// How hard the sampled estimates are searched for a design of `structure`. Every estimate
+/// seeds the certified search of its bound, whose tolerance is relative to it, and stands
+/// beside it in the record; Mm and MM cost little and are always refined three times. The
+/// paper's conditions (27b, c) need CM and δ, and the weighted structure searches CM, ‖Ṁ‖ and
+/// δ with a share of its budget, so for both the rate norms are refined three times as well.
+/// The momentum structure needs none of the three, which only tell the report what the other
+/// structures would require and get their root box alone ([`budget_weights`]), so they are
+/// refined once: about a third of the work of the estimates, which come out a few per cent
+/// lower (still values attained in R, labelled sampled).
+fn sampling(structure: Structure) -> Sampling {
+    let full = SamplingSettings::default();
+    match structure {
+        Structure::Momentum => Sampling {
+            mass: full,
+            rates: SamplingSettings {
+                refinements: 1,
+                ..full
+            },
+        },
+        Structure::Weighted | Structure::Paper => Sampling {
+            mass: full,
+            rates: full,
+        },
+    }
+}
+
 /// The robot on its region before the certified bounds: the closed forms, the sampled
 /// estimates and the sampled states of §7. The weighted synthesis needs no more, so an
 /// infeasible weighted design ends here.
+///
+/// A robot whose subtrees hang from the base independently ([`crate::bounds::subtrees`]) is
+/// bounded block by block: the estimates are joined from the subtrees', and the certified
+/// bounds searched on each subtree's part of R.
 pub struct Sampled {
     pub region: Region,
     pub forms: BoundForms,
     pub estimates: SampledBounds,
     pub states: Vec<SampledState>,
+    /// The independent subtrees, and the estimates of each class of equal blocks; `None`
+    /// when the robot is one part.
+    pub subtrees: Option<(SubtreeBlocks, Vec<SampledBounds>)>,
 }
 
 impl Sampled {
-    /// Derives the closed forms of `robot` and samples R with `check_samples` positions for §7.
+    /// Derives the closed forms of `robot` and samples R for a design of `structure`
+    /// (`sampling`), with `check_samples` positions for §7.
     pub fn new(
         robot: &Robot,
         region: Region,
         gravity: &Vector3<f64>,
+        structure: Structure,
         check_samples: usize,
         progress: &dyn Fn(Progress),
     ) -> Sampled {
         progress(Progress::Step("closed forms"));
         let mut closed = ClosedForm::derive(robot, gravity);
         let forms = BoundForms::new(&mut closed);
+        let blocks = SubtreeBlocks::new(robot, &region, gravity);
         progress(Progress::Step("sampled estimates"));
-        let estimates = sampled_bounds(robot, &region, &SamplingSettings::default());
+        let sampling = sampling(structure);
+        let (estimates, subtrees) = match blocks {
+            None => (sampled_bounds_with(robot, &region, &sampling), None),
+            Some(blocks) => {
+                let estimates: Vec<SampledBounds> = blocks
+                    .distinct
+                    .par_iter()
+                    .map(|b| sampled_bounds_with(&b.subtree.robot, &b.region, &sampling))
+                    .collect();
+                let joined = blocks.joined_estimates(robot.dof(), &estimates);
+                (joined, Some((blocks, estimates)))
+            }
+        };
         let states = SampledState::sample(robot, &region, check_samples);
         Sampled {
             region,
             forms,
             estimates,
             states,
+            subtrees,
         }
     }
 
@@ -194,17 +249,32 @@ impl Sampled {
             weights: budget_weights(structure),
             ..BoundSettings::default()
         };
-        let floor = mass_floor(robot, &self.region);
-        let ceiling = mass_ceiling(robot, &self.region);
-        let bounds = certified_bounds(
-            &self.forms,
-            floor,
-            ceiling,
-            &self.region,
-            &self.estimates,
-            &settings,
-            &|n, r| progress(Progress::Bound(n, r)),
-        );
+        let parts: Vec<(&Robot, &BoundForms, &Region, &SampledBounds)> = match &self.subtrees {
+            None => vec![(robot, &self.forms, &self.region, &self.estimates)],
+            Some((blocks, estimates)) => blocks
+                .distinct
+                .iter()
+                .zip(estimates)
+                .map(|(b, estimates)| (&b.subtree.robot, &b.forms, &b.region, estimates))
+                .collect(),
+        };
+        // The floors and ceilings are independent programmes: in parallel, the same on any
+        // number of threads.
+        let blocks: Vec<Block> = parts
+            .into_par_iter()
+            .map(|(robot, forms, region, sampled)| {
+                let (floor, ceiling) =
+                    rayon::join(|| mass_floor(robot, region), || mass_ceiling(robot, region));
+                Block {
+                    forms,
+                    region,
+                    sampled,
+                    floor,
+                    ceiling,
+                }
+            })
+            .collect();
+        let bounds = certified_bounds(&blocks, &settings, &|n, r| progress(Progress::Bound(n, r)));
         Analysis {
             requirements: requirements(&bounds),
             bounds_boxes: [
@@ -237,7 +307,7 @@ impl Analysis {
         check_samples: usize,
         progress: &dyn Fn(Progress),
     ) -> Analysis {
-        Sampled::new(robot, region, gravity, check_samples, progress)
+        Sampled::new(robot, region, gravity, structure, check_samples, progress)
             .certified(robot, structure, budget, progress)
     }
 
@@ -285,6 +355,7 @@ pub fn design(
         robot,
         region,
         &settings.gravity,
+        settings.structure,
         settings.check_samples,
         progress,
     );

@@ -8,6 +8,7 @@ mod mass_check;
 mod mimic;
 mod model;
 mod selection;
+mod subtrees;
 mod tree;
 mod xml_check;
 
@@ -15,3 +16,4 @@ pub use error::{LoadError, LoadErrorKind};
 pub use loader::{load_file, load_str};
 pub use model::{Body, Coord, Inertia, Joint, JointKind, Limits, Pose, Robot};
 pub use selection::Selection;
+pub use subtrees::{independent_subtrees, Subtree};

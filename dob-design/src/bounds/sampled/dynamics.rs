@@ -16,6 +16,7 @@
 //! symmetric, so their norm is the largest |eigenvalue|; M⁻¹ by Cholesky.
 
 use nalgebra::DMatrix;
+use rayon::prelude::*;
 use serde::Serialize;
 
 use super::{sample_extremum, Estimate, Objective, SamplingSettings, Sense, VelocityShape};
@@ -39,7 +40,7 @@ pub struct SampledBounds {
 }
 
 /// Estimates Mm, MM, CM, sup‖Ṁ‖ and δ of `robot` over `region` (see the module
-/// documentation).
+/// documentation), all five with `settings`.
 ///
 /// # Panics
 /// If `region` has another number of coordinates than `robot` (build it with
@@ -49,6 +50,33 @@ pub fn sampled_bounds(
     region: &Region,
     settings: &SamplingSettings,
 ) -> SampledBounds {
+    sampled_bounds_with(
+        robot,
+        region,
+        &Sampling {
+            mass: *settings,
+            rates: *settings,
+        },
+    )
+}
+
+/// How hard each kind of estimate is searched.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Sampling {
+    /// Mm and MM: one eigenvalue problem of M per position.
+    pub mass: SamplingSettings,
+    /// CM, sup‖Ṁ‖ and δ: ∂M/∂q and a norm at up to [`super::MAX_VERTICES`] velocities per
+    /// position, a few hundred times the work of the former.
+    pub rates: SamplingSettings,
+}
+
+/// As [`sampled_bounds`], with the estimates of M's eigenvalues and of the rate norms each
+/// searched as `sampling` says. The five searches are independent and run in parallel; each is
+/// sequential, so the estimates do not depend on the number of threads.
+///
+/// # Panics
+/// As [`sampled_bounds`].
+pub fn sampled_bounds_with(robot: &Robot, region: &Region, sampling: &Sampling) -> SampledBounds {
     assert_eq!(
         region.dof(),
         robot.dof(),
@@ -57,13 +85,31 @@ pub fn sampled_bounds(
         robot.name,
         robot.dof()
     );
-    let estimate = |quantity| sample_extremum(region, &Dynamics { robot, quantity }, settings);
+    let quantities = [
+        Quantity::MassEigenMin,
+        Quantity::MassEigenMax,
+        Quantity::CoriolisNorm,
+        Quantity::MassRateNorm,
+        Quantity::InverseMassRateNorm,
+    ];
+    let estimates: Vec<Estimate> = quantities
+        .into_par_iter()
+        .map(|quantity| {
+            let settings = match quantity {
+                Quantity::MassEigenMin | Quantity::MassEigenMax => &sampling.mass,
+                _ => &sampling.rates,
+            };
+            sample_extremum(region, &Dynamics { robot, quantity }, settings)
+        })
+        .collect();
+    let [m_eig_min, m_eig_max, c_norm_max, mdot_norm_max, minv_dot_norm_max]: [Estimate; 5] =
+        estimates.try_into().expect("one estimate per quantity");
     SampledBounds {
-        m_eig_min: estimate(Quantity::MassEigenMin),
-        m_eig_max: estimate(Quantity::MassEigenMax),
-        c_norm_max: estimate(Quantity::CoriolisNorm),
-        mdot_norm_max: estimate(Quantity::MassRateNorm),
-        minv_dot_norm_max: estimate(Quantity::InverseMassRateNorm),
+        m_eig_min,
+        m_eig_max,
+        c_norm_max,
+        mdot_norm_max,
+        minv_dot_norm_max,
     }
 }
 
