@@ -56,7 +56,7 @@ fn the_two_link_record_has_its_pinned_hash_on_one_thread_and_on_all() {
     assert_eq!(one, all, "the thread count changed the record");
     assert_eq!(
         sha256(&one),
-        "8a17ffdd49e996c5159692557670698ad46b28c4f27d632daf4acc73db4db5bf"
+        "e7e1312b9639596f1fc2e34a2aa2837bef8af74b1523c6b2e000df42395955a6"
     );
 }
 

@@ -179,7 +179,9 @@ const CLUSTERED_SWEEPS: usize = 10;
 /// nalgebra's QR iteration, which has no balancing of its own, then needs 10⁴–10⁵ sweeps
 /// instead of a few per eigenvalue. A matrix on which the iteration does not converge at
 /// machine precision is tried once more at [`CLUSTERED_TOLERANCE`]; both attempts are limited
-/// by counts, so the result is the same on any machine.
+/// by counts, so the result is the same on any machine. Where neither converges (the 80×80 map
+/// of a 20-joint tree), the result is [`gelfand_bound`], an upper bound of the radius: a check
+/// against it can only be stricter.
 pub fn spectral_radius(a: &DMatrix<f64>) -> Result<f64, LinearisedError> {
     if !a.is_square() {
         return Err(LinearisedError::NotSquare {
@@ -203,16 +205,45 @@ pub fn spectral_radius(a: &DMatrix<f64>) -> Result<f64, LinearisedError> {
             CLUSTERED_SWEEPS * iterations,
         )
     };
-    let schur = Schur::try_new(balanced.clone(), f64::EPSILON, iterations)
-        .or_else(retry)
-        .ok_or(LinearisedError::NoConvergence {
+    match Schur::try_new(balanced.clone(), f64::EPSILON, iterations).or_else(retry) {
+        Some(schur) => Ok(schur
+            .complex_eigenvalues()
+            .iter()
+            .map(|lambda| lambda.norm())
+            .fold(0.0, f64::max)),
+        None => gelfand_bound(&balanced).ok_or(LinearisedError::NoConvergence {
             iterations: CLUSTERED_SWEEPS * iterations,
-        })?;
-    Ok(schur
-        .complex_eigenvalues()
-        .iter()
-        .map(|lambda| lambda.norm())
-        .fold(0.0, f64::max))
+        }),
+    }
+}
+
+/// Squarings of [`gelfand_bound`]: the bound is ‖A^(2^k)‖^(1/2^k) for k up to this.
+const GELFAND_SQUARINGS: i32 = 16;
+
+/// An upper bound of the spectral radius of `a` by Gelfand's formula: ρ(A) ≤ ‖A^k‖^(1/k) for
+/// every k and every submultiplicative norm (here Frobenius), and the bound tends to ρ(A) as k
+/// grows. A^(2^k) is formed by repeated squaring, rescaled at each step (its scale kept as a
+/// logarithm), and the least bound over k ≤ [`GELFAND_SQUARINGS`] is returned; `None` when a
+/// power is not finite. In floating point, like the Schur form it stands in for.
+fn gelfand_bound(a: &DMatrix<f64>) -> Option<f64> {
+    let mut power = a.clone();
+    let mut log_scale = 0.0;
+    let mut best = f64::INFINITY;
+    for k in 0..=GELFAND_SQUARINGS {
+        let norm = power.norm();
+        if !norm.is_finite() {
+            return None;
+        }
+        if norm == 0.0 {
+            return Some(0.0);
+        }
+        log_scale += norm.ln();
+        best = best.min((log_scale / 2f64.powi(k)).exp());
+        power /= norm;
+        power = &power * &power;
+        log_scale *= 2.0;
+    }
+    Some(best)
 }
 
 /// `a` is a finite n×n frozen coefficient.
@@ -229,4 +260,38 @@ fn check(coefficient: Coefficient, a: &DMatrix<f64>, n: usize) -> Result<(), Lin
         return Err(LinearisedError::NonFinite { coefficient });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{gelfand_bound, spectral_radius};
+    use nalgebra::DMatrix;
+
+    /// Gelfand's bound is above the Schur radius and, after 2^16 squarings, within 1e-3 of it,
+    /// on non-normal matrices (a rotation-and-shear block, an upper-triangular Jordan-like
+    /// block, a dense pseudo-random matrix) and on the zero matrix.
+    #[test]
+    fn the_gelfand_bound_is_above_the_radius_and_close_to_it() {
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let dense = DMatrix::from_fn(12, 12, |_, _| next());
+        let jordan = DMatrix::from_fn(6, 6, |i, j| match j as i64 - i as i64 {
+            0 => 0.9,
+            1 => 5.0,
+            _ => 0.0,
+        });
+        let rotation = DMatrix::from_row_slice(2, 2, &[0.6, -0.8, 0.8, 0.6]) * 0.97;
+        for a in [dense, jordan, rotation] {
+            let radius = spectral_radius(&a).unwrap();
+            let bound = gelfand_bound(&a).unwrap();
+            assert!(bound >= radius * (1.0 - 1e-12), "{bound} < {radius}");
+            assert!(bound <= radius * (1.0 + 1e-3), "{bound} far above {radius}");
+        }
+        assert_eq!(gelfand_bound(&DMatrix::zeros(3, 3)), Some(0.0));
+    }
 }
