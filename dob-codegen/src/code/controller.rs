@@ -211,6 +211,7 @@ pub fn controller(step: &Ir, accel: &Ir) -> TokenStream {
     let (tau_ref, mass_z2, a_hat) = (block(TAU_REF), block(MASS_Z2), block(ACCEL));
     let accel_body = statements(accel, 0..accel.ops().len(), &state_input);
     let accel_value = block_value(accel, &accel.blocks()[0]);
+    let shared = shared_methods();
     quote! {
         /// â of eq. (3) for torque `tau` and disturbance estimate `tau_hat`.
         fn model_acceleration<T: Real>(
@@ -338,13 +339,6 @@ pub fn controller(step: &Ir, accel: &Ir) -> TokenStream {
                 )
             }
 
-            /// The fault path: the held torque, nothing else changes but the count.
-            fn fault(&mut self) -> [T; DOF] {
-                self.faults = self.faults.saturating_add(1);
-                self.last = None;
-                self.held
-            }
-
             /// Tells the controller that the drive applied `tau` instead of the torque its
             /// last step returned (its own limits, a measured current): the last observer
             /// update is redone with â (3) at `tau`, exactly as if the step had applied it.
@@ -367,16 +361,7 @@ pub fn controller(step: &Ir, accel: &Ir) -> TokenStream {
                 true
             }
 
-            /// τ̂d of the last normal step: the disturbance its torque compensated (zero
-            /// before the first).
-            pub fn disturbance_estimate(&self) -> [T; DOF] {
-                self.tau_hat
-            }
-
-            /// Faulted steps so far.
-            pub fn fault_count(&self) -> u32 {
-                self.faults
-            }
+            #shared
         }
     }
 }
@@ -405,6 +390,7 @@ pub fn momentum_controller(step: &Ir) -> TokenStream {
         block(CORIOLIS_TRANSPOSE),
         block(GRAVITY),
     );
+    let shared = shared_methods();
     quote! {
         /// The discrete-time controller of the momentum structure, controller.md §6c and §7:
         /// the law (2m), τ = M(q)(q̈r − k1 z2) + C(q, q̇) q̇r + G(q) + τ̂d, with the momentum
@@ -527,13 +513,6 @@ pub fn momentum_controller(step: &Ir) -> TokenStream {
                 )
             }
 
-            /// The fault path: the held torque, nothing else changes but the count.
-            fn fault(&mut self) -> [T; DOF] {
-                self.faults = self.faults.saturating_add(1);
-                self.last = None;
-                self.held
-            }
-
             /// Tells the controller that the drive applied `tau` instead of the torque its
             /// last step returned (its own limits, a measured current): the last observer
             /// update is redone with the momentum rate r (7) at `tau`, exactly as if the step
@@ -556,16 +535,31 @@ pub fn momentum_controller(step: &Ir) -> TokenStream {
                 true
             }
 
-            /// τ̂d of the last normal step: the disturbance its torque compensated (zero
-            /// before the first).
-            pub fn disturbance_estimate(&self) -> [T; DOF] {
-                self.tau_hat
-            }
+            #shared
+        }
+    }
+}
 
-            /// Faulted steps so far.
-            pub fn fault_count(&self) -> u32 {
-                self.faults
-            }
+/// The methods every structure's `Controller` has alike: the fault path, the disturbance
+/// estimate and the fault count.
+fn shared_methods() -> TokenStream {
+    quote! {
+        /// The fault path: the held torque, nothing else changes but the count.
+        fn fault(&mut self) -> [T; DOF] {
+            self.faults = self.faults.saturating_add(1);
+            self.last = None;
+            self.held
+        }
+
+        /// τ̂d of the last normal step: the disturbance its torque compensated (zero
+        /// before the first).
+        pub fn disturbance_estimate(&self) -> [T; DOF] {
+            self.tau_hat
+        }
+
+        /// Faulted steps so far.
+        pub fn fault_count(&self) -> u32 {
+            self.faults
         }
     }
 }

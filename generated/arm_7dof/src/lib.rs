@@ -9115,12 +9115,6 @@ mod generated {
                 zip_with(chi, &scale(&self.gains.b, rate), |c, r| c + r * dt),
             )
         }
-        /// The fault path: the held torque, nothing else changes but the count.
-        fn fault(&mut self) -> [T; DOF] {
-            self.faults = self.faults.saturating_add(1);
-            self.last = None;
-            self.held
-        }
         /// Tells the controller that the drive applied `tau` instead of the torque its
         /// last step returned (its own limits, a measured current): the last observer
         /// update is redone with the momentum rate r (7) at `tau`, exactly as if the step
@@ -9141,6 +9135,12 @@ mod generated {
             self.zeta = zeta;
             self.chi = chi;
             true
+        }
+        /// The fault path: the held torque, nothing else changes but the count.
+        fn fault(&mut self) -> [T; DOF] {
+            self.faults = self.faults.saturating_add(1);
+            self.last = None;
+            self.held
         }
         /// τ̂d of the last normal step: the disturbance its torque compensated (zero
         /// before the first).
