@@ -54,9 +54,11 @@ fn the_two_link_record_has_its_pinned_hash_on_one_thread_and_on_all() {
         "bytes-2link-n",
     );
     assert_eq!(one, all, "the thread count changed the record");
+    // The momentum record carries the certified effort bounds and the sampling-remainder
+    // section, both from searches limited by counts of boxes: the pin covers them too.
     assert_eq!(
         sha256(&one),
-        "e7e1312b9639596f1fc2e34a2aa2837bef8af74b1523c6b2e000df42395955a6"
+        "ea9a974ddb2c626143c4661a97d6eedbc57fb3bc8b05a9bcedc1ed8e474e991b"
     );
 }
 

@@ -157,7 +157,10 @@ pub fn mass_ceiling(robot: &Robot, region: &Region) -> f64 {
 
 /// The range on `region` of each prismatic body's joint coordinate (body index → range;
 /// m q + offset for a mimic joint).
-fn prismatic_stroke<'a>(robot: &'a Robot, region: &Region) -> impl Fn(usize) -> Interval + 'a {
+pub(crate) fn prismatic_stroke<'a>(
+    robot: &'a Robot,
+    region: &Region,
+) -> impl Fn(usize) -> Interval + 'a {
     let sides = region.q_box();
     move |b: usize| match robot.bodies[b].coord {
         Coord::Independent(i) => sides[i],

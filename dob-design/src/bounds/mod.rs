@@ -16,15 +16,21 @@
 //!
 //! A tree whose subtrees hang from the base independently has a block-diagonal M, and both
 //! kinds are computed block by block and joined ([`subtrees`]).
+//! For the momentum structure (§6c, §7) beside them: [`envelope_torque`], the torque the
+//! reference envelope needs against the effort limits; [`energy_rates`], C and Ṁ in the metric
+//! of M; [`rates`], the time derivatives behind the sampling remainders of §7.
 
 pub mod centred;
 pub mod certified;
 mod eigen;
+pub mod energy_rates;
 pub mod energy_ratio;
+pub mod envelope_torque;
 pub mod forms;
 pub mod inertia_ceiling;
 pub mod interval_matrix;
 pub mod objectives;
+pub mod rates;
 pub mod sampled;
 pub mod search;
 pub(crate) mod sequence;

@@ -50,6 +50,7 @@ macro_rules! with_lanes {
         }
     };
 }
+pub(crate) use with_lanes;
 
 /// λmin(M(q)) or λmax(M(q)) over boxes.
 pub struct MassEigen<'a> {
@@ -130,7 +131,7 @@ impl BoxObjective for VelocityNorm<'_> {
 
 /// The velocity vectors at which a norm is evaluated: the vertices of the box up to sign
 /// (the first joint's velocity is kept positive), over the joints the matrix depends on.
-fn vertices(qd_max: &[f64], joints: &[usize]) -> Vec<Vec<f64>> {
+pub(crate) fn vertices(qd_max: &[f64], joints: &[usize]) -> Vec<Vec<f64>> {
     let k = joints.len();
     (0..1usize << k.saturating_sub(1))
         .map(|bits| {
@@ -147,7 +148,7 @@ fn vertices(qd_max: &[f64], joints: &[usize]) -> Vec<Vec<f64>> {
 impl VelocityNorm<'_> {
     /// The joints whose velocity the matrix depends on: all of them for C (its columns involve
     /// ∂M/∂q_j contracted with every q̇), those M depends on for the others.
-    fn velocity_joints(&self) -> Vec<usize> {
+    pub(crate) fn velocity_joints(&self) -> Vec<usize> {
         match self.matrix {
             RateMatrix::Coriolis => (0..self.forms.dof()).collect(),
             _ => self.forms.joints().to_vec(),
@@ -167,7 +168,11 @@ impl VelocityNorm<'_> {
 /// domain: Ṁ-like matrices Σ_k v_k S_k (lower triangles), or C = ½(Ṁ + A − Aᵀ) with
 /// A_ij = Σ_k v_k ∂M_ik/∂q_j (so C_ij = Σ_k ½(∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i) v_k, §1).
 /// Returned as a full n×n matrix, row-major.
-fn rate_matrix<T: Domain + Copy>(o: &VelocityNorm, slopes: &[Vec<T>], v: &[f64]) -> Vec<T> {
+pub(crate) fn rate_matrix<T: Domain + Copy>(
+    o: &VelocityNorm,
+    slopes: &[Vec<T>],
+    v: &[f64],
+) -> Vec<T> {
     let n = o.forms.dof();
     let joints = o.forms.joints();
     let zero = T::constant(0.0);
@@ -385,12 +390,12 @@ fn spectral_norm(a: &DMatrix<f64>) -> f64 {
 }
 
 /// Position of entry (i, j) in a lower triangle stored row by row.
-fn lower(i: usize, j: usize) -> usize {
+pub(crate) fn lower(i: usize, j: usize) -> usize {
     let (a, b) = if j <= i { (i, j) } else { (j, i) };
     a * (a + 1) / 2 + b
 }
 
 /// The symmetric matrix of a lower triangle.
-fn symmetric(n: usize, lower_values: &[f64]) -> DMatrix<f64> {
+pub(crate) fn symmetric(n: usize, lower_values: &[f64]) -> DMatrix<f64> {
     DMatrix::from_fn(n, n, |i, j| lower_values[lower(i, j)])
 }

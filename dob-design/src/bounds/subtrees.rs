@@ -22,16 +22,19 @@
 use nalgebra::Vector3;
 
 use super::forms::BoundForms;
+use super::rates::RateForms;
 use super::sampled::{Estimate, SampledBounds, Sense, VelocityCoverage};
 use crate::dynamics::ClosedForm;
 use crate::region::Region;
 use crate::robot::{independent_subtrees, Body, Robot, Subtree};
 
-/// One independent subtree with its part of R and the closed forms of its block of M.
+/// One independent subtree with its part of R, the closed forms of its block of M and those of
+/// its rates ([`RateForms`], for the momentum certificate's effort check and remainders).
 pub struct SubtreeForms {
     pub subtree: Subtree,
     pub region: Region,
     pub forms: BoundForms,
+    pub rates: RateForms,
 }
 
 /// The diagonal blocks of M of a robot of several independent subtrees.
@@ -51,8 +54,8 @@ pub struct SubtreeBlocks {
 
 impl SubtreeBlocks {
     /// The blocks of `robot` on `region`, with the closed forms of each class (`gravity` is the
-    /// closed forms'; the bounds do not depend on it); `None` when the robot is one part, whose
-    /// closed forms are the whole's.
+    /// closed forms'; the bounds of M do not depend on it, the rates' G does); `None` when the
+    /// robot is one part, whose closed forms are the whole's.
     pub fn new(robot: &Robot, region: &Region, gravity: &Vector3<f64>) -> Option<SubtreeBlocks> {
         let subtrees = independent_subtrees(robot);
         if subtrees.len() < 2 {
@@ -77,12 +80,27 @@ impl SubtreeBlocks {
                 let mut closed = ClosedForm::derive(&subtree.robot, gravity);
                 SubtreeForms {
                     forms: BoundForms::new(&mut closed),
+                    rates: RateForms::new(&mut closed, gravity),
                     subtree,
                     region,
                 }
             })
             .collect();
         Some(SubtreeBlocks { distinct, members })
+    }
+
+    /// A per-coordinate quantity of the whole robot of `dof` coordinates from that of each
+    /// class, `per_class[c]` on class c's coordinates in its own order: a quantity of one
+    /// joint that depends on its own subtree alone (the torque of a joint, whose row of M and
+    /// entry of G involve its subtree only), scattered to every member of the class.
+    pub fn scattered(&self, dof: usize, per_class: &[Vec<f64>]) -> Vec<f64> {
+        let mut whole = vec![0.0; dof];
+        for (coordinates, class) in &self.members {
+            for (&c, &x) in coordinates.iter().zip(&per_class[*class]) {
+                whole[c] = x;
+            }
+        }
+        whole
     }
 
     /// The sampled estimates of the whole robot of `dof` coordinates from those of the classes,

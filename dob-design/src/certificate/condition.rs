@@ -97,7 +97,7 @@ impl fmt::Display for ConditionName {
 }
 
 /// How a condition's value was obtained.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Evidence {
     /// From certified bounds and exact (outward-rounded) arithmetic: holds on all of R.

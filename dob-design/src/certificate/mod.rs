@@ -25,7 +25,13 @@ mod weighted;
 
 pub use attraction::{attraction, eigen_range, lyapunov_range, Attraction, LyapunovRange};
 pub use condition::{Condition, ConditionName, Evidence, Relation};
-pub use momentum::{observer_map_radius, Coverage, MAP_MARGIN};
+pub use momentum::remainder::{
+    sampling_remainder, DisturbanceBounds, EnergyRate, Limitation, RemainderStarts,
+    SamplingRemainder,
+};
+pub use momentum::{
+    observer_map_radius, response, Coverage, EffortCheck, EffortVerdict, Response, MAP_MARGIN,
+};
 pub use sampled_data::{
     fastest_mode, fastest_search, largest_radius, sampled_data_conditions, GainPeriod,
     SampledState, GAIN_PERIOD_LIMIT,
@@ -34,6 +40,8 @@ pub use weighted::{observer_terms, ObserverTerms};
 
 use crate::bounds::certified::RegionBounds;
 use crate::bounds::forms::BoundForms;
+use crate::bounds::rates::RateForms;
+use crate::bounds::subtrees::SubtreeBlocks;
 use crate::controller::{Gains, ObserverGains, Structure};
 use crate::region::Region;
 use crate::robot::Robot;
@@ -61,6 +69,12 @@ pub struct Inputs<'a, G = Gains> {
     pub gains: &'a G,
     pub bounds: &'a RegionBounds,
     pub forms: &'a BoundForms,
+    /// The closed forms of the effort check and of the sampling remainders (momentum).
+    pub rates: &'a RateForms,
+    /// The independent subtrees with their own closed forms, which the momentum certificate's
+    /// effort check and energy-metric rates bound block by block ([`crate::bounds::subtrees`]);
+    /// `None` when the robot is one part.
+    pub blocks: Option<&'a SubtreeBlocks>,
     pub region: &'a Region,
     pub settings: &'a CertificateSettings,
 }
@@ -73,6 +87,8 @@ impl<'a, G> Inputs<'a, G> {
             gains,
             bounds: self.bounds,
             forms: self.forms,
+            rates: self.rates,
+            blocks: self.blocks,
             region: self.region,
             settings: self.settings,
         }
@@ -105,7 +121,22 @@ pub struct Certificate {
     /// How many sampled states the §7 checks saw (the fixed ones and the two corners of the
     /// fastest position found).
     pub sampled_states: usize,
+    /// The torque the reference envelope needs, certified over R, against the effort limits,
+    /// for the momentum structure: beside the conditions, not among them (`holds` does not
+    /// read it; the coverage says whether the no-saturation assumption is proven).
+    pub effort: Option<EffortCheck>,
+    /// The sampling remainders of §7 and the ultimate bounds they imply, for the momentum
+    /// structure: reported beside the conditions, not among them.
+    pub remainder: Option<SamplingRemainder>,
 }
+
+/// The momentum certificate's share of the budget for the effort check: 1/`EFFORT_SHARE`.
+const EFFORT_SHARE: usize = 20;
+
+/// The momentum certificate's share of the budget for each search of the sampling remainders:
+/// 1/`REMAINDER_SHARE` (two searches a round).
+const REMAINDER_SHARE: usize =
+    4 * (momentum::remainder::UP_ROUNDS + momentum::remainder::DOWN_ROUNDS + 1);
 
 /// The certificate of the paper's or the weighted structure.
 fn observer_structure(g: &ObserverGains) -> &'static dyn Conditions<ObserverGains> {
@@ -119,10 +150,15 @@ fn observer_structure(g: &ObserverGains) -> &'static dyn Conditions<ObserverGain
 /// controller rate `rate_hz`, with the sampled-data checks at `states`.
 pub fn certify(inputs: &Inputs, rate_hz: f64, states: &[SampledState]) -> Certificate {
     let h = 1.0 / rate_hz;
+    let budget = inputs.settings.budget;
     let mut conditions = match inputs.gains {
         Gains::Observer(g) => observer_structure(g).conditions(&inputs.with(g), h),
         Gains::Momentum(g) => momentum::Momentum.conditions(&inputs.with(g), h),
     };
+    let effort = inputs
+        .gains
+        .momentum()
+        .map(|g| momentum::effort_check(&inputs.with(g), budget / EFFORT_SHARE));
     let lyapunov = lyapunov_range(
         inputs.gains,
         inputs.bounds.m_eig_min.certified,
@@ -154,6 +190,15 @@ pub fn certify(inputs: &Inputs, rate_hz: f64, states: &[SampledState]) -> Certif
         .gains
         .momentum()
         .map(|g| Coverage::new(&inputs.with(g)));
+    let remainder = inputs.gains.momentum().map(|g| {
+        sampling_remainder(
+            &inputs.with(g),
+            h,
+            states,
+            &DisturbanceBounds::constant(g.dof()),
+            budget / REMAINDER_SHARE,
+        )
+    });
     Certificate {
         holds,
         decay_rate,
@@ -164,5 +209,7 @@ pub fn certify(inputs: &Inputs, rate_hz: f64, states: &[SampledState]) -> Certif
         lambdas,
         coverage,
         sampled_states,
+        effort,
+        remainder,
     }
 }

@@ -1,40 +1,44 @@
 //! The torque the controller needs for the reference envelope on R, against the URDF's
-//! effort limits: a sampled estimate, reported as a warning, never part of the certificate.
+//! effort limits: a sampled estimate, reported as a warning, beside the certified bound of the
+//! momentum certificate (whose condition it is, [`crate::bounds::envelope_torque`]).
 //!
 //! On the tracking manifold (z1 = z2 = 0, no disturbance) the control law (2) applies
-//! τ = M(q)q̈d + C(q, q̇d)q̇d + G(q). Per joint i, with ‖q̇d‖ ≤ V and ‖q̈d‖ ≤ A,
-//! |τ_i| ≤ ‖M_i,:‖₂·A + V²·ρ(Γ_i) + |G_i|, where (C(q, q̇)q̇)_i = q̇ᵀΓ_iq̇ and
-//! Γ_i\[j\]\[k\] = ½(∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i) is the symmetric Christoffel matrix of
-//! joint i (so the quadratic term's extreme over the velocity ball is V² times its spectral
-//! radius). The maximum over sampled positions is the estimate.
+//! τ = M(q)q̈d + C(q, q̇d)q̇d + G(q). At each sampled position the largest |τ_i| over the
+//! envelope ‖q̇d‖ ≤ V, ‖q̈d‖ ≤ A is [`needed_at`], from the numeric reference dynamics (an
+//! attained value); the maximum over the positions is the estimate.
 
 use super::record::EffortRecord;
+use crate::bounds::envelope_torque::needed_at;
+use crate::certificate::EffortCheck;
 use crate::rbd;
 use crate::region::Region;
 use crate::robot::Robot;
-use nalgebra::{DMatrix, Vector3};
+use nalgebra::Vector3;
 
 /// The seed of the effort estimate's sampled positions (fixed: records are deterministic).
 const EFFORT_SEED: u64 = 0xeff;
 
 /// Each joint's estimate against its URDF effort limit, from `count` sampled positions of
-/// `region`.
+/// `region`, with the certified bound where the certificate has one.
 pub fn effort_records(
     robot: &Robot,
     region: &Region,
     gravity: &Vector3<f64>,
     count: usize,
+    certified: Option<&EffortCheck>,
 ) -> Vec<EffortRecord> {
     let positions = region.sample_positions(count, EFFORT_SEED);
     robot
         .joints
         .iter()
         .zip(needed_torque(robot, region, gravity, &positions))
-        .map(|(j, needed)| EffortRecord {
+        .enumerate()
+        .map(|(i, (j, needed))| EffortRecord {
             joint: j.name.clone(),
             needed,
             limit: j.limits.effort,
             exceeds: j.limits.effort.is_some_and(|l| needed > l),
+            certified: certified.map(|c| c.torque.certified[i]),
         })
         .collect()
 }
@@ -46,22 +50,14 @@ pub fn needed_torque(
     gravity: &Vector3<f64>,
     positions: &[Vec<f64>],
 ) -> Vec<f64> {
-    let n = robot.dof();
     let (v, a) = (region.ref_qd_max(), region.ref_qdd_max());
-    let mut worst = vec![0.0f64; n];
+    let mut worst = vec![0.0f64; robot.dof()];
     for q in positions {
         let m = rbd::mass_matrix(robot, q);
         let dm = rbd::mass_matrix_derivatives(robot, q);
         let g = rbd::gravity_torques(robot, q, gravity);
-        for (i, w) in worst.iter_mut().enumerate() {
-            let gamma = DMatrix::from_fn(n, n, |j, k| {
-                0.5 * (dm[k][(i, j)] + dm[j][(i, k)] - dm[i][(j, k)])
-            });
-            let gamma = (&gamma + gamma.transpose()) * 0.5;
-            let e = gamma.symmetric_eigenvalues();
-            let radius = e.max().abs().max(e.min().abs());
-            let tau = m.row(i).norm() * a + v * v * radius + g[i].abs();
-            *w = w.max(tau);
+        for (w, t) in worst.iter_mut().zip(needed_at(&m, &dm, &g, v, a)) {
+            *w = w.max(t);
         }
     }
     worst

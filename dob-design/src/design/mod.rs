@@ -20,6 +20,7 @@ use crate::bounds::certified::{
     RegionBounds,
 };
 use crate::bounds::forms::BoundForms;
+use crate::bounds::rates::RateForms;
 use crate::bounds::sampled::{sampled_bounds_with, SampledBounds, Sampling, SamplingSettings};
 use crate::bounds::search::SearchResult;
 use crate::bounds::subtrees::SubtreeBlocks;
@@ -113,7 +114,10 @@ impl From<PaperError> for DesignError {
 pub struct Analysis {
     pub region: Region,
     pub forms: BoundForms,
+    pub rates: RateForms,
     pub bounds: RegionBounds,
+    /// The independent subtrees, bounded block by block; `None` when the robot is one part.
+    pub blocks: Option<SubtreeBlocks>,
     pub states: Vec<SampledState>,
     pub requirements: Requirements,
     /// The boxes the certified bounds evaluated, which the certificate's search has less.
@@ -188,6 +192,7 @@ fn sampling(structure: Structure) -> Sampling {
 pub struct Sampled {
     pub region: Region,
     pub forms: BoundForms,
+    pub rates: RateForms,
     pub estimates: SampledBounds,
     pub states: Vec<SampledState>,
     /// The independent subtrees, and the estimates of each class of equal blocks; `None`
@@ -210,6 +215,7 @@ impl Sampled {
         let mut closed = ClosedForm::derive(robot, gravity);
         let forms = BoundForms::new(&mut closed);
         let blocks = SubtreeBlocks::new(robot, &region, gravity);
+        let rates = RateForms::new(&mut closed, gravity);
         progress(Progress::Step("sampled estimates"));
         let sampling = sampling(structure);
         let (estimates, subtrees) = match blocks {
@@ -228,6 +234,7 @@ impl Sampled {
         Sampled {
             region,
             forms,
+            rates,
             estimates,
             states,
             subtrees,
@@ -289,7 +296,9 @@ impl Sampled {
             .sum(),
             region: self.region,
             forms: self.forms,
+            rates: self.rates,
             bounds,
+            blocks: self.subtrees.map(|(blocks, _)| blocks),
             states: self.states,
         }
     }
@@ -328,6 +337,8 @@ impl Analysis {
             gains,
             bounds: &self.bounds,
             forms: &self.forms,
+            rates: &self.rates,
+            blocks: self.blocks.as_ref(),
             region: &self.region,
             settings: &settings,
         };

@@ -78,6 +78,23 @@ mod extended {
         }
     }
 
+    /// The same for vectors.
+    pub mod vec {
+        use super::*;
+        pub fn serialize<S: Serializer>(x: &[f64], s: S) -> Result<S::Ok, S::Error> {
+            x.iter()
+                .map(|&v| to_number(v))
+                .collect::<Vec<_>>()
+                .serialize(s)
+        }
+        pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Vec<f64>, D::Error> {
+            Vec::<Number>::deserialize(d)?
+                .into_iter()
+                .map(from_number)
+                .collect()
+        }
+    }
+
     /// The same for optional arrays of three.
     pub mod triple {
         use super::*;
@@ -279,15 +296,124 @@ pub struct CertificateRecord {
     /// half of each), and the level of V whose sublevel set stays in R.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub starts: Option<Coverage>,
+    /// The momentum structure's sampling remainders of controller.md §7 and the ultimate bounds
+    /// they imply: beside the conditions, not among them (`holds` does not read it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sampling_remainder: Option<SamplingRemainderRecord>,
 }
 
-/// One joint's torque for the reference envelope against its effort limit (sampled).
+/// A bound beside the value attained at sampled states.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EstimatedRecord {
+    #[serde(with = "extended")]
+    pub certified: f64,
+    #[serde(with = "extended")]
+    pub sampled: f64,
+}
+
+/// Per-joint bounds beside the values attained at sampled states.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PerJointRecord {
+    #[serde(with = "extended::vec")]
+    pub certified: Vec<f64>,
+    #[serde(with = "extended::vec")]
+    pub sampled: Vec<f64>,
+}
+
+/// `certificate.sampling_remainder`: see [`crate::certificate::SamplingRemainder`], whose
+/// fields it carries (units there).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SamplingRemainderRecord {
+    pub proven: bool,
+    /// Of the energy-metric rates the bounds use.
+    pub evidence: Evidence,
+    pub limitations: Vec<Limitation>,
+    #[serde(with = "extended")]
+    pub reference_jerk: f64,
+    pub coriolis_rate: EstimatedRecord,
+    pub mass_rate: EstimatedRecord,
+    #[serde(with = "extended")]
+    pub contraction: f64,
+    /// The last round's set: ‖q̇‖ ≤ speed, ‖q̈‖ ≤ acceleration.
+    #[serde(with = "extended")]
+    pub speed: f64,
+    #[serde(with = "extended")]
+    pub acceleration: f64,
+    pub momentum_rate: PerJointRecord,
+    #[serde(with = "extended::vec")]
+    pub observer_remainder: Vec<f64>,
+    pub tracking_remainder: PerJointRecord,
+    #[serde(with = "extended::vec")]
+    pub estimation_error: Vec<f64>,
+    #[serde(with = "extended")]
+    pub velocity_error: f64,
+    #[serde(with = "extended")]
+    pub position_error: f64,
+    #[serde(with = "extended")]
+    pub velocity_room: f64,
+    #[serde(with = "extended")]
+    pub position_room: f64,
+    pub in_region: bool,
+    pub starts: Option<RemainderStarts>,
+    pub rounds: usize,
+    pub boxes: usize,
+}
+
+impl SamplingRemainderRecord {
+    fn new(r: &SamplingRemainder) -> SamplingRemainderRecord {
+        SamplingRemainderRecord {
+            proven: r.proven,
+            evidence: r.evidence,
+            limitations: r.limitations.clone(),
+            reference_jerk: r.reference_jerk,
+            coriolis_rate: EstimatedRecord {
+                certified: r.coriolis_rate.certified,
+                sampled: r.coriolis_rate.sampled,
+            },
+            mass_rate: EstimatedRecord {
+                certified: r.mass_rate.certified,
+                sampled: r.mass_rate.sampled,
+            },
+            contraction: r.contraction,
+            speed: r.speed,
+            acceleration: r.acceleration,
+            momentum_rate: PerJointRecord {
+                certified: r.momentum_rate.clone(),
+                sampled: r.momentum_rate_sampled.clone(),
+            },
+            observer_remainder: r.observer_remainder.clone(),
+            tracking_remainder: PerJointRecord {
+                certified: r.tracking_remainder.clone(),
+                sampled: r.tracking_remainder_sampled.clone(),
+            },
+            estimation_error: r.estimation_error.clone(),
+            velocity_error: r.velocity_error,
+            position_error: r.position_error,
+            velocity_room: r.velocity_room,
+            position_room: r.position_room,
+            in_region: r.in_region,
+            starts: r.starts,
+            rounds: r.rounds,
+            boxes: r.boxes,
+        }
+    }
+}
+
+/// One joint's torque for the reference envelope against its effort limit: `needed` and
+/// `exceeds` from sampled positions (an estimate), `certified` a bound over R (the momentum
+/// certificate's, which decides whether the no-saturation assumption is proven).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EffortRecord {
     pub joint: String,
     pub needed: f64,
     pub limit: Option<f64>,
     pub exceeds: bool,
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        with = "extended::option"
+    )]
+    pub certified: Option<f64>,
 }
 
 /// The whole record.
@@ -316,7 +442,10 @@ pub struct DesignRecord {
 use super::effort::effort_records;
 use super::{Design, DesignSettings};
 use crate::bounds::certified::Bound;
-use crate::certificate::{Certificate, Coverage, Evidence, Relation};
+use crate::certificate::{
+    Certificate, Coverage, EffortCheck, EffortVerdict, Evidence, Limitation, Relation,
+    RemainderStarts, SamplingRemainder,
+};
 use crate::controller::{
     GainMatrix, GainValues, Gains, GainsError, MomentumGains, MomentumValues, ObserverGains,
     Structure,
@@ -494,6 +623,7 @@ impl CertificateRecord {
             lambdas: c.lambdas,
             coverage: coverage(c, region, margin),
             starts: c.coverage,
+            sampling_remainder: c.remainder.as_ref().map(SamplingRemainderRecord::new),
         }
     }
 }
@@ -506,7 +636,8 @@ pub fn coverage(c: &Certificate, region: &Region, margin: f64) -> String {
             .to_string();
     }
     if let Some(s) = &c.coverage {
-        return format!(
+        let main =
+            format!(
             "Every start with a tracking error ‖z1(0)‖ ≤ {z1:.3e} (rad or m), or a velocity error \
              ‖z2(0)‖ ≤ {z2:.3e} (rad/s or m/s), or an initial disturbance ‖τd(0)‖ ≤ {d:.3e} (N·m \
              or N), or an initial disturbance rate ‖τ̇d(0)‖ ≤ {dd:.3e} (N·m/s or N/s), each alone \
@@ -514,12 +645,12 @@ pub fn coverage(c: &Certificate, region: &Region, margin: f64) -> String {
              ‖q̇d‖ ≤ {v} and ‖q̈d‖ ≤ {a} that keeps {pct}% of each limited joint's range from its \
              limits, for every disturbance with τ̈d = 0 (constant or ramp), which the two-stage \
              observer then estimates exactly, and as long as no joint saturates (the torque the \
-             loop asks for stays within the effort limits); V₀ decays at least as \
+             loop asks for stays within the effort limits){effort}; V₀ decays at least as \
              e^(−2·{rho:.3e}·t). Faster disturbances leave errors bounded by τ̈d but are not \
              covered by these numbers. The conditions hold at every state: (6m) from the \
              certified Mm, and the constant one-step maps of the observer and of the tracking \
              loop (controller.md §7) exactly; the coupled sampled loop is checked at {states} \
-             sampled states, an estimate, and the sampling remainders of §7 are not bounded here.",
+             sampled states, an estimate.",
             z1 = s.position_error,
             z2 = s.velocity_error,
             d = s.disturbance,
@@ -529,7 +660,12 @@ pub fn coverage(c: &Certificate, region: &Region, margin: f64) -> String {
             pct = margin * 100.0,
             rho = c.decay_rate,
             states = c.sampled_states,
+            effort = c.effort.as_ref().map_or_else(String::new, |e| effort_words(e, region)),
         );
+        return match &c.remainder {
+            Some(r) => format!("{main} {}", remainder_words(r)),
+            None => main,
+        };
     }
     format!(
         "Every start whose tracking error z1, velocity error z2, initial disturbance τd(0) and \
@@ -552,6 +688,115 @@ pub fn coverage(c: &Certificate, region: &Region, margin: f64) -> String {
         pct = margin * 100.0,
         rho = c.decay_rate,
     )
+}
+
+/// What the effort check decided about the no-saturation assumption, for the coverage
+/// sentence (controller.md §6c: every argument assumes the torque of (2m) is the torque
+/// applied), and which joints have no limit to check.
+fn effort_words(e: &EffortCheck, region: &Region) -> String {
+    let unlimited: Vec<&str> = region
+        .names()
+        .zip(&e.limits)
+        .filter(|(_, l)| l.is_none())
+        .map(|(n, _)| n)
+        .collect();
+    let none = match unlimited.as_slice() {
+        [] => String::new(),
+        names => format!(
+            "; {} {} no effort limit in the URDF, so {} torque is not checked",
+            names.join(", "),
+            if names.len() == 1 { "has" } else { "have" },
+            if names.len() == 1 { "its" } else { "their" },
+        ),
+    };
+    let percent = |ratio: f64| (ratio * 100.0).ceil();
+    match e.verdict() {
+        EffortVerdict::NoLimits => {
+            ": no joint has an effort limit in the URDF, so the torque is not checked".to_string()
+        }
+        EffortVerdict::Proven => format!(
+            ": the torque the reference envelope needs on the tracking manifold is certified over \
+             R at most {:.0}% of each joint's limit{none}, and the feedback and the disturbance \
+             estimate it adds are not checked",
+            percent(e.certified_ratio())
+        ),
+        EffortVerdict::Exceeded => format!(
+            ", which this envelope does not meet: at sampled positions its torque on the tracking \
+             manifold already reaches {:.0}% of a joint's effort limit (see the effort table), so \
+             the covered references are those whose torque stays within the limits{none}",
+            percent(e.sampled_ratio())
+        ),
+        EffortVerdict::Open => format!(
+            ", which is not proven here: the torque the reference envelope needs reaches {:.0}% of \
+             a joint's limit at sampled positions, but its certified bound over R is {:.0}%{none}",
+            percent(e.sampled_ratio()),
+            percent(e.certified_ratio())
+        ),
+    }
+}
+
+/// The sampling-remainder part of the coverage sentence (controller.md §7).
+fn remainder_words(r: &SamplingRemainder) -> String {
+    let worst = r.estimation_error.iter().copied().fold(0.0, f64::max);
+    let ultimate = format!(
+        "|τ̃d,i| ≤ {worst:.3e} (N·m or N), ‖z2‖ ≤ {:.3e} (rad/s or m/s) and ‖z1‖ ≤ {:.3e} (rad or \
+         m) under a constant disturbance",
+        r.velocity_error, r.position_error
+    );
+    let reasons: Vec<String> = r
+        .limitations
+        .iter()
+        .map(|l| match l {
+            Limitation::CertifiedRatesTooLoose => format!(
+                "the certified rates of C and Ṁ in the metric of M, κ ≤ {:.3e} and μ ≤ {:.3e} s⁻¹ \
+                 (sampled: {:.3e} and {:.3e}), are too large to prove that the sampled velocity \
+                 loop contracts",
+                r.coriolis_rate.certified,
+                r.mass_rate.certified,
+                r.coriolis_rate.sampled,
+                r.mass_rate.sampled
+            ),
+            Limitation::NoContraction => {
+                "even the sampled rates do not make the sampled velocity loop contract".to_string()
+            }
+            Limitation::NotInvariant => "the bounds do not close: no set of errors around \
+                                         their ultimate values is proven to be kept"
+                .to_string(),
+            Limitation::OutsideRegion => {
+                "the ultimate bounds leave the room R has around the reference".to_string()
+            }
+        })
+        .collect();
+    match (
+        r.proven,
+        r.starts,
+        r.estimation_error.iter().all(|x| x.is_finite()),
+    ) {
+        (true, Some(s), _) => format!(
+            "Sampled at the rate, the remainders of controller.md §7 are bounded over R \
+             (certified): every start with ‖z1(0)‖ ≤ {:.3e}, ‖z2(0)‖ ≤ {:.3e} and ‖τd(0)‖ ≤ \
+             {:.3e} (or ‖τ̇d(0)‖ ≤ {:.3e}) stays in R and its errors end within {ultimate}, for \
+             references with ‖q⃛d‖ ≤ {:.3e}; the other starts above are proven in continuous time \
+             only.",
+            s.position_error, s.velocity_error, s.disturbance, s.disturbance_rate, r.reference_jerk
+        ),
+        (_, _, true) => format!(
+            "Sampled at the rate, the remainders of controller.md §7 are not proven bounded \
+             ({}); the same chain with values sampled at states of R in place of certified \
+             bounds leaves {ultimate}{}: not proven, and not a prediction either, since its \
+             norms are conservative.",
+            reasons.join("; "),
+            if r.in_region {
+                ", inside R"
+            } else {
+                ", outside R"
+            }
+        ),
+        _ => format!(
+            "Sampled at the rate, the remainders of controller.md §7 are not bounded ({}).",
+            reasons.join("; ")
+        ),
+    }
 }
 
 impl DesignRecord {
@@ -588,7 +833,13 @@ impl DesignRecord {
             },
             certificate: CertificateRecord::new(&design.certificate, &a.region, margin),
             requirements: serde_json::to_value(a.requirements).unwrap_or_default(),
-            effort: effort_records(robot, &a.region, &settings.gravity, settings.check_samples),
+            effort: effort_records(
+                robot,
+                &a.region,
+                &settings.gravity,
+                settings.check_samples,
+                design.certificate.effort.as_ref(),
+            ),
             synthesis: serde_json::json!({
                 "speed": settings.synthesis.speed,
                 "position_speed": settings.synthesis.position_speed,

@@ -1,9 +1,11 @@
 //! The human report of a design record (`dob design --report FILE.md`): the region, the
-//! bounds with their gap, the gains, every condition with its margin, r0 in words, what each
-//! structure would need and give on the robot, side by side, and the effort warnings. Written from the record alone, so it
-//! is as deterministic as the record.
+//! bounds with their gap, the gains, every condition with its margin, r0 in words, the
+//! momentum structure's sampling remainders (what is and is not proven), what each structure
+//! would need and give on the robot, side by side, and the effort: the sampled estimate beside
+//! the certified bound. Written from the record alone, so it is as deterministic as the record.
 
-use super::record::{DesignRecord, GainsRecord};
+use super::record::{DesignRecord, GainsRecord, SamplingRemainderRecord};
+use crate::certificate::Evidence;
 use std::fmt::Write;
 
 /// A number for a table: 4 significant digits in scientific notation.
@@ -162,10 +164,44 @@ pub fn report(record: &DesignRecord) -> String {
         );
     }
 
+    if let Some(r) = &record.certificate.sampling_remainder {
+        remainder_section(&mut out, r, &record.robot.joints);
+    }
+
     structures(&mut out, record);
 
-    let over: Vec<_> = record.effort.iter().filter(|e| e.exceeds).collect();
     let _ = writeln!(out, "## Effort\n");
+    if record.effort.iter().any(|e| e.certified.is_some()) {
+        let _ = writeln!(
+            out,
+            "The torque the reference envelope needs on the tracking manifold (no disturbance), \
+             per joint: certified over R (it proves the no-saturation assumption of the coverage \
+             when every joint is within its limit) beside the \
+             largest value at sampled positions (an estimate).\n"
+        );
+        let _ = writeln!(
+            out,
+            "| joint | certified | sampled | limit | certified within limit |\n|---|---|---|---|---|"
+        );
+        for e in &record.effort {
+            let certified = e.certified.unwrap_or(f64::INFINITY);
+            let _ = writeln!(
+                out,
+                "| {} | {} | {} | {} | {} |",
+                e.joint,
+                num(certified),
+                num(e.needed),
+                e.limit.map_or("none in the URDF".to_string(), num),
+                match e.limit {
+                    Some(l) if certified < l => "yes",
+                    Some(_) => "**no**",
+                    None => "not checked",
+                }
+            );
+        }
+        let _ = writeln!(out);
+    }
+    let over: Vec<_> = record.effort.iter().filter(|e| e.exceeds).collect();
     if over.is_empty() {
         let _ = writeln!(
             out,
@@ -260,4 +296,79 @@ fn structures(out: &mut String, record: &DesignRecord) {
         );
     }
     let _ = writeln!(out);
+}
+
+/// The momentum structure's sampling remainders (controller.md §7): what is proven, the
+/// remainders and the ultimate bounds, labelled by how they were obtained.
+fn remainder_section(out: &mut String, r: &SamplingRemainderRecord, joints: &[String]) {
+    let _ = writeln!(out, "## Sampling remainders (controller.md §7)\n");
+    let (kind, verdict) = match (r.proven, r.evidence) {
+        (true, _) => (
+            "certified",
+            "**Proven**: every step below is certified over R, the set around the ultimate \
+             bounds is kept, and the ultimate bounds stay in R.",
+        ),
+        (false, Evidence::Certified) => (
+            "certified bounds, not closed",
+            "**Not proven**: the bounds are certified, but they do not close (see the coverage \
+             above for why).",
+        ),
+        (false, Evidence::Sampled) => (
+            "sampled estimates",
+            "**Not proven**: the numbers below are the chain's bounds computed from values \
+             sampled at states of R in place of certified bounds (see the coverage above for why \
+             the certified ones do not close): not proven, and not a prediction either, since \
+             its norms are conservative.",
+        ),
+    };
+    let _ = writeln!(
+        out,
+        "{verdict} They are for a constant disturbance, no saturation and references with \
+         ‖q⃛d‖ ≤ {} (not part of `holds`).\n",
+        num(r.reference_jerk)
+    );
+    let _ = writeln!(
+        out,
+        "Rates of C and Ṁ in the metric of M: κ = {} (certified), {} (sampled); μ = {} \
+         (certified), {} (sampled) s⁻¹; contraction of the sampled velocity loop θ = {}. The \
+         remainders are over ‖q̇‖ ≤ {}, ‖q̈‖ ≤ {} ({kind}).\n",
+        num(r.coriolis_rate.certified),
+        num(r.coriolis_rate.sampled),
+        num(r.mass_rate.certified),
+        num(r.mass_rate.sampled),
+        num(r.contraction),
+        num(r.speed),
+        num(r.acceleration)
+    );
+    let _ = writeln!(
+        out,
+        "| joint | sup‖d/dt(Cᵀq̇ − G)‖ | sampled | Δ bound (N·m·s) | tracking remainder (N·m) | sampled | ultimate \\|τ̃d\\| |\n|---|---|---|---|---|---|---|"
+    );
+    for (i, j) in joints.iter().enumerate() {
+        let at = |v: &[f64]| v.get(i).copied().map_or("".to_string(), num);
+        let _ = writeln!(
+            out,
+            "| {j} | {} | {} | {} | {} | {} | {} |",
+            at(&r.momentum_rate.certified),
+            at(&r.momentum_rate.sampled),
+            at(&r.observer_remainder),
+            at(&r.tracking_remainder.certified),
+            at(&r.tracking_remainder.sampled),
+            at(&r.estimation_error)
+        );
+    }
+    let _ = writeln!(
+        out,
+        "\nUltimately ‖z2‖ ≤ {} and ‖z1‖ ≤ {}, against the room {} for ‖z2‖ + ‖Λ‖‖z1‖ and {} \
+         for ‖z1‖: {}.\n",
+        num(r.velocity_error),
+        num(r.position_error),
+        num(r.velocity_room),
+        num(r.position_room),
+        if r.in_region {
+            "inside R"
+        } else {
+            "**outside R**"
+        }
+    );
 }

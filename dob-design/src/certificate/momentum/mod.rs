@@ -31,11 +31,30 @@
 //!
 //! *The coverage* ([`Coverage`]): the largest starts, in physical units, whose sublevel set of
 //! V keeps the state in R.
+//!
+//! *The effort limits.* Every one of these arguments assumes that no joint saturates: the
+//! torque of (2m) is the torque applied. The certificate checks the part of that assumption
+//! the design controls, the torque the reference envelope needs on the tracking manifold,
+//! with a certified bound over R ([`crate::bounds::envelope_torque`]), beside the conditions
+//! ([`EffortCheck`]): `holds` is the mathematics of §6c and §7 and does not read it, while the
+//! coverage states the assumption and says whether this check proves it (every bound below its
+//! URDF effort limit), refutes it (a sampled value already above one) or leaves it open. A joint
+//! without an effort limit is not checked, and the coverage says so.
+//!
+//! *The sampling remainders* ([`remainder`]): bounded beside the conditions, never among them.
+
+pub mod remainder;
+mod response;
+
+pub use response::{response, Response};
 
 use super::condition::{Condition, ConditionName, Evidence, Relation};
 use super::{Conditions, Inputs};
+use crate::bounds::envelope_torque::{envelope_torque, EnvelopeTorque};
+
 use crate::controller::MomentumGains;
 use crate::expr::Interval;
+use rayon::prelude::*;
 
 /// The momentum structure's [`Conditions`].
 pub struct Momentum;
@@ -134,6 +153,101 @@ impl Conditions<MomentumGains> for Momentum {
         let block = ((lm + k1) - root) / p(2.0);
         block.lo.min(g.rates().min()).max(0.0)
     }
+}
+
+/// The torque the reference envelope needs, certified over R, against the URDF's effort
+/// limits (`None`: the joint has none).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct EffortCheck {
+    pub torque: EnvelopeTorque,
+    pub limits: Vec<Option<f64>>,
+}
+
+/// What the effort check decides about the no-saturation assumption.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EffortVerdict {
+    /// No joint has an effort limit: nothing to check.
+    NoLimits,
+    /// Every certified bound is below its joint's limit: the envelope never saturates.
+    Proven,
+    /// A sampled value is already above a limit: the envelope saturates at a real state.
+    Exceeded,
+    /// The sampled values are within the limits but some certified bound is not.
+    Open,
+}
+
+impl EffortCheck {
+    /// The largest ratio of `values` to the limits over the joints with one (0 when none has
+    /// one), rounded up.
+    fn ratio(&self, values: &[f64]) -> f64 {
+        values
+            .iter()
+            .zip(&self.limits)
+            .filter_map(|(&t, l)| l.map(|l| (p(t) / p(l)).hi))
+            .fold(0.0, f64::max)
+    }
+
+    /// The largest certified bound / limit.
+    pub fn certified_ratio(&self) -> f64 {
+        self.ratio(&self.torque.certified)
+    }
+
+    /// The largest sampled value / limit.
+    pub fn sampled_ratio(&self) -> f64 {
+        self.ratio(&self.torque.sampled)
+    }
+
+    pub fn verdict(&self) -> EffortVerdict {
+        if self.limits.iter().all(Option::is_none) {
+            EffortVerdict::NoLimits
+        } else if self.certified_ratio() < 1.0 {
+            EffortVerdict::Proven
+        } else if self.sampled_ratio() > 1.0 {
+            EffortVerdict::Exceeded
+        } else {
+            EffortVerdict::Open
+        }
+    }
+}
+
+/// The torque the reference envelope needs, certified over R with `budget` boxes, against the
+/// URDF effort limits (module documentation). A tree of independent subtrees is bounded block
+/// by block, `budget` shared equally: a joint's row of M and entry of G, and so its torque,
+/// depend on its own subtree alone.
+pub fn effort_check(inputs: &Inputs<MomentumGains>, budget: usize) -> EffortCheck {
+    let torque = match inputs.blocks {
+        None => envelope_torque(
+            inputs.robot,
+            inputs.forms,
+            inputs.rates,
+            inputs.region,
+            budget,
+        ),
+        Some(blocks) => {
+            let share = budget / blocks.distinct.len();
+            let parts: Vec<EnvelopeTorque> = blocks
+                .distinct
+                .par_iter()
+                .map(|b| envelope_torque(&b.subtree.robot, &b.forms, &b.rates, &b.region, share))
+                .collect();
+            let n = inputs.gains.dof();
+            let join = |pick: fn(&EnvelopeTorque) -> &Vec<f64>| {
+                let per_class: Vec<Vec<f64>> = parts.iter().map(|t| pick(t).clone()).collect();
+                blocks.scattered(n, &per_class)
+            };
+            EnvelopeTorque {
+                certified: join(|t| &t.certified),
+                sampled: join(|t| &t.sampled),
+            }
+        }
+    };
+    let limits = inputs
+        .robot
+        .joints
+        .iter()
+        .map(|j| j.limits.effort)
+        .collect();
+    EffortCheck { torque, limits }
 }
 
 /// The largest starts that the momentum certificate covers, in physical units (controller.md
