@@ -390,3 +390,62 @@ fn the_scara_crate_in_the_loop_reproduces_the_reference_run() {
 fn the_seven_joint_crate_in_the_loop_reproduces_the_payload_experiment() {
     in_the_loop::<Arm64>("arm_7dof", &scenario_file("arm_7dof_payload.toml"));
 }
+
+/// The temporaries of the first `let` of `line`: `let t4 = …` gives [4], `let (t5, t6) = …`
+/// gives [5, 6]; none for any other line.
+fn temporaries(line: &str) -> Vec<usize> {
+    let Some(rest) = line.trim_start().strip_prefix("let ") else {
+        return Vec::new();
+    };
+    let names = rest.split(" = ").next().unwrap_or_default();
+    let names: Vec<&str> = names
+        .trim_matches(|c| c == '(' || c == ')')
+        .split(", ")
+        .collect();
+    let numbers: Option<Vec<usize>> = names
+        .iter()
+        .map(|n| n.strip_prefix('t').and_then(|k| k.parse().ok()))
+        .collect();
+    numbers.unwrap_or_default()
+}
+
+/// As a reader audits it: in every function of each crate the temporaries are t0, t1, … in
+/// the order their statements appear, the first of them is introduced by a comment saying
+/// what the code computes, and no comment marker of the emitter is left.
+#[test]
+fn every_function_numbers_its_temporaries_in_order_under_comments() {
+    for (dir, _) in CRATES {
+        let path = root().join("generated").join(dir).join("src/lib.rs");
+        let lib = std::fs::read_to_string(&path).expect("the crate has its library");
+        assert!(
+            !lib.contains("__dob_comment"),
+            "{dir}: a comment marker is left"
+        );
+        let mut next = 0;
+        let mut previous = "";
+        let mut functions = 0;
+        for line in lib.lines() {
+            if line.trim_start().starts_with("pub fn ") || line.trim_start().starts_with("fn ") {
+                next = 0;
+            }
+            let temps = temporaries(line);
+            if temps.first() == Some(&0) {
+                functions += 1;
+                assert!(
+                    previous.trim_start().starts_with("// "),
+                    "{dir}: the straight-line code after `{previous}` starts without a comment"
+                );
+            }
+            for t in temps {
+                assert_eq!(t, next, "{dir}: `{}` out of order", line.trim());
+                next += 1;
+            }
+            previous = line;
+        }
+        // M, C, τ_ref, the forward dynamics, p, Cᵀq̇ and the step at least (G may be constant).
+        assert!(
+            functions >= 6,
+            "{dir}: {functions} functions of straight-line code"
+        );
+    }
+}

@@ -1,7 +1,7 @@
 //! Cargo.toml and README.md of the emitted crate, from tera templates (`templates/`).
 
 use crate::code::Forms;
-use crate::spec::CrateSpec;
+use crate::spec::{num, CrateSpec};
 use serde::Serialize;
 use tera::{Context, Tera};
 
@@ -23,14 +23,6 @@ pub fn cargo_toml(spec: &CrateSpec) -> Result<String, tera::Error> {
     c.insert("robot", &spec.robot.name);
     c.insert("member", &spec.member);
     render("Cargo.toml", CARGO_TOML, &c)
-}
-
-fn num(x: f64) -> String {
-    if x.is_finite() {
-        format!("{x:.4e}")
-    } else {
-        format!("{x}")
-    }
 }
 
 #[derive(Serialize)]

@@ -42,3 +42,14 @@ pub mod region;
 pub mod robot;
 pub mod sim;
 pub mod spatial;
+
+/// The configuration of the property tests of this crate's modules: 256 cases from a fixed
+/// seed, so that every run on every machine checks the same cases (a failure found once is
+/// found again).
+#[cfg(test)]
+fn proptest_config() -> proptest::test_runner::Config {
+    proptest::test_runner::Config {
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x0D0B_2026),
+        ..proptest::test_runner::Config::default()
+    }
+}

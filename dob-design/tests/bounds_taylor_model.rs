@@ -156,7 +156,7 @@ fn box_and_points(c: [f64; 2], w: [f64; 2], t: &[(f64, f64)]) -> (QBox, Vec<[f64
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+    #![proptest_config(common::proptest_config(96))]
 
     /// Containment: at every sampled point x, the exact f(x) (enclosed by interval evaluation
     /// at the point) lies in the model's range and in P(x − c) + R, for every order.

@@ -181,11 +181,7 @@ fn check_invariants(robot: &Robot) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        cases: common::fuzz_cases(),
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(common::proptest_config(common::fuzz_cases()))]
 
     #[test]
     fn mutated_urdf_never_panics(

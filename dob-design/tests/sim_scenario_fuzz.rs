@@ -98,11 +98,7 @@ fn mutate(seed: &str, mutations: &[Mutation]) -> String {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig {
-        cases: common::fuzz_cases(),
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    })]
+    #![proptest_config(common::proptest_config(common::fuzz_cases()))]
 
     #[test]
     fn mutated_scenarios_never_panic(

@@ -13,8 +13,8 @@
 //! estimates and the update of the observer (4m) with the momentum rate r of eq. (7). It forms
 //! no â and no product with M.
 
-use super::dynamics::{block_value, block_value_with, state_input};
-use super::straight_line::{all_statements, statements};
+use super::dynamics::state_input;
+use super::straight_line::Lines;
 use dob_design::dynamics::symbols::{
     ACCEL, CORIOLIS_TRANSPOSE, GRAVITY, MASS_Z2, MOMENTUM, QDD_R, TAU, TAU_HAT, TAU_REF,
 };
@@ -197,33 +197,25 @@ pub fn momentum_items() -> TokenStream {
 }
 
 /// The `Controller` with its step, from the whole-step lowered form `step` (blocks τ_ref,
-/// M·z2 and â) and the acceleration-only form `accel` (for the emitted `Controller::applied_torque`).
-pub fn controller(step: &Ir, accel: &Ir) -> TokenStream {
+/// M·z2 and â); `Controller::applied_torque` calls the crate's `forward_dynamics`.
+pub fn controller(step: &Ir) -> TokenStream {
     let late = step.depends_on(|v| v.symbol() == TAU || v.symbol() == TAU_HAT);
-    let torque_phase = statements(step, (0..late.len()).filter(|&k| !late[k]), &state_input);
-    let accel_phase = statements(step, (0..late.len()).filter(|&k| late[k]), &state_input);
+    let mut lines = Lines::new(step, &state_input);
+    let torque_phase = lines.statements((0..late.len()).filter(|&k| !late[k]));
+    let accel_phase = lines.statements((0..late.len()).filter(|&k| late[k]));
     let block = |symbol| {
-        let b = step
-            .block(Label::of(symbol))
-            .expect("the step computes τ_ref, M·z2 and â");
-        block_value(step, b)
+        step.block(Label::of(symbol))
+            .expect("the step computes τ_ref, M·z2 and â")
     };
-    let (tau_ref, mass_z2, a_hat) = (block(TAU_REF), block(MASS_Z2), block(ACCEL));
-    let accel_body = statements(accel, 0..accel.ops().len(), &state_input);
-    let accel_value = block_value(accel, &accel.blocks()[0]);
+    let torque_provenance = [block(TAU_REF), block(MASS_Z2)].map(|b| lines.block_provenance(b));
+    let accel_provenance = lines.block_provenance(block(ACCEL));
+    let (tau_ref, mass_z2, a_hat) = (
+        lines.block(block(TAU_REF)),
+        lines.block(block(MASS_Z2)),
+        lines.block(block(ACCEL)),
+    );
     let shared = shared_methods();
     quote! {
-        /// â of eq. (3) for torque `tau` and disturbance estimate `tau_hat`.
-        fn model_acceleration<T: Real>(
-            q: &[T; DOF],
-            qd: &[T; DOF],
-            tau: &[T; DOF],
-            tau_hat: &[T; DOF],
-        ) -> [T; DOF] {
-            #accel_body
-            #accel_value
-        }
-
         /// The discrete-time controller of controller.md §2–§4 and §6b (see the crate
         /// documentation for the discretisation, the start, the applied torque and faults).
         #[derive(Clone, Debug)]
@@ -287,18 +279,20 @@ pub fn controller(step: &Ir, accel: &Ir) -> TokenStream {
                 } else {
                     (mat_vec(&self.alpha_l, qd), mat_vec(&g.k2, qd))
                 };
-                // 1. Errors and reference signals (§2).
+                __dob_comment!("1. The errors z1, z2 and the reference signals q̇r, q̈r (controller.md §2).");
                 let z1 = zip_with(q, &reference.q, |a, b| a - b);
                 let velocity_error = zip_with(qd, &reference.qd, |a, b| a - b);
                 let lambda_z1 = mat_vec(&g.lambda, &z1);
                 let z2 = zip_with(&velocity_error, &lambda_z1, |a, b| a + b);
                 let qd_r = zip_with(&reference.qd, &lambda_z1, |a, b| a - b);
                 let qdd_r = zip_with(&reference.qdd, &mat_vec(&g.lambda, &velocity_error), |a, b| a - b);
-                // 2. Estimates (4), (5).
+                __dob_comment!("2. The estimates τ̂d = ζ − αL q̇ and η̂ = χ − K2 q̇ (controller.md eqs. (4), (5)).");
                 let tau_hat = zip_with(&zeta, &mat_vec(&self.alpha_l, qd), |a, b| a - b);
                 let eta_hat = zip_with(&chi, &mat_vec(&g.k2, qd), |a, b| a - b);
-                // 3. The control law (2), then saturation.
+                __dob_comment!("3. The control law (2), τ = M q̈r + C q̇r + G − K1 z2 + τ̂d, then the saturation; the closed forms of τ_ref = M q̈r + C q̇r + G and M z2 (controller.md eq. (4w)) in one pass.");
                 #torque_phase
+                __dob_comment!("τ_ref and M z2.");
+                #(#torque_provenance)*
                 let tau_ref: [T; DOF] = #tau_ref;
                 let mass_z2: [T; DOF] = #mass_z2;
                 let k1_z2 = mat_vec(&g.k1, &z2);
@@ -306,10 +300,12 @@ pub fn controller(step: &Ir, accel: &Ir) -> TokenStream {
                 let tau = zip_with(&commanded, &g.effort, |t, e| {
                     if t > e { e } else if t < -e { -e } else { t }
                 });
-                // 4. â (3) for the torque actually applied.
+                __dob_comment!("4. â = M⁻¹(τ − C q̇ − G − τ̂d) (controller.md eq. (3)) for the torque actually applied, reusing the subexpressions of step 3.");
                 #accel_phase
+                __dob_comment!("â.");
+                #accel_provenance
                 let a_hat: [T; DOF] = #a_hat;
-                // 5. One forward-Euler period of the observer.
+                __dob_comment!("5. One forward-Euler period of the observer (controller.md eqs. (4), (4w), (5) and §7).");
                 let coupling = g.gamma / g.alpha;
                 let weighted = match g.structure {
                     Structure::Paper => z2,
@@ -351,7 +347,9 @@ pub fn controller(step: &Ir, accel: &Ir) -> TokenStream {
                 if !finite(tau) {
                     return false;
                 }
-                let a_hat = model_acceleration(&last.q, &last.qd, tau, &last.tau_hat);
+                __dob_comment!("â of eq. (3) is the forward dynamics at the torque less the disturbance estimate.");
+                let applied = zip_with(tau, &last.tau_hat, |t, d| t - d);
+                let a_hat = forward_dynamics(&last.q, &last.qd, &applied);
                 let (zeta, chi) = self.advance(&last.zeta, &last.chi, &last.drift, &a_hat);
                 if !(finite(&zeta) && finite(&chi)) {
                     return false;
@@ -377,19 +375,14 @@ pub fn momentum_controller(step: &Ir) -> TokenStream {
             state_input(v)
         }
     };
-    let body = all_statements(step, &input);
-    let block = |symbol| {
-        let b = step
-            .block(Label::of(symbol))
-            .expect("the momentum step computes τ_ref, p, Cᵀq̇ and G");
-        block_value_with(step, b, &input)
-    };
-    let (tau_ref, momentum, coriolis_t, gravity) = (
-        block(TAU_REF),
-        block(MOMENTUM),
-        block(CORIOLIS_TRANSPOSE),
-        block(GRAVITY),
-    );
+    let mut lines = Lines::new(step, &input);
+    let body = lines.all();
+    let blocks = [TAU_REF, MOMENTUM, CORIOLIS_TRANSPOSE, GRAVITY].map(|symbol| {
+        step.block(Label::of(symbol))
+            .expect("the momentum step computes τ_ref, p, Cᵀq̇ and G")
+    });
+    let provenance = blocks.map(|b| lines.block_provenance(b));
+    let [tau_ref, momentum, coriolis_t, gravity] = blocks.map(|b| lines.block(b));
     let shared = shared_methods();
     quote! {
         /// The discrete-time controller of the momentum structure, controller.md §6c and §7:
@@ -454,43 +447,43 @@ pub fn momentum_controller(step: &Ir) -> TokenStream {
                     return self.fault();
                 }
                 let g = &self.gains;
-                // 1. Errors and reference signals (§2), Λ = diag(λ).
+                __dob_comment!("1. The errors z1, z2 and the reference signals q̇r, q̈r (controller.md §2), Λ = diag(λ).");
                 let z1 = zip_with(q, &reference.q, |a, b| a - b);
                 let velocity_error = zip_with(qd, &reference.qd, |a, b| a - b);
                 let lambda_z1 = scale(&g.lambda, &z1);
                 let z2 = zip_with(&velocity_error, &lambda_z1, |a, b| a + b);
                 let qd_r = zip_with(&reference.qd, &lambda_z1, |a, b| a - b);
                 let qdd_r = zip_with(&reference.qdd, &scale(&g.lambda, &velocity_error), |a, b| a - b);
-                // 2. The acceleration the law (2m) asks for: q̈r − k1 z2.
+                __dob_comment!("2. The acceleration the law (2m) asks for: q̈r − k1 z2 (controller.md §6c).");
                 let k1 = g.k1;
                 let acceleration = zip_with(&qdd_r, &z2, |a, z| a - k1 * z);
-                // 3. One pass of the closed forms: M(q̈r − k1 z2) + C q̇r + G, p = M q̇, Cᵀq̇, G.
+                __dob_comment!("3. One pass of the closed forms, sharing their subexpressions: τ_ref = M(q̈r − k1 z2) + C q̇r + G (the Slotine–Li pass of controller.md §3 at that acceleration, law (2m)), p = M q̇ (§6c), Cᵀq̇ (eq. (7)) and G.");
                 #body
+                __dob_comment!("τ_ref, p, Cᵀq̇ and G.");
+                #(#provenance)*
                 let tau_ref: [T; DOF] = #tau_ref;
                 let p: [T; DOF] = #momentum;
                 let coriolis_t: [T; DOF] = #coriolis_t;
                 let gravity_q: [T; DOF] = #gravity;
-                // 4. Estimates (4m): τ̂d = ζ − A p, η̂ = χ − B p, with A p and B p formed once;
-                // the start ζ = A p, χ = B p makes them exactly zero.
+                __dob_comment!("4. The estimates of (4m): τ̂d = ζ − A p, η̂ = χ − B p, with A p and B p formed once; the start ζ = A p, χ = B p makes them exactly zero.");
                 let a_p = scale(&g.a, &p);
                 let b_p = scale(&g.b, &p);
                 let (zeta, chi) = if self.started { (self.zeta, self.chi) } else { (a_p, b_p) };
                 let tau_hat = zip_with(&zeta, &a_p, |z, x| z - x);
                 let eta_hat = zip_with(&chi, &b_p, |c, x| c - x);
-                // 5. The law (2m), then saturation.
+                __dob_comment!("5. The law (2m), τ = τ_ref + τ̂d, then the saturation to the effort limits.");
                 let commanded = zip_with(&tau_ref, &tau_hat, |a, b| a + b);
                 let tau = zip_with(&commanded, &g.effort, |t, e| {
                     if t > e { e } else if t < -e { -e } else { t }
                 });
-                // 6. The momentum rate (7) for the torque actually applied, and one
-                // forward-Euler period of the observer (4m).
+                __dob_comment!("6. The momentum rate r = τ + Cᵀq̇ − G − τ̂d of eq. (7) for the torque actually applied, and one forward-Euler period of the observer (4m) (controller.md §7).");
                 let bias = zip_with(&coriolis_t, &gravity_q, |c, gr| c - gr);
                 let unforced = zip_with(&bias, &tau_hat, |b, d| b - d);
                 let rate = zip_with(&unforced, &tau, |u, t| u + t);
                 let coupling = self.coupling;
                 let drift = zip_with(&eta_hat, &z2, |e, z| e - z * coupling);
                 let (next_zeta, next_chi) = self.advance(&zeta, &chi, &drift, &rate);
-                // r needs no check of its own: χ⁺ = χ + h B r is finite only where r is.
+                __dob_comment!("r needs no check of its own: χ⁺ = χ + h B r is finite only where r is.");
                 if !(finite(&commanded) && finite(&next_zeta) && finite(&next_chi)) {
                     return self.fault();
                 }
@@ -560,6 +553,65 @@ fn shared_methods() -> TokenStream {
         /// Faulted steps so far.
         pub fn fault_count(&self) -> u32 {
             self.faults
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use dob_design::dynamics::symbols::{TAU, TAU_HAT};
+    use dob_design::dynamics::{ClosedForm, Quantity};
+    use dob_design::expr::{Op, Operand};
+    use dob_design::robot::{load_file, Selection};
+    use nalgebra::Vector3;
+    use std::path::Path;
+
+    /// `Controller::applied_torque` of the weighted and paper crates takes â(τ, τ̂d) of eq. (3)
+    /// from `forward_dynamics` at τ − τ̂d, which gives the bits of the step's â only if τ and
+    /// τ̂d enter â as τ_i − τ̂d_i and nowhere else: on every example robot (ABA and LᵀDL, a
+    /// mimic gripper, a prismatic chain), each operation that reads either reads exactly the
+    /// pair (τ_i, τ̂d_i).
+    #[test]
+    fn the_torque_and_the_estimate_enter_the_forward_dynamics_as_their_difference() {
+        let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/urdf");
+        for name in [
+            "planar_2link",
+            "scara",
+            "gripper_mimic",
+            "prismatic_chain",
+            "industrial_6dof",
+        ] {
+            let path = dir.join(format!("{name}.urdf"));
+            let robot = load_file(&path, &Selection::default()).expect("the example loads");
+            let closed = ClosedForm::derive(&robot, &Vector3::new(0.0, 0.0, -9.81));
+            let ir = closed.ir(&[Quantity::Accel]);
+            let input = |o: Operand| match o {
+                Operand::Input(i) => Some(ir.inputs()[i]),
+                _ => None,
+            };
+            let mut differences = 0;
+            for op in ir.ops() {
+                let forces: Vec<_> = op
+                    .operands()
+                    .filter_map(input)
+                    .filter(|v| v.symbol() == TAU || v.symbol() == TAU_HAT)
+                    .collect();
+                if forces.is_empty() {
+                    continue;
+                }
+                let is_difference = match *op {
+                    Op::Sub(a, b) => match (input(a), input(b)) {
+                        (Some(t), Some(d)) => {
+                            t.symbol() == TAU && d.symbol() == TAU_HAT && t.index() == d.index()
+                        }
+                        _ => false,
+                    },
+                    _ => false,
+                };
+                assert!(is_difference, "{name}: {op:?} reads {forces:?}");
+                differences += 1;
+            }
+            assert_eq!(differences, robot.dof(), "{name}: one τ_i − τ̂d_i per joint");
         }
     }
 }

@@ -3,9 +3,9 @@
 //! straight-line code of its closed form; for a momentum crate also p = M(q) q̇ and Cᵀ(q, q̇) q̇
 //! (controller.md §6c, eq. (7)).
 
-use super::straight_line::{all_statements, operand};
+use super::straight_line::{comment, Lines};
 use dob_design::dynamics::symbols::{Q, QD, QDD_R, QD_R, TAU, TAU_HAT, Z2};
-use dob_design::expr::{Block, Ir, Shape, Symbol, Var};
+use dob_design::expr::{Ir, Symbol, Var};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;
 
@@ -37,40 +37,10 @@ pub fn state_input(v: Var) -> TokenStream {
     quote!(#array[#i])
 }
 
-/// The value of a block as an array expression: `[[..]; n]` for matrices (both triangles of
-/// a symmetric block), `[..]` for vectors.
-pub fn block_value(ir: &Ir, block: &Block) -> TokenStream {
-    block_value_with(ir, block, &state_input)
-}
-
-/// [`block_value`] with the inputs named by `input`.
-pub fn block_value_with(ir: &Ir, block: &Block, input: &dyn Fn(Var) -> TokenStream) -> TokenStream {
-    let results = block.values(ir.results());
-    let entry = |k: usize| operand(ir, results[k], input);
-    match block.shape {
-        Shape::Vector(n) => {
-            let e = (0..n).map(entry);
-            quote!([#(#e),*])
-        }
-        Shape::Matrix { rows, cols } => {
-            let r = (0..rows).map(|i| {
-                let e = (0..cols).map(|j| entry(i * cols + j));
-                quote!([#(#e),*])
-            });
-            quote!([#(#r),*])
-        }
-        Shape::Symmetric(n) => {
-            let r = (0..n).map(|i| {
-                let e = (0..n).map(|j| entry(block.shape.position(i, j)));
-                quote!([#(#e),*])
-            });
-            quote!([#(#r),*])
-        }
-    }
-}
-
-/// A public function `name(args) -> ret` computing the single block of `ir`.
+/// A public function `name(args) -> ret` computing the single block of `ir`, `quantity`
+/// (its value's comment).
 pub fn function(
+    quantity: &str,
     doc: &str,
     name: &str,
     args: &[&str],
@@ -91,13 +61,18 @@ pub fn function(
         let a = Ident::new(&name, Span::call_site());
         quote!(#a: &[T; DOF])
     });
-    let body = all_statements(ir, &state_input);
-    let value = block_value(ir, &ir.blocks()[0]);
+    let mut lines = Lines::new(ir, &state_input);
+    let body = lines.all();
+    let provenance = lines.block_provenance(&ir.blocks()[0]);
+    let value = lines.block(&ir.blocks()[0]);
+    let value_comment = comment(&format!("{quantity}."));
     quote! {
         #[doc = #doc]
         pub fn #name<T: Real>(#(#params),*) -> #returns {
             #prelude
             #body
+            #value_comment
+            #provenance
             #value
         }
     }
@@ -111,6 +86,7 @@ pub fn functions(forms: &super::Forms) -> TokenStream {
     let zero_hat = quote!(let tau_hat = [T::from_f64(0.0); DOF];);
     let items = [
         function(
+            "M(q)",
             " M(q), symmetric positive definite (controller.md §1).",
             "mass_matrix",
             &["q"],
@@ -119,6 +95,7 @@ pub fn functions(forms: &super::Forms) -> TokenStream {
             none.clone(),
         ),
         function(
+            "C(q, q̇)",
             " C(q, q̇), the Christoffel factorisation: Ṁ − 2C is skew-symmetric (controller.md §1).",
             "coriolis_matrix",
             &["q", "qd"],
@@ -127,7 +104,8 @@ pub fn functions(forms: &super::Forms) -> TokenStream {
             none.clone(),
         ),
         function(
-            " G(q).",
+            "G(q)",
+            " G(q), the gravity torques (controller.md §1).",
             "gravity",
             &["q"],
             vector.clone(),
@@ -135,6 +113,7 @@ pub fn functions(forms: &super::Forms) -> TokenStream {
             none.clone(),
         ),
         function(
+            "τ_ref",
             " M(q) q̈r + C(q, q̇) q̇r + G(q), the Slotine–Li reference torque (controller.md §3).",
             "reference_torque",
             &["q", "qd", "qd_r", "qdd_r"],
@@ -143,7 +122,8 @@ pub fn functions(forms: &super::Forms) -> TokenStream {
             none,
         ),
         function(
-            " q̈ = M(q)⁻¹(τ − C(q, q̇) q̇ − G(q)).",
+            "q̈",
+            " q̈ = M(q)⁻¹(τ − C(q, q̇) q̇ − G(q)), the forward dynamics (â of controller.md eq. (3) at τ − τ̂d).",
             "forward_dynamics",
             &["q", "qd", "tau"],
             vector,
@@ -160,6 +140,7 @@ pub fn momentum_functions(forms: &super::Forms) -> TokenStream {
     let none = TokenStream::new();
     let items = [
         function(
+            "p",
             " p = M(q) q̇, the generalised momentum (controller.md §6c).",
             "momentum",
             &["q", "qd"],
@@ -168,6 +149,7 @@ pub fn momentum_functions(forms: &super::Forms) -> TokenStream {
             none.clone(),
         ),
         function(
+            "Cᵀq̇",
             " Cᵀ(q, q̇) q̇ = ∂T/∂q (T = ½ q̇ᵀ M q̇), of the momentum rate ṗ = τ + Cᵀq̇ − G − τd (controller.md eq. (7)).",
             "coriolis_transpose",
             &["q", "qd"],

@@ -103,10 +103,59 @@ pub fn float(x: f64) -> TokenStream {
     }
 }
 
-/// Formats a token stream as a Rust file, after checking that it parses.
+/// Formats a token stream as a Rust file, after checking that it parses; comment statements
+/// ([`straight_line::comment`]) become `//` lines, wrapped at [`COMMENT_WIDTH`] columns.
 pub fn format(tokens: TokenStream) -> Result<String, syn::Error> {
     let file: syn::File = syn::parse2(tokens)?;
-    Ok(prettyplease::unparse(&file))
+    let text = prettyplease::unparse(&file);
+    let mut out = String::with_capacity(text.len());
+    let mut lines = text.lines();
+    while let Some(line) = lines.next() {
+        let trimmed = line.trim_start();
+        let Some(rest) = trimmed.strip_prefix(straight_line::COMMENT_MARKER) else {
+            out.push_str(line);
+            out.push('\n');
+            continue;
+        };
+        // `marker("…");` on one line, or, when too long for one, `marker(`, the literal and
+        // `);` on lines of their own.
+        let literal = match rest.strip_prefix('(').and_then(|r| r.strip_suffix(");")) {
+            Some(literal) => literal.to_string(),
+            None => lines
+                .by_ref()
+                .take_while(|l| l.trim() != ");")
+                .map(str::trim)
+                .collect(),
+        };
+        let text = syn::parse_str::<syn::LitStr>(&literal)?.value();
+        let indent = &line[..line.len() - trimmed.len()];
+        let width = COMMENT_WIDTH.saturating_sub(indent.len() + 3).max(40);
+        for wrapped in wrap(&text, width) {
+            out.push_str(&format!("{indent}// {wrapped}\n"));
+        }
+    }
+    Ok(out)
+}
+
+/// The width of the emitted comments, indentation included (prettyplease's line width).
+const COMMENT_WIDTH: usize = 100;
+
+/// `text` in lines of at most `width` characters, broken between words (a longer word has a
+/// line of its own).
+pub fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for word in text.split_whitespace() {
+        if !line.is_empty() && line.chars().count() + 1 + word.chars().count() > width {
+            lines.push(std::mem::take(&mut line));
+        }
+        if !line.is_empty() {
+            line.push(' ');
+        }
+        line.push_str(word);
+    }
+    lines.push(line);
+    lines
 }
 
 /// The `Real` trait and its two implementations.
@@ -263,7 +312,7 @@ pub fn library(
     };
     let preamble = preamble(spec, forms, false);
     let items = controller::items();
-    let controller = controller::controller(&forms.step, &forms.accel);
+    let controller = controller::controller(&forms.step);
     let body = quote! {
         #preamble
 

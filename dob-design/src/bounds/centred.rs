@@ -269,6 +269,8 @@ mod tests {
     }
 
     proptest! {
+        #![proptest_config(crate::proptest_config())]
+
         /// Containment: every sampled value of f over the box lies in the centred range.
         #[test]
         fn centred_range_contains_sampled_values((cx, cy, wx, wy) in boxes(), t in prop::collection::vec((0.0..=1.0f64, 0.0..=1.0f64), 16)) {

@@ -44,6 +44,7 @@ pub fn accelerations(
     let mut inertia: Vec<ArticulatedInertia> = Vec::with_capacity(n);
     let mut bias: Vec<Force> = Vec::with_capacity(n);
     for (i, body) in tree.bodies.iter().enumerate() {
+        g.push_section(format!("pass 1, link `{}`: v, c and p^A", body.link));
         let parent_v = body.parent.map_or(base_v, |p| v[p]);
         let s_qd = tree.subspace(g, i).scale(g, qd[coords[i]]);
         let vi = body.transform.apply_motion(g, &parent_v).add(g, &s_qd);
@@ -52,12 +53,17 @@ pub fn accelerations(
         bias.push(vi.cross_force(g, &momentum));
         inertia.push(ArticulatedInertia::from_rigid(g, &body.inertia));
         v.push(vi);
+        g.pop_section();
     }
     // Per body: U D⁻¹ and D⁻¹ u, all that pass 3 needs.
     let zero = g.zero();
     let mut w = vec![Force::zero(g); n];
     let mut u_d = vec![zero; n];
     for i in (0..n).rev() {
+        g.push_section(format!(
+            "pass 2, joint `{}`: U, D⁻¹, u, and I^a, p^a on its parent",
+            tree.bodies[i].joint
+        ));
         let s = tree.subspace(g, i);
         let big_u = inertia[i].apply(g, &s);
         let d = s.dot_force(g, &big_u);
@@ -91,6 +97,7 @@ pub fn accelerations(
             let moved = x.apply_force_back(g, &joint_bias);
             bias[p] = bias[p].add(g, &moved);
         }
+        g.pop_section();
     }
     let base_a = Motion {
         ang: base_v.ang,
@@ -99,12 +106,14 @@ pub fn accelerations(
     let mut a: Vec<Motion> = Vec::with_capacity(n);
     let mut qdd = vec![zero; n];
     for (i, body) in tree.bodies.iter().enumerate() {
+        g.push_section(format!("pass 3, joint `{}`: q̈ and a", body.joint));
         let parent_a = body.parent.map_or(base_a, |p| a[p]);
         let a_prime = body.transform.apply_motion(g, &parent_a).add(g, &c[i]);
         let wa = a_prime.dot_force(g, &w[i]);
         qdd[coords[i]] = g.sub(u_d[i], wa);
         let s_qdd = tree.subspace(g, i).scale(g, qdd[coords[i]]);
         a.push(a_prime.add(g, &s_qdd));
+        g.pop_section();
     }
     Some(qdd)
 }

@@ -12,13 +12,19 @@ pub fn mass_matrix(g: &mut Graph, tree: &TreeModel) -> Vec<Vec<Id>> {
     let mut composite: Vec<_> = tree.bodies.iter().map(|b| b.inertia).collect();
     for i in (0..n).rev() {
         if let Some(p) = tree.bodies[i].parent {
+            g.push_section(format!(
+                "the composite inertia of link `{}` in its parent's frame",
+                tree.bodies[i].link
+            ));
             let moved = tree.bodies[i].transform.inertia_back(g, &composite[i]);
             composite[p] = composite[p].add(g, &moved);
+            g.pop_section();
         }
     }
     // Body-coordinate M: entries only between a body and its ancestors.
     let mut body_m = vec![vec![g.zero(); n]; n];
     for i in 0..n {
+        g.push_section(format!("the column of joint `{}`", tree.bodies[i].joint));
         let s = tree.subspace(g, i);
         let mut force = composite[i].apply(g, &s);
         body_m[i][i] = s.dot_force(g, &force);
@@ -30,6 +36,7 @@ pub fn mass_matrix(g: &mut Graph, tree: &TreeModel) -> Vec<Vec<Id>> {
             body_m[i][j] = sj.dot_force(g, &force);
             body_m[j][i] = body_m[i][j];
         }
+        g.pop_section();
     }
     reduce_matrix(g, tree, &body_m)
 }

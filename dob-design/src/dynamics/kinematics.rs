@@ -10,6 +10,9 @@ use nalgebra::{Matrix3, Vector3};
 
 /// One body of the tree in graph form.
 pub struct BodyModel {
+    /// The URDF link and the joint that moves it (the names of the derivation's sections).
+    pub link: String,
+    pub joint: String,
     pub parent: Option<usize>,
     pub kind: JointKind,
     pub coord: Coord,
@@ -33,24 +36,31 @@ impl TreeModel {
             .bodies
             .iter()
             .map(|body| {
+                g.push_section(format!(
+                    "joint `{}`: the transform from link `{}`'s parent",
+                    body.joint, body.link
+                ));
                 let axis = constants::axis(&body.axis, unit_snap);
                 let q = body_coordinate(g, body.coord, Q);
                 let transform = joint_transform(
                     g,
                     &constants::rotation(&body.origin.rotation, unit_snap),
                     &constants::position(&body.origin.translation, unit_snap),
-                    body.kind,
+                    body,
                     &axis,
                     q,
                     unit_snap,
                 );
+                g.pop_section();
                 BodyModel {
+                    link: body.link.clone(),
+                    joint: body.joint.clone(),
                     parent: body.parent,
                     kind: body.kind,
                     coord: body.coord,
                     axis,
                     transform,
-                    inertia: rigid_inertia(g, &body.inertia, unit_snap),
+                    inertia: rigid_inertia(g, &body.inertia, unit_snap, &body.link),
                 }
             })
             .collect();
@@ -106,6 +116,7 @@ impl TreeModel {
 
     /// Projects body-joint forces onto the independent coordinates (the map Sᵀ).
     pub fn reduce(&self, g: &mut Graph, body_forces: &[Id]) -> Vec<Id> {
+        g.push_section("the forces of the independent coordinates (mimic bodies summed in)");
         let mut terms: Vec<Vec<Id>> = vec![Vec::new(); self.dof];
         for (i, (body, &f)) in self.bodies.iter().zip(body_forces).enumerate() {
             let k = match body.coord {
@@ -115,7 +126,9 @@ impl TreeModel {
             let s = g.constant(self.coupling(i, k));
             terms[k].push(g.mul(s, f));
         }
-        terms.iter().map(|t| g.sum(t)).collect()
+        let forces = terms.iter().map(|t| g.sum(t)).collect();
+        g.pop_section();
+        forces
     }
 }
 
@@ -138,6 +151,9 @@ fn body_coordinate(g: &mut Graph, coord: Coord, symbol: Symbol) -> Id {
     }
 }
 
+/// The names of the coordinate axes, by index.
+const AXES: [&str; 3] = ["x", "y", "z"];
+
 pub fn constant_vec(g: &mut Graph, v: &Vector3<f64>) -> Vec3 {
     [g.constant(v.x), g.constant(v.y), g.constant(v.z)]
 }
@@ -158,18 +174,24 @@ fn joint_transform(
     g: &mut Graph,
     r0: &Matrix3<f64>,
     p0: &Vector3<f64>,
-    kind: JointKind,
+    body: &crate::robot::Body,
     axis: &Vector3<f64>,
     q: Id,
     unit_snap: f64,
 ) -> Transform {
+    let joint = &body.joint;
     let r0t = constant_mat(g, &r0.transpose());
-    match kind {
+    // The origin's offset, as the URDF gives it (fixed joints above merged in).
+    let offset = |g: &mut Graph, i: usize| {
+        let origin = format!("the {} offset of joint `{joint}`'s origin", AXES[i]);
+        g.named_constant(p0[i], origin)
+    };
+    match body.kind {
         JointKind::Revolute { .. } => {
             let rot = axis_rotation(g, axis, q);
             Transform {
                 e: mat_mul(g, &transpose(&rot), &r0t),
-                r: constant_vec(g, p0),
+                r: std::array::from_fn(|i| offset(g, i)),
             }
         }
         JointKind::Prismatic => {
@@ -177,7 +199,7 @@ fn joint_transform(
             let r = std::array::from_fn(|i| {
                 let d = g.constant(dir[i]);
                 let dq = g.mul(d, q);
-                let p = g.constant(p0[i]);
+                let p = offset(g, i);
                 g.add(p, dq)
             });
             Transform { e: r0t, r }
@@ -217,16 +239,37 @@ fn axis_rotation(g: &mut Graph, a: &Vector3<f64>, q: Id) -> Mat3 {
 }
 
 /// The body's inertia about its frame origin: Ī = Ī_c + m(\[c\]ᵀ\[c\]) = Ī_c + m(|c|² 1 − c cᵀ).
-fn rigid_inertia(g: &mut Graph, inertia: &crate::robot::Inertia, tol: f64) -> RigidInertia {
+fn rigid_inertia(
+    g: &mut Graph,
+    inertia: &crate::robot::Inertia,
+    tol: f64,
+    link: &str,
+) -> RigidInertia {
     let com = constants::position(&inertia.com, tol);
     let m = inertia.mass;
     let about_origin = inertia.inertia_com
         + (Matrix3::identity() * com.norm_squared() - com * com.transpose()) * m;
     let about_origin = constants::inertia(&about_origin, tol);
-    let full = constant_mat(g, &about_origin);
+    let full: Mat3 = std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            let origin = format!(
+                "the rotational inertia of link `{link}` about its frame's origin, i{}{}",
+                AXES[i.min(j)],
+                AXES[i.max(j)]
+            );
+            g.named_constant(about_origin[(i, j)], origin)
+        })
+    });
+    let moment = com * m;
     RigidInertia {
-        mass: g.constant(m),
-        moment: constant_vec(g, &(com * m)),
+        mass: g.named_constant(m, format!("the mass of link `{link}`")),
+        moment: std::array::from_fn(|i| {
+            let origin = format!(
+                "the mass of link `{link}` times its centre of mass's {} offset",
+                AXES[i]
+            );
+            g.named_constant(moment[i], origin)
+        }),
         rot: Sym3::from_full(&full),
     }
 }

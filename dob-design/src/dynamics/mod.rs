@@ -178,7 +178,12 @@ impl ClosedForm {
         let gravity = constant_vec(&mut g, gravity);
         let no_gravity = [g.zero(); 3];
 
-        let mass = crba::mass_matrix(&mut g, &tree);
+        let mass = in_section(&mut g, "M(q) by the composite-rigid-body algorithm", |g| {
+            crba::mass_matrix(g, &tree)
+        });
+        // The Newton–Euler passes share their nodes (the velocities above all), and a node keeps
+        // the section of the pass that made it first: the first pass's sections name the pass
+        // and the body only; each later pass names its quantity too.
         let tau_ref = reference_torques(
             &mut g,
             &tree,
@@ -189,6 +194,7 @@ impl ClosedForm {
                 gravity,
             },
         );
+        g.push_section("G(q), the pass at rest (controller.md §1)");
         let gravity_torques = reference_torques(
             &mut g,
             &tree,
@@ -199,11 +205,16 @@ impl ClosedForm {
                 gravity,
             },
         );
+        g.pop_section();
         let columns: Vec<Vec<Id>> = (0..n)
             .map(|j| {
                 let mut unit = zeros.clone();
                 unit[j] = g.one();
-                reference_torques(
+                g.push_section(format!(
+                    "column `{}` of C(q, q̇), the pass at q̇r = e_j (controller.md §1)",
+                    robot.joints[j].name
+                ));
+                let column = reference_torques(
                     &mut g,
                     &tree,
                     &PassInputs {
@@ -212,12 +223,15 @@ impl ClosedForm {
                         qddr: &zeros,
                         gravity: no_gravity,
                     },
-                )
+                );
+                g.pop_section();
+                column
             })
             .collect();
         let coriolis = (0..n)
             .map(|i| (0..n).map(|j| columns[j][i]).collect())
             .collect();
+        g.push_section("C q̇ + G, the pass at q̇r = q̇");
         let bias = reference_torques(
             &mut g,
             &tree,
@@ -228,12 +242,22 @@ impl ClosedForm {
                 gravity,
             },
         );
+        g.pop_section();
+        g.push_section("â = M⁻¹(τ − τ̂d − C q̇ − G) (controller.md eq. (3))");
         let applied: Vec<Id> = (0..n).map(|i| g.sub(tau[i], tau_hat[i])).collect();
-        let rhs: Vec<Id> = (0..n).map(|i| g.sub(applied[i], bias[i])).collect();
-        let accel_ltdl = accel::solve(&mut g, &mass, &rhs);
-        let accel_aba = aba::accelerations(&mut g, &tree, &qd, &applied, &gravity);
-        let by_mass = momentum::by_mass(&mut g, &mass, &qd);
-        let by_pass = momentum::by_pass(&mut g, &tree, &qd);
+        let accel_ltdl = in_section(&mut g, "LᵀDL of M", |g| {
+            let rhs: Vec<Id> = (0..n).map(|i| g.sub(applied[i], bias[i])).collect();
+            accel::solve(g, &mass, &rhs)
+        });
+        let accel_aba = in_section(&mut g, "articulated-body algorithm", |g| {
+            aba::accelerations(g, &tree, &qd, &applied, &gravity)
+        });
+        g.pop_section();
+        let momenta = "the momentum p and Cᵀq̇ (controller.md §6c, eq. (7))";
+        let by_mass = in_section(&mut g, format!("{momenta} from M"), |g| {
+            momentum::by_mass(g, &mass, &qd)
+        });
+        let by_pass = in_section(&mut g, momenta, |g| momentum::by_pass(g, &tree, &qd));
         let momentum = [by_mass.momentum, by_pass.momentum];
         let coriolis_transpose = [by_mass.coriolis_transpose, by_pass.coriolis_transpose];
         let momentum_method = cheaper(&g, Quantity::Momentum, &momentum);
@@ -274,7 +298,12 @@ impl ClosedForm {
     pub fn mass_times_z2(&mut self) -> Vec<Id> {
         let n = self.dof;
         let z: Vec<Id> = (0..n).map(|j| self.graph.var(symbols::Z2.at(j))).collect();
-        (0..n).map(|i| self.graph.dot(&self.mass[i], &z)).collect()
+        let mass = &self.mass;
+        in_section(
+            &mut self.graph,
+            "M(q) z2 of the weighted observer (controller.md eq. (4w))",
+            |g| (0..n).map(|i| g.dot(&mass[i], &z)).collect(),
+        )
     }
 
     /// M⁻¹ (both triangles, the same nodes), by the LᵀDL factorisation of M that â uses, with
@@ -364,6 +393,14 @@ impl ClosedForm {
         let outputs: Vec<Output> = quantities.iter().map(|&q| self.output(q)).collect();
         Ir::lower(&self.graph, &outputs)
     }
+}
+
+/// `build`'s result, its new nodes in the graph's section `name` (inside the open ones).
+fn in_section<T>(g: &mut Graph, name: impl Into<String>, build: impl FnOnce(&mut Graph) -> T) -> T {
+    g.push_section(name);
+    let built = build(g);
+    g.pop_section();
+    built
 }
 
 /// The operation count of the vector `nodes` lowered alone as `quantity` (shared

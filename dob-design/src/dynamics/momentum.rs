@@ -45,7 +45,10 @@ pub struct Momenta {
 /// p = M q̇ and Cᵀ q̇ = ∂(½ q̇ᵀ M q̇)/∂q from the closed-form `mass` (both triangles).
 pub fn by_mass(g: &mut Graph, mass: &[Vec<Id>], qd: &[Id]) -> Momenta {
     let n = qd.len();
+    g.push_section("p = M q̇");
     let momentum = (0..n).map(|i| g.dot(&mass[i], qd)).collect();
+    g.pop_section();
+    g.push_section("T = ½ q̇ᵀ M q̇ and Cᵀq̇ = ∂T/∂q");
     let half = g.constant(0.5);
     let rows: Vec<Id> = (0..n)
         .map(|i| {
@@ -58,6 +61,7 @@ pub fn by_mass(g: &mut Graph, mass: &[Vec<Id>], qd: &[Id]) -> Momenta {
         .collect();
     let energy = g.sum(&rows);
     let coriolis_transpose = (0..n).map(|k| g.derivative(energy, Q.at(k))).collect();
+    g.pop_section();
     Momenta {
         momentum,
         coriolis_transpose,
@@ -71,6 +75,10 @@ pub fn by_pass(g: &mut Graph, tree: &TreeModel, qd: &[Id]) -> Momenta {
     let mut v: Vec<Motion> = Vec::with_capacity(n);
     let mut h: Vec<Force> = Vec::with_capacity(n);
     for (i, body) in tree.bodies.iter().enumerate() {
+        g.push_section(format!(
+            "velocity pass, link `{}`: v and h = I v",
+            body.link
+        ));
         let s = tree.subspace(g, i);
         let joint = s.scale(g, rates[i]);
         let vi = match body.parent {
@@ -79,10 +87,15 @@ pub fn by_pass(g: &mut Graph, tree: &TreeModel, qd: &[Id]) -> Momenta {
         };
         h.push(body.inertia.apply(g, &vi));
         v.push(vi);
+        g.pop_section();
     }
     let mut momentum = vec![g.zero(); n];
     let mut coriolis_transpose = vec![g.zero(); n];
     for i in (0..n).rev() {
+        g.push_section(format!(
+            "momentum pass, joint `{}`: p_i, (Cᵀq̇)_i and the subtree's momentum",
+            tree.bodies[i].joint
+        ));
         let s = tree.subspace(g, i);
         momentum[i] = s.dot_force(g, &h[i]);
         let v_cross_s = v[i].cross_motion(g, &s);
@@ -91,6 +104,7 @@ pub fn by_pass(g: &mut Graph, tree: &TreeModel, qd: &[Id]) -> Momenta {
             let back = tree.bodies[i].transform.apply_force_back(g, &h[i]);
             h[p] = h[p].add(g, &back);
         }
+        g.pop_section();
     }
     Momenta {
         momentum: tree.reduce(g, &momentum),

@@ -53,6 +53,10 @@ pub fn reference_torques(g: &mut Graph, tree: &TreeModel, inputs: &PassInputs) -
     let mut ar: Vec<Motion> = Vec::with_capacity(n);
     let mut f: Vec<Force> = Vec::with_capacity(n);
     for (i, body) in tree.bodies.iter().enumerate() {
+        g.push_section(format!(
+            "Newton–Euler forward pass (controller.md §3), link `{}`: v, vr, ar and the body force",
+            body.link
+        ));
         let (pv, pvr, par) = match body.parent {
             Some(p) => (v[p], vr[p], ar[p]),
             None => (base_v, base_v, base_a),
@@ -73,15 +77,21 @@ pub fn reference_torques(g: &mut Graph, tree: &TreeModel, inputs: &PassInputs) -
         v.push(vi);
         vr.push(vri);
         ar.push(ari);
+        g.pop_section();
     }
     let mut tau_bodies = vec![g.zero(); n];
     for i in (0..n).rev() {
+        g.push_section(format!(
+            "Newton–Euler backward pass, joint `{}`: its torque and the force on its parent",
+            tree.bodies[i].joint
+        ));
         let s = tree.subspace(g, i);
         tau_bodies[i] = s.dot_force(g, &f[i]);
         if let Some(p) = tree.bodies[i].parent {
             let back = tree.bodies[i].transform.apply_force_back(g, &f[i]);
             f[p] = f[p].add(g, &back);
         }
+        g.pop_section();
     }
     tree.reduce(g, &tau_bodies)
 }

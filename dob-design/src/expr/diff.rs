@@ -110,6 +110,8 @@ mod tests {
     use proptest::prelude::*;
 
     proptest! {
+        #![proptest_config(crate::proptest_config())]
+
         /// ∂f/∂v against a central finite difference of the directly evaluated graph.
         #[test]
         fn derivative_matches_central_differences(

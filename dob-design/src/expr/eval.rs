@@ -103,6 +103,8 @@ mod tests {
     use proptest::prelude::*;
 
     proptest! {
+        #![proptest_config(crate::proptest_config())]
+
         /// f64 evaluation (the generic evaluator and the compiled program) equals direct
         /// recursive evaluation of the graph, bit for bit: all perform the same operations.
         #[test]

@@ -29,9 +29,24 @@
 //!
 //! Products of sums are never expanded: expressions stay linear in the size of the traced
 //! algorithm. Division and square root appear only where the caller asks for them.
+//!
+//! # Sections
+//! The derivation names what it is computing ([`Graph::push_section`]: "link arm2" inside
+//! "the forward pass" inside "τ_ref = M q̈r + C q̇r + G"), and every node records the section
+//! that created it. A node met again by hash-consing keeps its first section: the
+//! value it names is the same wherever it is reused. Lowering carries the sections to the
+//! operations ([`super::Ir::section`]), so that emitted code can say what each run of
+//! statements computes.
+//!
+//! # Provenance of constants
+//! A constant the derivation takes from the robot's file is made by [`Graph::named_constant`],
+//! which records where it comes from ("the mass of link `arm2`"). Constants are shared by
+//! value, so the same node may also stand for a number of the algorithm (a ½, a folded
+//! product): such a constant has no provenance ([`Graph::provenance`]), and one that does names
+//! every place it comes from and nothing else.
 
 use super::var::Var;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// Index of a node; children always have smaller ids than their parents (so node order is
 /// topological).
@@ -79,6 +94,19 @@ pub enum Node {
 pub struct Graph {
     nodes: Vec<Node>,
     index: HashMap<Node, Id>,
+    /// The section each node was created in, by node index (module documentation).
+    created_in: Vec<Option<u32>>,
+    /// The distinct section names, by number.
+    section_names: Vec<String>,
+    section_numbers: HashMap<String, u32>,
+    /// The open sections, outermost first.
+    open: Vec<String>,
+    /// The number of the innermost open section's full name.
+    current: Option<u32>,
+    /// Where each named constant comes from (module documentation).
+    origins: HashMap<Id, Vec<String>>,
+    /// The constants also made without a name, or by folding.
+    unnamed: HashSet<Id>,
 }
 
 impl Default for Graph {
@@ -102,9 +130,16 @@ impl Graph {
         let mut g = Graph {
             nodes: Vec::new(),
             index: HashMap::new(),
+            created_in: Vec::new(),
+            section_names: Vec::new(),
+            section_numbers: HashMap::new(),
+            open: Vec::new(),
+            current: None,
+            origins: HashMap::new(),
+            unnamed: HashSet::new(),
         };
-        g.intern(Node::Const(const_bits(0.0)));
-        g.intern(Node::Const(const_bits(1.0)));
+        g.constant(0.0);
+        g.constant(1.0);
         g
     }
 
@@ -114,8 +149,49 @@ impl Graph {
         }
         let id = Id::from_index(self.nodes.len());
         self.nodes.push(node);
+        self.created_in.push(self.current);
         self.index.insert(node, id);
         id
+    }
+
+    /// Opens a section inside the open ones: the nodes created until the matching
+    /// [`Graph::pop_section`] record it, named by the open sections' names from the outermost
+    /// in, joined by ", " ("τ_ref = M q̈r + C q̇r + G, the forward pass, link arm2").
+    pub fn push_section(&mut self, name: impl Into<String>) {
+        self.open.push(name.into());
+        self.current = Some(self.current_number());
+    }
+
+    /// Closes the innermost open section.
+    ///
+    /// # Panics
+    /// If no section is open (a bug of the caller).
+    pub fn pop_section(&mut self) {
+        self.open.pop().expect("a section to close");
+        self.current = (!self.open.is_empty()).then(|| self.current_number());
+    }
+
+    /// The number of the open sections' full name, interned.
+    fn current_number(&mut self) -> u32 {
+        let name = self
+            .open
+            .iter()
+            .map(String::as_str)
+            .collect::<Vec<_>>()
+            .join(", ");
+        if let Some(&k) = self.section_numbers.get(&name) {
+            return k;
+        }
+        let k = u32::try_from(self.section_names.len()).expect("fewer than 2^32 sections");
+        self.section_names.push(name.clone());
+        self.section_numbers.insert(name, k);
+        k
+    }
+
+    /// The name of the section that created node `id` (none for the nodes created outside
+    /// every section).
+    pub fn section(&self, id: Id) -> Option<&str> {
+        self.created_in[id.index()].map(|k| self.section_names[k as usize].as_str())
     }
 
     /// The constant `x`.
@@ -125,7 +201,34 @@ impl Graph {
     /// are validated when loading; folding never produces non-finite constants).
     pub fn constant(&mut self, x: f64) -> Id {
         assert!(x.is_finite(), "non-finite constant {x} in an expression");
-        self.intern(Node::Const(const_bits(x)))
+        let id = self.intern(Node::Const(const_bits(x)));
+        self.unnamed.insert(id);
+        id
+    }
+
+    /// The constant `x`, a number of the robot's file: `origin` says which ("the mass of link
+    /// `arm2`"; module documentation).
+    ///
+    /// # Panics
+    /// If `x` is not finite, as [`Graph::constant`].
+    pub fn named_constant(&mut self, x: f64, origin: impl Into<String>) -> Id {
+        assert!(x.is_finite(), "non-finite constant {x} in an expression");
+        let id = self.intern(Node::Const(const_bits(x)));
+        let origin = origin.into();
+        let origins = self.origins.entry(id).or_default();
+        if !origins.contains(&origin) {
+            origins.push(origin);
+        }
+        id
+    }
+
+    /// Where the constant `id` comes from, when every use of it is a number of the robot's
+    /// file: its origins joined by "; " (module documentation).
+    pub fn provenance(&self, id: Id) -> Option<String> {
+        if self.unnamed.contains(&id) {
+            return None;
+        }
+        self.origins.get(&id).map(|o| o.join("; "))
     }
 
     /// `Some(constant(x))` when `x` is finite: the guard of every constant fold.
@@ -430,6 +533,69 @@ mod tests {
 
     fn xyz(g: &mut Graph) -> (Id, Id, Id) {
         (g.var(Q.at(0)), g.var(Q.at(1)), g.var(QD.at(0)))
+    }
+
+    /// Sections nest outermost first; a node met again keeps the section that made it; a
+    /// node made outside every section has none.
+    #[test]
+    fn nodes_record_the_section_that_made_them() {
+        let mut g = Graph::new();
+        let (x, y, _) = xyz(&mut g);
+        g.push_section("M(q)");
+        g.push_section("link `a`");
+        let s = g.sin(x);
+        g.pop_section();
+        let xy = g.mul(x, y);
+        g.pop_section();
+        g.push_section("τ_ref");
+        let again = g.sin(x);
+        let sum = g.add(again, xy);
+        g.pop_section();
+        let outside = g.add(sum, x);
+        assert_eq!(again, s);
+        assert_eq!(g.section(s), Some("M(q), link `a`"));
+        assert_eq!(g.section(xy), Some("M(q)"));
+        assert_eq!(g.section(sum), Some("τ_ref"));
+        assert_eq!(g.section(outside), None);
+        let ir = super::super::testing::vector_ir(&g, &[outside]);
+        let sections: Vec<Option<&str>> = (0..ir.ops().len()).map(|k| ir.section(k)).collect();
+        assert_eq!(
+            sections,
+            [Some("M(q), link `a`"), Some("M(q)"), Some("τ_ref"), None]
+        );
+    }
+
+    /// A constant has a provenance only while every request for it named one: its names
+    /// joined, each once; the same value asked for without a name, or made by folding, has
+    /// none.
+    #[test]
+    fn a_constant_has_a_provenance_only_when_every_use_is_named() {
+        let mut g = Graph::new();
+        let m = g.named_constant(3.0, "the mass of link `a`");
+        g.named_constant(3.0, "the mass of link `b`");
+        g.named_constant(3.0, "the mass of link `a`");
+        assert_eq!(
+            g.provenance(m),
+            Some("the mass of link `a`; the mass of link `b`".to_string())
+        );
+        let h = g.named_constant(0.25, "an offset");
+        let two = g.constant(2.0);
+        let folded = g.mul(two, h);
+        assert_eq!(g.as_const(folded), Some(0.5));
+        assert_eq!(g.provenance(folded), None);
+        let half = g.named_constant(0.5, "another offset");
+        assert_eq!(half, folded);
+        assert_eq!(g.provenance(half), None, "0.5 is also the algorithm's");
+        let one = g.named_constant(1.0, "a unit mass");
+        assert_eq!(g.provenance(one), None, "1 is pre-interned, unnamed");
+        let x = g.var(Q.at(0));
+        let mx = g.mul(m, x);
+        let ir = super::super::testing::vector_ir(&g, &[mx]);
+        assert_eq!(
+            ir.provenance(3.0),
+            Some("the mass of link `a`; the mass of link `b`")
+        );
+        assert_eq!(ir.provenance(0.25), None, "not an operand of the form");
     }
 
     #[test]

@@ -343,6 +343,8 @@ mod tests {
     }
 
     proptest! {
+        #![proptest_config(crate::proptest_config())]
+
         #[test]
         fn unary_ops_contain_their_samples((x, xs) in interval()) {
             for (name, iop, fop) in unary_cases() {

@@ -12,6 +12,7 @@
 use super::ops::{Op, Operand};
 use super::var::{Symbol, Var};
 use nalgebra::{DMatrix, DVector, Scalar};
+use std::collections::HashMap;
 
 /// What a block of outputs holds: a quantity, or one of its partial derivatives
 /// (`∂M/∂q_3` is `Label { symbol: M, wrt: Derivative::First(q_3) }`).
@@ -197,6 +198,11 @@ pub struct Ir {
     pub(super) ops: Vec<Op>,
     pub(super) results: Vec<Operand>,
     pub(super) blocks: Vec<Block>,
+    /// The section of each operation, as a number into `section_names`.
+    pub(super) sections: Vec<Option<u32>>,
+    pub(super) section_names: Vec<String>,
+    /// Where the constants of the robot's file among the operands come from, by their bits.
+    pub(super) provenance: HashMap<u64, String>,
 }
 
 impl Ir {
@@ -218,6 +224,23 @@ impl Ir {
     /// The blocks, in the order they were requested.
     pub fn blocks(&self) -> &[Block] {
         &self.blocks
+    }
+
+    /// The name of the derivation's section that created operation `k` (see
+    /// [`Graph`](super::Graph)'s sections), if any.
+    pub fn section(&self, k: usize) -> Option<&str> {
+        self.sections[k].map(|s| self.section_names[s as usize].as_str())
+    }
+
+    /// Where the constant `c` among the operands comes from, when it is a number of the robot's
+    /// file and nothing else ([`Graph::provenance`](super::Graph::provenance)).
+    pub fn provenance(&self, c: f64) -> Option<&str> {
+        let bits = if c == 0.0 {
+            0.0f64.to_bits()
+        } else {
+            c.to_bits()
+        };
+        self.provenance.get(&bits).map(String::as_str)
     }
 
     /// The block with this label.
@@ -257,6 +280,8 @@ mod tests {
     use proptest::prelude::*;
 
     proptest! {
+        #![proptest_config(crate::proptest_config())]
+
         /// With q̇ late: every operation that reads q̇ is flagged, so is every one that reads a
         /// flagged temporary, and the unflagged ones compute the same bits whatever q̇ is.
         #[test]

@@ -84,6 +84,10 @@ impl Ir {
         inputs.sort();
         let slot: HashMap<Var, usize> = inputs.iter().enumerate().map(|(i, &v)| (v, i)).collect();
         let mut ops = Vec::new();
+        let mut sections: Vec<Option<u32>> = Vec::new();
+        let mut section_names: Vec<String> = Vec::new();
+        let mut section_numbers: HashMap<&str, u32> = HashMap::new();
+        let mut provenance: HashMap<u64, String> = HashMap::new();
         let mut operand: Vec<Option<Operand>> = vec![None; top];
         for i in (0..top).filter(|&i| needed[i]) {
             let o = |id: Id| operand[id.index()].expect("children are lowered before parents");
@@ -92,6 +96,9 @@ impl Ir {
                 Lowered::Node(node) => match node {
                     Node::Const(bits) => {
                         operand[i] = Some(Operand::Const(f64::from_bits(bits)));
+                        if let Some(origin) = graph.provenance(Id::from_index(i)) {
+                            provenance.insert(bits, origin);
+                        }
                         continue;
                     }
                     Node::Var(v) => {
@@ -109,6 +116,12 @@ impl Ir {
             };
             operand[i] = Some(Operand::Temp(ops.len()));
             ops.push(op);
+            sections.push(graph.section(Id::from_index(i)).map(|name| {
+                *section_numbers.entry(name).or_insert_with(|| {
+                    section_names.push(name.to_string());
+                    (section_names.len() - 1) as u32
+                })
+            }));
         }
         let results: Vec<Operand> = roots
             .iter()
@@ -132,6 +145,9 @@ impl Ir {
             ops,
             results,
             blocks,
+            sections,
+            section_names,
+            provenance,
         }
     }
 }

@@ -517,6 +517,8 @@ mod tests {
     }
 
     proptest! {
+        #![proptest_config(crate::proptest_config())]
+
         /// The printed text, read back by an independent parser, evaluates to the tape's values:
         /// the parentheses are right and every intermediate is defined before use.
         #[test]

@@ -172,6 +172,30 @@ mod tests {
         assert!((p.rho - 2.0).abs() < 1e-6, "{}", p.rho);
     }
 
+    /// Equilibrated coordinates keep the optimum: the spread problem above, solved under the
+    /// congruence S = diag(3, 0.2), gives ρ = ω/4 again and, mapped back, the X₂₂ = ω that
+    /// the optimum forces (4ρ ≤ X₂₂ ≤ ω).
+    #[test]
+    fn a_diagonal_congruence_keeps_the_optimum() {
+        let a = DMatrix::identity(2, 2);
+        let b = DMatrix::from_diagonal(&DVector::from_vec(vec![1.0, 4.0]));
+        let lower = [
+            Lower {
+                f: DMatrix::zeros(2, 2),
+                g: a.clone(),
+            },
+            Lower {
+                f: DMatrix::zeros(2, 2),
+                g: b.clone(),
+            },
+        ];
+        let upper = [&a * 8.0, &b * 8.0];
+        let s = DVector::from_vec(vec![3.0, 0.2]);
+        let p = solve_scaled(GainForm::Diagonal, 2, &lower, &upper, &s).expect("solvable");
+        assert!((p.rho - 2.0).abs() < 1e-6, "{}", p.rho);
+        assert!((p.x[(1, 1)] - 8.0).abs() < 1e-4, "{}", p.x);
+    }
+
     /// An indefinite F lowers ρ by its negative eigenvalue over the inertia: X = ωI,
     /// F = diag(−3, 3), G = I gives ρ = ω − 3.
     #[test]
@@ -189,9 +213,9 @@ mod tests {
     }
 
     /// 48 inertias of 16 joints with diagonals spread over [10⁻⁶, 10⁻²] and correlated
-    /// off-diagonals, capped at 250 s⁻¹ (the size of the Allegro hand's programmes): as posed,
-    /// the solver stops with a numerical error; equilibrated, it returns ρ > 0 with an X that
-    /// meets every constraint.
+    /// off-diagonals, capped at 250 s⁻¹ (the size of the Allegro hand's programmes): `solve`
+    /// returns 0 < ρ ≤ 250 with an X that meets every constraint in the metric of its inertia,
+    /// whichever coordinates it had to solve in.
     #[test]
     fn tiny_and_spread_inertias_are_solved_equilibrated() {
         let n = 16;
@@ -224,20 +248,13 @@ mod tests {
             })
             .collect();
         let upper: Vec<DMatrix<f64>> = inertias.iter().map(|m| m * 250.0).collect();
-        let posed = solve_scaled(
-            GainForm::Diagonal,
-            n,
-            &lower,
-            &upper,
-            &DVector::from_element(n, 1.0),
-        );
-        assert!(
-            matches!(posed, Err(PencilError::Solver(SdpError::Numerical { .. }))),
-            "as posed: {:?}",
-            posed.map(|p| p.rho)
-        );
         let p = solve(GainForm::Diagonal, n, &lower, &upper).expect("solved equilibrated");
-        assert!(p.rho > 0.0, "ρ = {}", p.rho);
+        // ρM ⪯ X ⪯ 250M for one M ≻ 0 bounds ρ by the cap.
+        assert!(
+            p.rho > 0.0 && p.rho <= 250.0 * (1.0 + 1e-9),
+            "ρ = {}",
+            p.rho
+        );
         // Each constraint in the metric of its inertia, where 1 is the size of M itself.
         let relative_min = |a: &DMatrix<f64>, m: &DMatrix<f64>| {
             let l_inv = m

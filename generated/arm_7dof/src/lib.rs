@@ -5,7 +5,37 @@
 //! `dob generate DESIGN.json -o DIR` (the design is in `DESIGN.json`, its report in
 //! `REPORT.md`).
 //!
-//! The certificate holds on the region R of `DESIGN.json` at 1000 Hz.
+//! # The certificate
+//!
+//! The certificate (momentum structure) holds on the region R below, for the controller
+//! run at 1000 Hz (period 0.001 s; its sampled-data checks hold for that period only). Its
+//! conditions, their values and their evidence are in `REPORT.md`.
+//!
+//! | joint | q min | q max | q̇ max | effort |
+//! |---|---|---|---|---|
+//! | joint1 | -2.8973e0 | 2.8973e0 | 2.1750e0 | 8.7000e1 |
+//! | joint2 | -1.7628e0 | 1.7628e0 | 2.1750e0 | 8.7000e1 |
+//! | joint3 | -2.8973e0 | 2.8973e0 | 2.1750e0 | 8.7000e1 |
+//! | joint4 | -3.0718e0 | -6.9800e-2 | 2.1750e0 | 8.7000e1 |
+//! | joint5 | -2.8973e0 | 2.8973e0 | 2.6100e0 | 1.2000e1 |
+//! | joint6 | -1.7500e-2 | 3.7525e0 | 2.6100e0 | 1.2000e1 |
+//! | joint7 | -2.8973e0 | 2.8973e0 | 2.6100e0 | 1.2000e1 |
+//!
+//! (rad or m, rad/s or m/s, N·m or N.) References: ‖q̇d‖ ≤ 1.0875e0, ‖q̈d‖ ≤ 2.1750e0,
+//! 10 % of each limited range kept from its limits.
+//!
+//! Every start with a tracking error ‖z1(0)‖ ≤ 9.062e-3 (rad or m), or a velocity error ‖z2(0)‖
+//! ≤ 2.788e-2 (rad/s or m/s), or an initial disturbance ‖τd(0)‖ ≤ 9.918e-2 (N·m or N), or an
+//! initial disturbance rate ‖τ̇d(0)‖ ≤ 1.240e1 (N·m/s or N/s), each alone (all four at once:
+//! half of each), keeps the state in R, for every reference with ‖q̇d‖ ≤ 1.0875 and ‖q̈d‖ ≤
+//! 2.175 that keeps 10% of each limited joint's range from its limits, for every disturbance
+//! with τ̈d = 0 (constant or ramp), which the two-stage observer then estimates exactly, and as
+//! long as no joint saturates (the torque the loop asks for stays within the effort limits); V₀
+//! decays at least as e^(−2·9.601e0·t). Faster disturbances leave errors bounded by τ̈d but are
+//! not covered by these numbers. The conditions hold at every state: (6m) from the certified
+//! Mm, and the constant one-step maps of the observer and of the tracking loop (controller.md
+//! §7) exactly; the coupled sampled loop is checked at 48 sampled states, an estimate, and the
+//! sampling remainders of §7 are not bounded here.
 //!
 //! # The discretisation (the semantics of `dob_design::controller`)
 //!
@@ -114,46 +144,58 @@ mod generated {
     }
     /// M(q), symmetric positive definite (controller.md §1).
     pub fn mass_matrix<T: Real>(q: &[T; DOF]) -> [[T; DOF]; DOF] {
-        let (t1, t0) = q[1].sin_cos();
-        let (t3, t2) = q[2].sin_cos();
-        let (t5, t4) = q[3].sin_cos();
-        let (t7, t6) = q[4].sin_cos();
-        let (t9, t8) = q[5].sin_cos();
-        let (t11, t10) = q[6].sin_cos();
-        let t12 = T::from_f64(0.002573605371338202) * t10;
-        let t13 = T::from_f64(-0.0020344399586617965) * t11;
+        // Joint `joint2`: the transform from link `link2`'s parent
+        let (t0, t1) = q[1].sin_cos();
+        // Joint `joint3`: the transform from link `link3`'s parent
+        let (t2, t3) = q[2].sin_cos();
+        // Joint `joint4`: the transform from link `link4`'s parent
+        let (t4, t5) = q[3].sin_cos();
+        // Joint `joint5`: the transform from link `link5`'s parent
+        let (t6, t7) = q[4].sin_cos();
+        // Joint `joint6`: the transform from link `link6`'s parent
+        let (t8, t9) = q[5].sin_cos();
+        // Joint `joint7`: the transform from link `link7`'s parent
+        let (t10, t11) = q[6].sin_cos();
+        // M(q) by the composite-rigid-body algorithm, the composite inertia of link `link7` in its
+        // parent's frame
+        let t12 = T::from_f64(0.002573605371338202) * t11;
+        let t13 = T::from_f64(-0.0020344399586617965) * t10;
         let t14 = t12 + t13;
-        let t15 = T::from_f64(0.002573605371338202) * t11;
-        let t16 = T::from_f64(0.0020344399586617965) * t10;
+        let t15 = T::from_f64(0.002573605371338202) * t10;
+        let t16 = T::from_f64(0.0020344399586617965) * t11;
         let t17 = t15 + t16;
-        let t18 = T::from_f64(0.03080787839094959) * t10;
-        let t19 = T::from_f64(-0.0003913912816842481) * t11;
+        let t18 = T::from_f64(0.03080787839094959) * t11;
+        let t19 = T::from_f64(-0.0003913912816842481) * t10;
         let t20 = t18 + t19;
-        let t21 = T::from_f64(0.03080787839094959) * t11;
-        let t22 = T::from_f64(0.0003913912816842481) * t10;
+        let t21 = T::from_f64(0.03080787839094959) * t10;
+        // From the URDF: 0.0003913912816842481 is the rotational inertia of link `link7` about its
+        // frame's origin, ixy.
+        let t22 = T::from_f64(0.0003913912816842481) * t11;
         let t23 = t21 + t22;
-        let t24 = T::from_f64(-0.028386934612428354) * t11;
+        let t24 = T::from_f64(-0.028386934612428354) * t10;
         let t25 = t22 + t24;
-        let t26 = T::from_f64(0.0003913912816842481) * t11;
-        let t27 = T::from_f64(0.028386934612428354) * t10;
+        let t26 = T::from_f64(0.0003913912816842481) * t10;
+        // From the URDF: 0.028386934612428354 is the rotational inertia of link `link7` about its
+        // frame's origin, iyy.
+        let t27 = T::from_f64(0.028386934612428354) * t11;
         let t28 = t26 + t27;
-        let t29 = T::from_f64(-0.0009653051699191116) * t10;
-        let t30 = T::from_f64(0.001255536598272898) * t11;
+        let t29 = T::from_f64(-0.0009653051699191116) * t11;
+        let t30 = T::from_f64(0.001255536598272898) * t10;
         let t31 = t29 + t30;
-        let t32 = T::from_f64(-0.0009653051699191116) * t11;
-        let t33 = T::from_f64(-0.001255536598272898) * t10;
+        let t32 = T::from_f64(-0.0009653051699191116) * t10;
+        let t33 = T::from_f64(-0.001255536598272898) * t11;
         let t34 = t32 + t33;
-        let t35 = t10 * t20;
-        let t36 = t11 * t25;
+        let t35 = t11 * t20;
+        let t36 = t10 * t25;
         let t37 = t35 - t36;
-        let t38 = T::from_f64(0.0009653051699191116) * t10;
-        let t39 = T::from_f64(-0.001255536598272898) * t11;
+        let t38 = T::from_f64(0.0009653051699191116) * t11;
+        let t39 = T::from_f64(-0.001255536598272898) * t10;
         let t40 = t38 + t39;
-        let t41 = t10 * t23;
-        let t42 = t11 * t28;
+        let t41 = t11 * t23;
+        let t42 = t10 * t28;
         let t43 = t41 - t42;
-        let t44 = t11 * t23;
-        let t45 = t10 * t28;
+        let t44 = t10 * t23;
+        let t45 = t11 * t28;
         let t46 = t44 + t45;
         let t47 = T::from_f64(0.176) * t14;
         let t48 = T::from_f64(0.011349002367999999) + t47;
@@ -164,86 +206,102 @@ mod generated {
         let t53 = T::from_f64(-0.017527158935000002) + t17;
         let t54 = T::from_f64(0.0024804603581707893) + t37;
         let t55 = T::from_f64(0.028599420468467897) + t47;
+        // From the URDF: 0.011794560230238949 is the rotational inertia of link `link6` about its
+        // frame's origin, izz.
         let t56 = T::from_f64(0.011794560230238949) + t51;
         let t57 = T::from_f64(0.014311914382675314) + t40;
+        // From the URDF: -0.0001037589172186847 is the rotational inertia of link `link6` about its
+        // frame's origin, ixz.
         let t58 = T::from_f64(-0.0001037589172186847) + t50;
+        // From the URDF: 9.3569097314605e-5 is the rotational inertia of link `link6` about its
+        // frame's origin, iyz.
         let t59 = T::from_f64(0.000093569097314605) - t34;
-        let t60 = t8 * t52;
-        let t61 = T::from_f64(0.168842705569) * t9;
+        // M(q) by the composite-rigid-body algorithm, the composite inertia of link `link6` in its
+        // parent's frame
+        let t60 = t9 * t52;
+        let t61 = T::from_f64(0.168842705569) * t8;
         let t62 = t60 + t61;
-        let t63 = t9 * t52;
-        let t64 = T::from_f64(-0.168842705569) * t8;
+        let t63 = t8 * t52;
+        let t64 = T::from_f64(-0.168842705569) * t9;
         let t65 = t63 + t64;
-        let t66 = t8 * t54;
-        let t67 = t9 * t57;
+        let t66 = t9 * t54;
+        let t67 = t8 * t57;
         let t68 = t66 - t67;
-        let t69 = t9 * t54;
-        let t70 = t8 * t57;
+        let t69 = t8 * t54;
+        let t70 = t9 * t57;
         let t71 = t69 + t70;
-        let t72 = t9 * t55;
+        let t72 = t8 * t55;
         let t73 = t70 - t72;
-        let t74 = t8 * t55;
+        let t74 = t9 * t55;
         let t75 = t67 + t74;
-        let t76 = t8 * t58;
-        let t77 = t9 * t59;
+        let t76 = t9 * t58;
+        let t77 = t8 * t59;
         let t78 = t76 - t77;
-        let t79 = t9 * t58;
-        let t80 = t8 * t59;
+        let t79 = t8 * t58;
+        let t80 = t9 * t59;
         let t81 = t79 + t80;
-        let t82 = t8 * t68;
-        let t83 = t9 * t73;
+        let t82 = t9 * t68;
+        let t83 = t8 * t73;
         let t84 = t82 - t83;
         let t85 = t77 - t76;
-        let t86 = t8 * t71;
-        let t87 = t9 * t75;
+        let t86 = t9 * t71;
+        let t87 = t8 * t75;
         let t88 = t86 - t87;
-        let t89 = t9 * t71;
-        let t90 = t8 * t75;
+        let t89 = t8 * t71;
+        let t90 = t9 * t75;
         let t91 = t89 + t90;
         let t92 = T::from_f64(-0.014653732538) + t62;
+        // From the URDF: 0.05034347249 is the mass of link `link5` times its centre of mass's y
+        // offset.
         let t93 = T::from_f64(0.05034347249) - t53;
         let t94 = T::from_f64(-0.047121686402) + t65;
         let t95 = T::from_f64(0.03942757095803552) + t84;
         let t96 = T::from_f64(0.04325493255549934) + t51;
+        // From the URDF: 0.010869510762828563 is the rotational inertia of link `link5` about its
+        // frame's origin, izz.
         let t97 = T::from_f64(0.010869510762828563) + t91;
         let t98 = T::from_f64(-0.0015152444733270301) + t85;
+        // From the URDF: -0.004600245517563105 is the rotational inertia of link `link5` about its
+        // frame's origin, ixz.
         let t99 = T::from_f64(-0.004600245517563105) + t88;
         let t100 = T::from_f64(0.0021640520520981297) - t81;
-        let t101 = t6 * t92;
-        let t102 = t7 * t93;
+        // M(q) by the composite-rigid-body algorithm, the composite inertia of link `link5` in its
+        // parent's frame
+        let t101 = t7 * t92;
+        let t102 = t6 * t93;
         let t103 = t101 - t102;
-        let t104 = t7 * t92;
+        let t104 = t6 * t92;
         let t105 = -t104;
-        let t106 = t6 * t93;
+        let t106 = t7 * t93;
         let t107 = t105 - t106;
-        let t108 = t6 * t95;
-        let t109 = t7 * t98;
+        let t108 = t7 * t95;
+        let t109 = t6 * t98;
         let t110 = -t109;
         let t111 = t108 - t109;
-        let t112 = t7 * t95;
+        let t112 = t6 * t95;
         let t113 = -t112;
-        let t114 = t6 * t98;
+        let t114 = t7 * t98;
         let t115 = t113 - t114;
-        let t116 = t7 * t96;
+        let t116 = t6 * t96;
         let t117 = t114 - t116;
-        let t118 = t6 * t96;
+        let t118 = t7 * t96;
         let t119 = t110 - t118;
-        let t120 = t6 * t99;
-        let t121 = t7 * t100;
+        let t120 = t7 * t99;
+        let t121 = t6 * t100;
         let t122 = t120 - t121;
-        let t123 = t7 * t99;
+        let t123 = t6 * t99;
         let t124 = -t123;
-        let t125 = t6 * t100;
+        let t125 = t7 * t100;
         let t126 = t124 - t125;
-        let t127 = t6 * t111;
-        let t128 = t7 * t117;
+        let t127 = t7 * t111;
+        let t128 = t6 * t117;
         let t129 = t127 - t128;
-        let t130 = t6 * t115;
-        let t131 = t7 * t119;
+        let t130 = t7 * t115;
+        let t131 = t6 * t119;
         let t132 = t130 - t131;
-        let t133 = t7 * t115;
+        let t133 = t6 * t115;
         let t134 = -t133;
-        let t135 = t6 * t119;
+        let t135 = t7 * t119;
         let t136 = t134 - t135;
         let t137 = T::from_f64(-0.165) * t103;
         let t138 = T::from_f64(0.02966179404375) + t137;
@@ -266,42 +324,54 @@ mod generated {
         let t155 = T::from_f64(2.0010035536029998) + t65;
         let t156 = T::from_f64(0.09850206933) + t107;
         let t157 = T::from_f64(0.06767727025085991) + t146;
+        // From the URDF: 0.03239943042445132 is the rotational inertia of link `link4` about its
+        // frame's origin, iyy.
         let t158 = T::from_f64(0.03239943042445132) + t150;
+        // From the URDF: 0.0775861490525396 is the rotational inertia of link `link4` about its
+        // frame's origin, izz.
         let t159 = T::from_f64(0.0775861490525396) + t153;
+        // From the URDF: 0.02771584317362585 is the rotational inertia of link `link4` about its
+        // frame's origin, ixy.
         let t160 = T::from_f64(0.02771584317362585) + t147;
+        // From the URDF: 0.0039053550262761003 is the rotational inertia of link `link4` about its
+        // frame's origin, ixz.
         let t161 = T::from_f64(0.0039053550262761003) + t149;
+        // From the URDF: -0.0016444875773692705 is the rotational inertia of link `link4` about its
+        // frame's origin, iyz.
         let t162 = T::from_f64(-0.0016444875773692705) + t152;
-        let t163 = t4 * t154;
-        let t164 = t5 * t155;
+        // M(q) by the composite-rigid-body algorithm, the composite inertia of link `link4` in its
+        // parent's frame
+        let t163 = t5 * t154;
+        let t164 = t4 * t155;
         let t165 = t163 - t164;
-        let t166 = t5 * t154;
-        let t167 = t4 * t155;
+        let t166 = t4 * t154;
+        let t167 = t5 * t155;
         let t168 = t166 + t167;
-        let t169 = t4 * t157;
-        let t170 = t5 * t160;
+        let t169 = t5 * t157;
+        let t170 = t4 * t160;
         let t171 = t169 - t170;
-        let t172 = t5 * t157;
-        let t173 = t4 * t160;
+        let t172 = t4 * t157;
+        let t173 = t5 * t160;
         let t174 = t172 + t173;
-        let t175 = t5 * t158;
+        let t175 = t4 * t158;
         let t176 = t173 - t175;
-        let t177 = t4 * t158;
+        let t177 = t5 * t158;
         let t178 = t170 + t177;
-        let t179 = t4 * t161;
-        let t180 = t5 * t162;
+        let t179 = t5 * t161;
+        let t180 = t4 * t162;
         let t181 = t179 - t180;
-        let t182 = t5 * t161;
-        let t183 = t4 * t162;
+        let t182 = t4 * t161;
+        let t183 = t5 * t162;
         let t184 = t182 + t183;
-        let t185 = t4 * t171;
-        let t186 = t5 * t176;
+        let t185 = t5 * t171;
+        let t186 = t4 * t176;
         let t187 = t185 - t186;
         let t188 = t180 - t179;
-        let t189 = t4 * t174;
-        let t190 = t5 * t178;
+        let t189 = t5 * t174;
+        let t190 = t4 * t178;
         let t191 = t189 - t190;
-        let t192 = t5 * t174;
-        let t193 = t4 * t178;
+        let t192 = t4 * t174;
+        let t193 = t5 * t178;
         let t194 = t192 + t193;
         let t195 = T::from_f64(0.165) * t165;
         let t196 = T::from_f64(0.0540819043875) + t195;
@@ -315,42 +385,54 @@ mod generated {
         let t204 = T::from_f64(0.126729164208) - t156;
         let t205 = T::from_f64(-0.214708623208) + t168;
         let t206 = T::from_f64(0.05649492601407083) + t187;
+        // From the URDF: 0.05287838199960611 is the rotational inertia of link `link3` about its
+        // frame's origin, iyy.
         let t207 = T::from_f64(0.05287838199960611) + t201;
+        // From the URDF: 0.01824920229252011 is the rotational inertia of link `link3` about its
+        // frame's origin, izz.
         let t208 = T::from_f64(0.01824920229252011) + t202;
+        // From the URDF: -0.008248333140675744 is the rotational inertia of link `link3` about its
+        // frame's origin, ixy.
         let t209 = T::from_f64(-0.008248333140675744) + t198;
+        // From the URDF: -0.005487648106562256 is the rotational inertia of link `link3` about its
+        // frame's origin, ixz.
         let t210 = T::from_f64(-0.005487648106562256) + t200;
+        // From the URDF: -0.004377257121839581 is the rotational inertia of link `link3` about its
+        // frame's origin, iyz.
         let t211 = T::from_f64(-0.004377257121839581) - t184;
-        let t212 = t2 * t203;
-        let t213 = t3 * t204;
+        // M(q) by the composite-rigid-body algorithm, the composite inertia of link `link3` in its
+        // parent's frame
+        let t212 = t3 * t203;
+        let t213 = t2 * t204;
         let t214 = t212 - t213;
-        let t215 = t3 * t203;
-        let t216 = t2 * t204;
+        let t215 = t2 * t203;
+        let t216 = t3 * t204;
         let t217 = t215 + t216;
-        let t218 = t2 * t206;
-        let t219 = t3 * t209;
+        let t218 = t3 * t206;
+        let t219 = t2 * t209;
         let t220 = t218 - t219;
-        let t221 = t3 * t206;
-        let t222 = t2 * t209;
+        let t221 = t2 * t206;
+        let t222 = t3 * t209;
         let t223 = t221 + t222;
-        let t224 = t3 * t207;
+        let t224 = t2 * t207;
         let t225 = t222 - t224;
-        let t226 = t2 * t207;
+        let t226 = t3 * t207;
         let t227 = t219 + t226;
-        let t228 = t2 * t210;
-        let t229 = t3 * t211;
+        let t228 = t3 * t210;
+        let t229 = t2 * t211;
         let t230 = t228 - t229;
-        let t231 = t3 * t210;
-        let t232 = t2 * t211;
+        let t231 = t2 * t210;
+        let t232 = t3 * t211;
         let t233 = t231 + t232;
-        let t234 = t2 * t220;
-        let t235 = t3 * t225;
+        let t234 = t3 * t220;
+        let t235 = t2 * t225;
         let t236 = t234 - t235;
         let t237 = t229 - t228;
-        let t238 = t2 * t223;
-        let t239 = t3 * t227;
+        let t238 = t3 * t223;
+        let t239 = t2 * t227;
         let t240 = t238 - t239;
-        let t241 = t3 * t223;
-        let t242 = t2 * t227;
+        let t241 = t2 * t223;
+        let t242 = t3 * t227;
         let t243 = t241 + t242;
         let t244 = T::from_f64(0.632) * t205;
         let t245 = T::from_f64(1.115843068832) + t244;
@@ -363,99 +445,111 @@ mod generated {
         let t252 = t243 + t245;
         let t253 = T::from_f64(0.00850351162402155) + t247;
         let t254 = T::from_f64(0.04637348700471507) + t202;
+        // From the URDF: 0.026534991901690206 is the rotational inertia of link `link2` about its
+        // frame's origin, izz.
         let t255 = T::from_f64(0.026534991901690206) + t252;
         let t256 = T::from_f64(-0.00398335888393552) + t249;
+        // From the URDF: 0.01026110182100817 is the rotational inertia of link `link2` about its
+        // frame's origin, ixz.
         let t257 = T::from_f64(0.01026110182100817) + t240;
         let t258 = T::from_f64(0.0007689361029463999) + t251;
-        let t259 = t1 * t256;
+        // M(q) by the composite-rigid-body algorithm, the composite inertia of link `link2` in its
+        // parent's frame
+        let t259 = t0 * t256;
         let t260 = -t259;
-        let t261 = t1 * t253;
+        let t261 = t0 * t253;
         let t262 = -t261;
-        let t263 = t0 * t256;
+        let t263 = t1 * t256;
         let t264 = t262 - t263;
-        let t265 = t0 * t254;
+        let t265 = t1 * t254;
         let t266 = t260 - t265;
-        let t267 = t1 * t257;
+        let t267 = t0 * t257;
         let t268 = -t267;
-        let t269 = t0 * t258;
+        let t269 = t1 * t258;
         let t270 = t268 - t269;
-        let t271 = t1 * t264;
+        let t271 = t0 * t264;
         let t272 = -t271;
-        let t273 = t0 * t266;
+        let t273 = t1 * t266;
         let t274 = t272 - t273;
+        // From the URDF: 0.009213163777211224 is the rotational inertia of link `link1` about its
+        // frame's origin, izz.
         let t275 = T::from_f64(0.009213163777211224) + t274;
+        // M(q) by the composite-rigid-body algorithm, the column of joint `joint3`
         let t276 = -t216;
         let t277 = t276 - t215;
         let t278 = T::from_f64(0.316) * t277;
         let t279 = t230 + t246;
         let t280 = t233 + t278;
-        let t281 = t1 * t279;
-        let t282 = t0 * t208;
+        let t281 = t0 * t279;
+        let t282 = t1 * t208;
         let t283 = t282 - t281;
+        // M(q) by the composite-rigid-body algorithm, the column of joint `joint4`
         let t284 = -t167;
         let t285 = t284 - t166;
         let t286 = T::from_f64(-0.0825) * t165;
         let t287 = t286 - t159;
-        let t288 = t2 * t285;
-        let t289 = t3 * t285;
-        let t290 = t2 * t181;
-        let t291 = t3 * t287;
+        let t288 = t3 * t285;
+        let t289 = t2 * t285;
+        let t290 = t3 * t181;
+        let t291 = t2 * t287;
         let t292 = t290 - t291;
-        let t293 = t3 * t181;
-        let t294 = t2 * t287;
+        let t293 = t2 * t181;
+        let t294 = t3 * t287;
         let t295 = t293 + t294;
         let t296 = T::from_f64(-0.316) * t289;
         let t297 = T::from_f64(0.316) * t288;
         let t298 = t292 + t296;
         let t299 = t295 + t297;
-        let t300 = t1 * t298;
-        let t301 = t0 * t184;
+        let t300 = t0 * t298;
+        let t301 = t1 * t184;
         let t302 = t301 - t300;
+        // M(q) by the composite-rigid-body algorithm, the column of joint `joint5`
         let t303 = t102 - t101;
         let t304 = T::from_f64(0.384) * t303;
         let t305 = T::from_f64(-0.0825) * t303;
         let t306 = T::from_f64(0.0825) * t303;
         let t307 = t122 + t304;
         let t308 = t97 + t306;
-        let t309 = t4 * t107;
-        let t310 = t5 * t107;
-        let t311 = t4 * t307;
-        let t312 = t5 * t308;
+        let t309 = t5 * t107;
+        let t310 = t4 * t107;
+        let t311 = t5 * t307;
+        let t312 = t4 * t308;
         let t313 = t311 - t312;
-        let t314 = t5 * t307;
-        let t315 = t4 * t308;
+        let t314 = t4 * t307;
+        let t315 = t5 * t308;
         let t316 = t314 + t315;
         let t317 = T::from_f64(-0.0825) * t310;
         let t318 = t317 - t152;
         let t319 = t305 + t316;
-        let t320 = t2 * t309;
-        let t321 = t3 * t303;
+        let t320 = t3 * t309;
+        let t321 = t2 * t303;
         let t322 = t320 + t321;
-        let t323 = t3 * t309;
-        let t324 = t2 * t303;
+        let t323 = t2 * t309;
+        let t324 = t3 * t303;
         let t325 = t323 - t324;
-        let t326 = t2 * t313;
-        let t327 = t3 * t318;
+        let t326 = t3 * t313;
+        let t327 = t2 * t318;
         let t328 = t326 - t327;
-        let t329 = t3 * t313;
-        let t330 = t2 * t318;
+        let t329 = t2 * t313;
+        let t330 = t3 * t318;
         let t331 = t329 + t330;
         let t332 = T::from_f64(-0.316) * t325;
         let t333 = T::from_f64(0.316) * t322;
         let t334 = t328 + t332;
         let t335 = t331 + t333;
-        let t336 = t1 * t334;
-        let t337 = t0 * t319;
+        let t336 = t0 * t334;
+        let t337 = t1 * t319;
         let t338 = t337 - t336;
-        let t339 = T::from_f64(0.168842705569) * t8;
+        // M(q) by the composite-rigid-body algorithm, the column of joint `joint6`
+        let t339 = T::from_f64(0.168842705569) * t9;
         let t340 = t339 - t63;
-        let t341 = t6 * t340;
-        let t342 = t7 * t340;
-        let t343 = t6 * t78;
-        let t344 = t7 * t56;
+        let t341 = t7 * t340;
+        let t342 = t6 * t340;
+        let t343 = t7 * t78;
+        let t344 = t6 * t56;
         let t345 = t343 + t344;
-        let t346 = t7 * t78;
-        let t347 = t6 * t56;
+        let t346 = t6 * t78;
+        let t347 = t7 * t56;
         let t348 = t347 - t346;
         let t349 = T::from_f64(-0.384) * t342;
         let t350 = T::from_f64(0.0825) * t342;
@@ -466,64 +560,65 @@ mod generated {
         let t355 = t345 + t349;
         let t356 = t81 + t351;
         let t357 = t348 + t354;
-        let t358 = t4 * t341;
-        let t359 = t5 * t62;
+        let t358 = t5 * t341;
+        let t359 = t4 * t62;
         let t360 = t358 - t359;
-        let t361 = t5 * t341;
-        let t362 = t4 * t62;
+        let t361 = t4 * t341;
+        let t362 = t5 * t62;
         let t363 = t361 + t362;
-        let t364 = t4 * t355;
-        let t365 = t5 * t356;
+        let t364 = t5 * t355;
+        let t365 = t4 * t356;
         let t366 = t364 - t365;
-        let t367 = t5 * t355;
-        let t368 = t4 * t356;
+        let t367 = t4 * t355;
+        let t368 = t5 * t356;
         let t369 = t367 + t368;
         let t370 = T::from_f64(-0.0825) * t363;
         let t371 = t370 - t357;
         let t372 = t350 + t369;
-        let t373 = t2 * t360;
-        let t374 = t3 * t342;
+        let t373 = t3 * t360;
+        let t374 = t2 * t342;
         let t375 = t373 - t374;
-        let t376 = t3 * t360;
-        let t377 = t2 * t342;
+        let t376 = t2 * t360;
+        let t377 = t3 * t342;
         let t378 = t376 + t377;
-        let t379 = t2 * t366;
-        let t380 = t3 * t371;
+        let t379 = t3 * t366;
+        let t380 = t2 * t371;
         let t381 = t379 - t380;
-        let t382 = t3 * t366;
-        let t383 = t2 * t371;
+        let t382 = t2 * t366;
+        let t383 = t3 * t371;
         let t384 = t382 + t383;
         let t385 = T::from_f64(-0.316) * t378;
         let t386 = T::from_f64(0.316) * t375;
         let t387 = t381 + t385;
         let t388 = t384 + t386;
-        let t389 = t1 * t387;
-        let t390 = t0 * t372;
+        let t389 = t0 * t387;
+        let t390 = t1 * t372;
         let t391 = t390 - t389;
-        let t392 = T::from_f64(-0.0020344399586617965) * t10;
-        let t393 = T::from_f64(-0.002573605371338202) * t11;
+        // M(q) by the composite-rigid-body algorithm, the column of joint `joint7`
+        let t392 = T::from_f64(-0.0020344399586617965) * t11;
+        let t393 = T::from_f64(-0.002573605371338202) * t10;
         let t394 = t392 + t393;
         let t395 = T::from_f64(-0.088) * t14;
         let t396 = T::from_f64(-0.006682651967360946) + t395;
-        let t397 = t8 * t394;
-        let t398 = t9 * t394;
-        let t399 = t8 * t31;
-        let t400 = t9 * t396;
+        let t397 = t9 * t394;
+        let t398 = t8 * t394;
+        let t399 = t9 * t31;
+        let t400 = t8 * t396;
         let t401 = t399 - t400;
-        let t402 = t9 * t31;
-        let t403 = t8 * t396;
+        let t402 = t8 * t31;
+        let t403 = t9 * t396;
         let t404 = t402 + t403;
-        let t405 = t6 * t397;
-        let t406 = t7 * t14;
+        let t405 = t7 * t397;
+        let t406 = t6 * t14;
         let t407 = t405 + t406;
-        let t408 = t7 * t397;
-        let t409 = t6 * t14;
+        let t408 = t6 * t397;
+        let t409 = t7 * t14;
         let t410 = t409 - t408;
-        let t411 = t6 * t401;
-        let t412 = t7 * t34;
+        let t411 = t7 * t401;
+        let t412 = t6 * t34;
         let t413 = t411 + t412;
-        let t414 = t7 * t401;
-        let t415 = t6 * t34;
+        let t414 = t6 * t401;
+        let t415 = t7 * t34;
         let t416 = t415 - t414;
         let t417 = T::from_f64(0.384) * t410;
         let t418 = T::from_f64(-0.0825) * t410;
@@ -534,40 +629,41 @@ mod generated {
         let t423 = t413 + t417;
         let t424 = t404 + t419;
         let t425 = t416 + t422;
-        let t426 = t4 * t407;
-        let t427 = t5 * t398;
+        let t426 = t5 * t407;
+        let t427 = t4 * t398;
         let t428 = t426 - t427;
-        let t429 = t5 * t407;
-        let t430 = t4 * t398;
+        let t429 = t4 * t407;
+        let t430 = t5 * t398;
         let t431 = t429 + t430;
-        let t432 = t4 * t423;
-        let t433 = t5 * t424;
+        let t432 = t5 * t423;
+        let t433 = t4 * t424;
         let t434 = t432 - t433;
-        let t435 = t5 * t423;
-        let t436 = t4 * t424;
+        let t435 = t4 * t423;
+        let t436 = t5 * t424;
         let t437 = t435 + t436;
         let t438 = T::from_f64(-0.0825) * t431;
         let t439 = t438 - t425;
         let t440 = t418 + t437;
-        let t441 = t2 * t428;
-        let t442 = t3 * t410;
+        let t441 = t3 * t428;
+        let t442 = t2 * t410;
         let t443 = t441 + t442;
-        let t444 = t3 * t428;
-        let t445 = t2 * t410;
+        let t444 = t2 * t428;
+        let t445 = t3 * t410;
         let t446 = t444 - t445;
-        let t447 = t2 * t434;
-        let t448 = t3 * t439;
+        let t447 = t3 * t434;
+        let t448 = t2 * t439;
         let t449 = t447 - t448;
-        let t450 = t3 * t434;
-        let t451 = t2 * t439;
+        let t450 = t2 * t434;
+        let t451 = t3 * t439;
         let t452 = t450 + t451;
         let t453 = T::from_f64(-0.316) * t446;
         let t454 = T::from_f64(0.316) * t443;
         let t455 = t449 + t453;
         let t456 = t452 + t454;
-        let t457 = t1 * t455;
-        let t458 = t0 * t440;
+        let t457 = t0 * t455;
+        let t458 = t1 * t440;
         let t459 = t458 - t457;
+        // M(q).
         [
             [t275, t270, t283, t302, t338, t391, t459],
             [t270, t255, t280, t299, t335, t388, t456],
@@ -580,18 +676,27 @@ mod generated {
     }
     /// C(q, q̇), the Christoffel factorisation: Ṁ − 2C is skew-symmetric (controller.md §1).
     pub fn coriolis_matrix<T: Real>(q: &[T; DOF], qd: &[T; DOF]) -> [[T; DOF]; DOF] {
-        let (t1, t0) = q[1].sin_cos();
-        let (t3, t2) = q[2].sin_cos();
-        let (t5, t4) = q[3].sin_cos();
-        let (t7, t6) = q[4].sin_cos();
-        let (t9, t8) = q[5].sin_cos();
-        let (t11, t10) = q[6].sin_cos();
-        let t12 = t1 * qd[0];
+        // Joint `joint2`: the transform from link `link2`'s parent
+        let (t0, t1) = q[1].sin_cos();
+        // Joint `joint3`: the transform from link `link3`'s parent
+        let (t2, t3) = q[2].sin_cos();
+        // Joint `joint4`: the transform from link `link4`'s parent
+        let (t4, t5) = q[3].sin_cos();
+        // Joint `joint5`: the transform from link `link5`'s parent
+        let (t6, t7) = q[4].sin_cos();
+        // Joint `joint6`: the transform from link `link6`'s parent
+        let (t8, t9) = q[5].sin_cos();
+        // Joint `joint7`: the transform from link `link7`'s parent
+        let (t10, t11) = q[6].sin_cos();
+        // Newton–Euler forward pass (controller.md §3), link `link2`: v, vr, ar and the body force
+        let t12 = t0 * qd[0];
         let t13 = -t12;
-        let t14 = t0 * qd[0];
+        let t14 = t1 * qd[0];
         let t15 = T::from_f64(-0.00850351162402155) * t12;
         let t16 = T::from_f64(0.00398335888393552) * t14;
         let t17 = t15 + t16;
+        // From the URDF: 0.01026110182100817 is the rotational inertia of link `link2` about its
+        // frame's origin, ixz.
         let t18 = T::from_f64(0.01026110182100817) * qd[1];
         let t19 = t17 + t18;
         let t20 = T::from_f64(0.00398335888393552) * t12;
@@ -602,13 +707,16 @@ mod generated {
         let t25 = T::from_f64(-0.01026110182100817) * t12;
         let t26 = T::from_f64(-0.0007689361029463999) * t14;
         let t27 = t25 + t26;
+        // From the URDF: 0.026534991901690206 is the rotational inertia of link `link2` about its
+        // frame's origin, izz.
         let t28 = T::from_f64(0.026534991901690206) * qd[1];
         let t29 = t27 + t28;
-        let t30 = t2 * t12;
-        let t31 = t3 * qd[1];
+        // Newton–Euler forward pass (controller.md §3), link `link3`: v, vr, ar and the body force
+        let t30 = t3 * t12;
+        let t31 = t2 * qd[1];
         let t32 = t31 - t30;
-        let t33 = t3 * t12;
-        let t34 = t2 * qd[1];
+        let t33 = t2 * t12;
+        let t34 = t3 * qd[1];
         let t35 = t33 + t34;
         let t36 = T::from_f64(0.316) * t34;
         let t37 = T::from_f64(0.316) * t33;
@@ -618,20 +726,31 @@ mod generated {
         let t41 = t39 + t40;
         let t42 = qd[2] + t14;
         let t43 = T::from_f64(0.05649492601407083) * t32;
+        // From the URDF: -0.008248333140675744 is the rotational inertia of link `link3` about its
+        // frame's origin, ixy.
         let t44 = T::from_f64(-0.008248333140675744) * t35;
         let t45 = t43 + t44;
+        // From the URDF: -0.005487648106562256 is the rotational inertia of link `link3` about its
+        // frame's origin, ixz.
         let t46 = T::from_f64(-0.005487648106562256) * t42;
         let t47 = t45 + t46;
         let t48 = T::from_f64(-0.008248333140675744) * t32;
+        // From the URDF: 0.05287838199960611 is the rotational inertia of link `link3` about its
+        // frame's origin, iyy.
         let t49 = T::from_f64(0.05287838199960611) * t35;
         let t50 = t48 + t49;
+        // From the URDF: -0.004377257121839581 is the rotational inertia of link `link3` about its
+        // frame's origin, iyz.
         let t51 = T::from_f64(-0.004377257121839581) * t42;
         let t52 = t50 + t51;
         let t53 = T::from_f64(-0.005487648106562256) * t32;
         let t54 = T::from_f64(-0.004377257121839581) * t35;
         let t55 = t53 + t54;
+        // From the URDF: 0.01824920229252011 is the rotational inertia of link `link3` about its
+        // frame's origin, izz.
         let t56 = T::from_f64(0.01824920229252011) * t42;
         let t57 = t55 + t56;
+        // From the URDF: 3.228604 is the mass of link `link3`.
         let t58 = T::from_f64(3.228604) * t38;
         let t59 = T::from_f64(3.228604) * t41;
         let t60 = T::from_f64(0.126729164208) * t42;
@@ -645,42 +764,56 @@ mod generated {
         let t68 = t66 + t67;
         let t69 = t58 - t62;
         let t70 = t59 - t65;
+        // Newton–Euler forward pass (controller.md §3), link `link4`: v, vr, ar and the body force
         let t71 = T::from_f64(0.0825) * t42;
         let t72 = t41 + t71;
-        let t73 = t4 * t32;
-        let t74 = t5 * t42;
+        let t73 = t5 * t32;
+        let t74 = t4 * t42;
         let t75 = t73 + t74;
-        let t76 = t5 * t32;
-        let t77 = t4 * t42;
+        let t76 = t4 * t32;
+        let t77 = t5 * t42;
         let t78 = t77 - t76;
-        let t79 = t4 * t38;
-        let t80 = t5 * t35;
+        let t79 = t5 * t38;
+        let t80 = t4 * t35;
         let t81 = T::from_f64(-0.0825) * t80;
         let t82 = t79 + t81;
-        let t83 = t5 * t38;
-        let t84 = t4 * t35;
+        let t83 = t4 * t38;
+        let t84 = t5 * t35;
         let t85 = T::from_f64(-0.0825) * t84;
         let t86 = t85 - t83;
         let t87 = -t72;
         let t88 = qd[3] - t35;
         let t89 = T::from_f64(0.06767727025085991) * t75;
+        // From the URDF: 0.02771584317362585 is the rotational inertia of link `link4` about its
+        // frame's origin, ixy.
         let t90 = T::from_f64(0.02771584317362585) * t78;
         let t91 = t89 + t90;
+        // From the URDF: 0.0039053550262761003 is the rotational inertia of link `link4` about its
+        // frame's origin, ixz.
         let t92 = T::from_f64(0.0039053550262761003) * t88;
         let t93 = t91 + t92;
         let t94 = T::from_f64(0.02771584317362585) * t75;
+        // From the URDF: 0.03239943042445132 is the rotational inertia of link `link4` about its
+        // frame's origin, iyy.
         let t95 = T::from_f64(0.03239943042445132) * t78;
         let t96 = t94 + t95;
+        // From the URDF: -0.0016444875773692705 is the rotational inertia of link `link4` about its
+        // frame's origin, iyz.
         let t97 = T::from_f64(-0.0016444875773692705) * t88;
         let t98 = t96 + t97;
         let t99 = T::from_f64(0.0039053550262761003) * t75;
         let t100 = T::from_f64(-0.0016444875773692705) * t78;
         let t101 = t99 + t100;
+        // From the URDF: 0.0775861490525396 is the rotational inertia of link `link4` about its
+        // frame's origin, izz.
         let t102 = T::from_f64(0.0775861490525396) * t88;
         let t103 = t101 + t102;
+        // From the URDF: 3.587895 is the mass of link `link4`.
         let t104 = T::from_f64(3.587895) * t82;
         let t105 = T::from_f64(3.587895) * t86;
         let t106 = T::from_f64(-3.587895) * t72;
+        // From the URDF: 0.374644408005 is the mass of link `link4` times its centre of mass's y
+        // offset.
         let t107 = T::from_f64(0.374644408005) * t88;
         let t108 = T::from_f64(-0.09850206933) * t78;
         let t109 = t107 + t108;
@@ -693,6 +826,7 @@ mod generated {
         let t116 = t104 - t109;
         let t117 = t105 - t112;
         let t118 = t106 - t115;
+        // Newton–Euler forward pass (controller.md §3), link `link5`: v, vr, ar and the body force
         let t119 = T::from_f64(-0.0825) * t88;
         let t120 = T::from_f64(-0.0825) * t78;
         let t121 = T::from_f64(-0.384) * t75;
@@ -701,24 +835,26 @@ mod generated {
         let t124 = t82 + t123;
         let t125 = t86 + t119;
         let t126 = t87 - t122;
-        let t127 = t6 * t75;
-        let t128 = t7 * t88;
+        let t127 = t7 * t75;
+        let t128 = t6 * t88;
         let t129 = t127 - t128;
-        let t130 = t7 * t75;
+        let t130 = t6 * t75;
         let t131 = -t130;
-        let t132 = t6 * t88;
+        let t132 = t7 * t88;
         let t133 = t131 - t132;
-        let t134 = t6 * t124;
-        let t135 = t7 * t126;
+        let t134 = t7 * t124;
+        let t135 = t6 * t126;
         let t136 = t134 - t135;
-        let t137 = t7 * t124;
+        let t137 = t6 * t124;
         let t138 = -t137;
-        let t139 = t6 * t126;
+        let t139 = t7 * t126;
         let t140 = t138 - t139;
         let t141 = qd[4] + t78;
         let t142 = T::from_f64(0.03942757095803552) * t129;
         let t143 = T::from_f64(-0.0015152444733270301) * t133;
         let t144 = t142 + t143;
+        // From the URDF: -0.004600245517563105 is the rotational inertia of link `link5` about its
+        // frame's origin, ixz.
         let t145 = T::from_f64(-0.004600245517563105) * t141;
         let t146 = t144 + t145;
         let t147 = T::from_f64(-0.0015152444733270301) * t129;
@@ -729,11 +865,16 @@ mod generated {
         let t152 = T::from_f64(-0.004600245517563105) * t129;
         let t153 = T::from_f64(0.0021640520520981297) * t133;
         let t154 = t152 + t153;
+        // From the URDF: 0.010869510762828563 is the rotational inertia of link `link5` about its
+        // frame's origin, izz.
         let t155 = T::from_f64(0.010869510762828563) * t141;
         let t156 = t154 + t155;
+        // From the URDF: 1.225946 is the mass of link `link5`.
         let t157 = T::from_f64(1.225946) * t136;
         let t158 = T::from_f64(1.225946) * t140;
         let t159 = T::from_f64(1.225946) * t125;
+        // From the URDF: 0.05034347249 is the mass of link `link5` times its centre of mass's y
+        // offset.
         let t160 = T::from_f64(0.05034347249) * t141;
         let t161 = T::from_f64(0.047121686402) * t133;
         let t162 = t160 + t161;
@@ -746,37 +887,51 @@ mod generated {
         let t169 = t157 - t162;
         let t170 = t158 - t165;
         let t171 = t159 - t168;
-        let t172 = t8 * t129;
-        let t173 = t9 * t141;
+        // Newton–Euler forward pass (controller.md §3), link `link6`: v, vr, ar and the body force
+        let t172 = t9 * t129;
+        let t173 = t8 * t141;
         let t174 = t172 + t173;
-        let t175 = t9 * t129;
-        let t176 = t8 * t141;
+        let t175 = t8 * t129;
+        let t176 = t9 * t141;
         let t177 = t176 - t175;
-        let t178 = t8 * t136;
-        let t179 = t9 * t125;
+        let t178 = t9 * t136;
+        let t179 = t8 * t125;
         let t180 = t178 + t179;
-        let t181 = t9 * t136;
-        let t182 = t8 * t125;
+        let t181 = t8 * t136;
+        let t182 = t9 * t125;
         let t183 = t182 - t181;
         let t184 = qd[5] - t133;
         let t185 = T::from_f64(0.0024804603581707893) * t174;
+        // From the URDF: 0.001524110902883315 is the rotational inertia of link `link6` about its
+        // frame's origin, ixy.
         let t186 = T::from_f64(0.001524110902883315) * t177;
         let t187 = t185 + t186;
+        // From the URDF: -0.0001037589172186847 is the rotational inertia of link `link6` about its
+        // frame's origin, ixz.
         let t188 = T::from_f64(-0.0001037589172186847) * t184;
         let t189 = t187 + t188;
         let t190 = T::from_f64(0.001524110902883315) * t174;
+        // From the URDF: 0.01056776613310695 is the rotational inertia of link `link6` about its
+        // frame's origin, iyy.
         let t191 = T::from_f64(0.01056776613310695) * t177;
         let t192 = t190 + t191;
+        // From the URDF: 9.3569097314605e-5 is the rotational inertia of link `link6` about its
+        // frame's origin, iyz.
         let t193 = T::from_f64(0.000093569097314605) * t184;
         let t194 = t192 + t193;
         let t195 = T::from_f64(-0.0001037589172186847) * t174;
         let t196 = T::from_f64(0.000093569097314605) * t177;
         let t197 = t195 + t196;
+        // From the URDF: 0.011794560230238949 is the rotational inertia of link `link6` about its
+        // frame's origin, izz.
         let t198 = T::from_f64(0.011794560230238949) * t184;
         let t199 = t197 + t198;
+        // From the URDF: 1.666555 is the mass of link `link6`.
         let t200 = T::from_f64(1.666555) * t180;
         let t201 = T::from_f64(1.666555) * t183;
         let t202 = T::from_f64(-1.666555) * t140;
+        // From the URDF: -0.023526756935 is the mass of link `link6` times its centre of mass's y
+        // offset.
         let t203 = T::from_f64(-0.023526756935) * t184;
         let t204 = T::from_f64(0.017527158935000002) * t177;
         let t205 = t203 + t204;
@@ -789,29 +944,34 @@ mod generated {
         let t212 = t200 - t205;
         let t213 = t201 - t208;
         let t214 = t202 - t211;
+        // Newton–Euler forward pass (controller.md §3), link `link7`: v, vr, ar and the body force
         let t215 = T::from_f64(0.088) * t184;
         let t216 = t183 + t215;
         let t217 = T::from_f64(-0.088) * t177;
         let t218 = t217 - t140;
-        let t219 = t10 * t174;
-        let t220 = t11 * t184;
+        let t219 = t11 * t174;
+        let t220 = t10 * t184;
         let t221 = t219 + t220;
-        let t222 = t11 * t174;
-        let t223 = t10 * t184;
+        let t222 = t10 * t174;
+        let t223 = t11 * t184;
         let t224 = t223 - t222;
-        let t225 = t10 * t180;
-        let t226 = t11 * t218;
+        let t225 = t11 * t180;
+        let t226 = t10 * t218;
         let t227 = t225 + t226;
-        let t228 = t11 * t180;
-        let t229 = t10 * t218;
+        let t228 = t10 * t180;
+        let t229 = t11 * t218;
         let t230 = t229 - t228;
         let t231 = qd[6] - t177;
         let t232 = T::from_f64(0.03080787839094959) * t221;
+        // From the URDF: 0.0003913912816842481 is the rotational inertia of link `link7` about its
+        // frame's origin, ixy.
         let t233 = T::from_f64(0.0003913912816842481) * t224;
         let t234 = t232 + t233;
         let t235 = T::from_f64(-0.0009653051699191116) * t231;
         let t236 = t234 + t235;
         let t237 = T::from_f64(0.0003913912816842481) * t221;
+        // From the URDF: 0.028386934612428354 is the rotational inertia of link `link7` about its
+        // frame's origin, iyy.
         let t238 = T::from_f64(0.028386934612428354) * t224;
         let t239 = t237 + t238;
         let t240 = T::from_f64(-0.001255536598272898) * t231;
@@ -836,18 +996,26 @@ mod generated {
         let t259 = t247 - t252;
         let t260 = t248 - t255;
         let t261 = t249 - t258;
-        let t262 = t1 * t2;
-        let t263 = t1 * t3;
-        let t264 = t4 * t262;
-        let t265 = t0 * t5;
-        let t266 = t5 * t262;
-        let t267 = t0 * t4;
-        let t268 = t7 * t263;
-        let t269 = t6 * t263;
-        let t270 = t0 * qd[1];
-        let t271 = t1 * qd[1];
-        let t272 = t0 * t12;
-        let t273 = t1 * t14;
+        // G(q), the pass at rest (controller.md §1), Newton–Euler forward pass (controller.md §3),
+        // link `link3`: v, vr, ar and the body force
+        let t262 = t0 * t3;
+        let t263 = t0 * t2;
+        // G(q), the pass at rest (controller.md §1), Newton–Euler forward pass (controller.md §3),
+        // link `link4`: v, vr, ar and the body force
+        let t264 = t5 * t262;
+        let t265 = t1 * t4;
+        let t266 = t4 * t262;
+        let t267 = t1 * t5;
+        // G(q), the pass at rest (controller.md §1), Newton–Euler forward pass (controller.md §3),
+        // link `link5`: v, vr, ar and the body force
+        let t268 = t6 * t263;
+        let t269 = t7 * t263;
+        // Column `joint1` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link2`: v, vr, ar and the body force
+        let t270 = t1 * qd[1];
+        let t271 = t0 * qd[1];
+        let t272 = t1 * t12;
+        let t273 = t0 * t14;
         let t274 = t272 - t273;
         let t275 = T::from_f64(-0.00850351162402155) * t270;
         let t276 = T::from_f64(-0.00398335888393552) * t271;
@@ -864,10 +1032,10 @@ mod generated {
         let t287 = t285 + t286;
         let t288 = T::from_f64(0.03158139411895335) * t270;
         let t289 = T::from_f64(-0.03158139411895335) * t271;
-        let t290 = t0 * t29;
-        let t291 = t1 * t29;
-        let t292 = t1 * t24;
-        let t293 = t0 * t19;
+        let t290 = t1 * t29;
+        let t291 = t0 * t29;
+        let t292 = t0 * t24;
+        let t293 = t1 * t19;
         let t294 = t293 - t292;
         let t295 = t279 + t288;
         let t296 = t295 - t290;
@@ -876,12 +1044,14 @@ mod generated {
         let t299 = T::from_f64(0.005046402217263147) * t274;
         let t300 = t287 + t299;
         let t301 = t294 + t300;
-        let t302 = t0 * t35;
+        // Column `joint1` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link3`: v, vr, ar and the body force
+        let t302 = t1 * t35;
         let t303 = t42 * t263;
         let t304 = t302 - t303;
         let t305 = t42 * t262;
         let t306 = -t305;
-        let t307 = t0 * t32;
+        let t307 = t1 * t32;
         let t308 = t306 - t307;
         let t309 = t32 * t263;
         let t310 = t35 * t262;
@@ -902,17 +1072,17 @@ mod generated {
         let t325 = T::from_f64(0.06381125515309852) * t304;
         let t326 = T::from_f64(0.06381125515309852) * t308;
         let t327 = t57 * t263;
-        let t328 = t0 * t52;
+        let t328 = t1 * t52;
         let t329 = t327 - t328;
-        let t330 = t0 * t47;
+        let t330 = t1 * t47;
         let t331 = t57 * t262;
         let t332 = t330 + t331;
         let t333 = t52 * t262;
         let t334 = -t333;
         let t335 = t47 * t263;
         let t336 = t334 - t335;
-        let t337 = t0 * t41;
-        let t338 = t0 * t38;
+        let t337 = t1 * t41;
+        let t338 = t1 * t38;
         let t339 = t41 * t262;
         let t340 = -t339;
         let t341 = t38 * t263;
@@ -938,11 +1108,13 @@ mod generated {
         let t361 = t351 + t360;
         let t362 = t68 * t263;
         let t363 = -t362;
-        let t364 = t0 * t70;
+        let t364 = t1 * t70;
         let t365 = t363 - t364;
-        let t366 = t0 * t69;
+        let t366 = t1 * t69;
         let t367 = t68 * t262;
         let t368 = t366 - t367;
+        // Column `joint1` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link4`: v, vr, ar and the body force
         let t369 = t265 - t264;
         let t370 = t266 + t267;
         let t371 = t78 * t263;
@@ -1018,9 +1190,11 @@ mod generated {
         let t441 = t117 * t369;
         let t442 = t116 * t370;
         let t443 = t441 - t442;
-        let t444 = t6 * t369;
+        // Column `joint1` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link5`: v, vr, ar and the body force
+        let t444 = t7 * t369;
         let t445 = t268 + t444;
-        let t446 = t7 * t369;
+        let t446 = t6 * t369;
         let t447 = t269 - t446;
         let t448 = t133 * t370;
         let t449 = t141 * t447;
@@ -1092,11 +1266,13 @@ mod generated {
         let t515 = t170 * t445;
         let t516 = t169 * t447;
         let t517 = t515 - t516;
-        let t518 = t8 * t445;
-        let t519 = t9 * t370;
+        // Column `joint1` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link6`: v, vr, ar and the body force
+        let t518 = t9 * t445;
+        let t519 = t8 * t370;
         let t520 = t518 + t519;
-        let t521 = t9 * t445;
-        let t522 = t8 * t370;
+        let t521 = t8 * t445;
+        let t522 = t9 * t370;
         let t523 = t522 - t521;
         let t524 = t177 * t447;
         let t525 = -t524;
@@ -1171,12 +1347,14 @@ mod generated {
         let t594 = t213 * t520;
         let t595 = t212 * t523;
         let t596 = t594 - t595;
-        let t597 = t10 * t520;
-        let t598 = t11 * t447;
+        // Column `joint1` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link7`: v, vr, ar and the body force
+        let t597 = t11 * t520;
+        let t598 = t10 * t447;
         let t599 = t597 - t598;
-        let t600 = t11 * t520;
+        let t600 = t10 * t520;
         let t601 = -t600;
-        let t602 = t10 * t447;
+        let t602 = t11 * t447;
         let t603 = t601 - t602;
         let t604 = t224 * t523;
         let t605 = -t604;
@@ -1251,17 +1429,19 @@ mod generated {
         let t674 = t260 * t599;
         let t675 = t259 * t603;
         let t676 = t674 - t675;
-        let t677 = t10 * t669;
-        let t678 = t11 * t673;
+        // Column `joint1` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint7`: its torque and the force on its parent
+        let t677 = t11 * t669;
+        let t678 = t10 * t673;
         let t679 = t677 - t678;
-        let t680 = t11 * t669;
-        let t681 = t10 * t673;
+        let t680 = t10 * t669;
+        let t681 = t11 * t673;
         let t682 = t680 + t681;
-        let t683 = t10 * t659;
-        let t684 = t11 * t662;
+        let t683 = t11 * t659;
+        let t684 = t10 * t662;
         let t685 = t683 - t684;
-        let t686 = t11 * t659;
-        let t687 = t10 * t662;
+        let t686 = t10 * t659;
+        let t687 = t11 * t662;
         let t688 = t686 + t687;
         let t689 = T::from_f64(-0.088) * t682;
         let t690 = T::from_f64(-0.088) * t676;
@@ -1273,17 +1453,19 @@ mod generated {
         let t696 = t589 + t679;
         let t697 = t593 - t676;
         let t698 = t596 + t682;
-        let t699 = t8 * t696;
-        let t700 = t9 * t697;
+        // Column `joint1` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint6`: its torque and the force on its parent
+        let t699 = t9 * t696;
+        let t700 = t8 * t697;
         let t701 = t699 - t700;
-        let t702 = t9 * t696;
-        let t703 = t8 * t697;
+        let t702 = t8 * t696;
+        let t703 = t9 * t697;
         let t704 = t702 + t703;
-        let t705 = t8 * t693;
-        let t706 = t9 * t694;
+        let t705 = t9 * t693;
+        let t706 = t8 * t694;
         let t707 = t705 - t706;
-        let t708 = t9 * t693;
-        let t709 = t8 * t694;
+        let t708 = t8 * t693;
+        let t709 = t9 * t694;
         let t710 = t708 + t709;
         let t711 = t501 + t707;
         let t712 = t504 - t695;
@@ -1291,19 +1473,21 @@ mod generated {
         let t714 = t511 + t701;
         let t715 = t514 - t698;
         let t716 = t517 + t704;
-        let t717 = t6 * t714;
-        let t718 = t7 * t715;
+        // Column `joint1` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint5`: its torque and the force on its parent
+        let t717 = t7 * t714;
+        let t718 = t6 * t715;
         let t719 = t717 - t718;
-        let t720 = t7 * t714;
+        let t720 = t6 * t714;
         let t721 = -t720;
-        let t722 = t6 * t715;
+        let t722 = t7 * t715;
         let t723 = t721 - t722;
-        let t724 = t6 * t711;
-        let t725 = t7 * t712;
+        let t724 = t7 * t711;
+        let t725 = t6 * t712;
         let t726 = t724 - t725;
-        let t727 = t7 * t711;
+        let t727 = t6 * t711;
         let t728 = -t727;
-        let t729 = t6 * t712;
+        let t729 = t7 * t712;
         let t730 = t728 - t729;
         let t731 = T::from_f64(0.384) * t723;
         let t732 = T::from_f64(0.0825) * t723;
@@ -1319,17 +1503,19 @@ mod generated {
         let t742 = t436 + t719;
         let t743 = t440 + t716;
         let t744 = t443 + t723;
-        let t745 = t4 * t742;
-        let t746 = t5 * t743;
+        // Column `joint1` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint4`: its torque and the force on its parent
+        let t745 = t5 * t742;
+        let t746 = t4 * t743;
         let t747 = t745 - t746;
-        let t748 = t5 * t742;
-        let t749 = t4 * t743;
+        let t748 = t4 * t742;
+        let t749 = t5 * t743;
         let t750 = t748 + t749;
-        let t751 = t4 * t739;
-        let t752 = t5 * t740;
+        let t751 = t5 * t739;
+        let t752 = t4 * t740;
         let t753 = t751 - t752;
-        let t754 = t5 * t739;
-        let t755 = t4 * t740;
+        let t754 = t4 * t739;
+        let t755 = t5 * t740;
         let t756 = t754 + t755;
         let t757 = T::from_f64(-0.0825) * t750;
         let t758 = T::from_f64(-0.0825) * t744;
@@ -1340,17 +1526,19 @@ mod generated {
         let t763 = t361 + t760;
         let t764 = t365 + t747;
         let t765 = t368 - t744;
-        let t766 = t2 * t764;
-        let t767 = t3 * t765;
+        // Column `joint1` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint3`: its torque and the force on its parent
+        let t766 = t3 * t764;
+        let t767 = t2 * t765;
         let t768 = t766 - t767;
-        let t769 = t3 * t764;
-        let t770 = t2 * t765;
+        let t769 = t2 * t764;
+        let t770 = t3 * t765;
         let t771 = t769 + t770;
-        let t772 = t2 * t761;
-        let t773 = t3 * t762;
+        let t772 = t3 * t761;
+        let t773 = t2 * t762;
         let t774 = t772 - t773;
-        let t775 = t3 * t761;
-        let t776 = t2 * t762;
+        let t775 = t2 * t761;
+        let t776 = t3 * t762;
         let t777 = t775 + t776;
         let t778 = T::from_f64(-0.316) * t771;
         let t779 = T::from_f64(0.316) * t768;
@@ -1359,22 +1547,28 @@ mod generated {
         let t782 = t296 + t780;
         let t783 = t298 - t763;
         let t784 = t301 + t781;
-        let t785 = t1 * t782;
+        // Column `joint1` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint2`: its torque and the force on its parent
+        let t785 = t0 * t782;
         let t786 = -t785;
-        let t787 = t0 * t783;
+        let t787 = t1 * t783;
         let t788 = t786 - t787;
+        // Column `joint2` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link2`: v, vr, ar and the body force
         let t789 = T::from_f64(-0.03158139411895335) * t14;
         let t790 = T::from_f64(0.03158139411895335) * t12;
         let t791 = t789 - t24;
         let t792 = t19 + t790;
-        let t793 = t2 * t14;
-        let t794 = t3 * t14;
+        // Column `joint2` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link3`: v, vr, ar and the body force
+        let t793 = t3 * t14;
+        let t794 = t2 * t14;
         let t795 = -t794;
         let t796 = T::from_f64(0.316) * t793;
-        let t797 = t2 * t42;
-        let t798 = t3 * t42;
-        let t799 = t2 * t32;
-        let t800 = t3 * t35;
+        let t797 = t3 * t42;
+        let t798 = t2 * t42;
+        let t799 = t3 * t32;
+        let t800 = t2 * t35;
         let t801 = t799 - t800;
         let t802 = t797 - t793;
         let t803 = t794 - t798;
@@ -1397,13 +1591,13 @@ mod generated {
         let t820 = T::from_f64(-0.06381125515309852) * t797;
         let t821 = T::from_f64(0.06381125515309852) * t798;
         let t822 = T::from_f64(0.06381125515309852) * t801;
-        let t823 = t2 * t57;
-        let t824 = t3 * t57;
-        let t825 = t3 * t52;
-        let t826 = t2 * t47;
+        let t823 = t3 * t57;
+        let t824 = t2 * t57;
+        let t825 = t2 * t52;
+        let t826 = t3 * t47;
         let t827 = t825 - t826;
-        let t828 = t3 * t41;
-        let t829 = t2 * t38;
+        let t828 = t2 * t41;
+        let t829 = t3 * t38;
         let t830 = t828 - t829;
         let t831 = T::from_f64(0.126729164208) * t830;
         let t832 = T::from_f64(0.067847924933728) * t793;
@@ -1431,38 +1625,40 @@ mod generated {
         let t854 = T::from_f64(0.214708623208) * t793;
         let t855 = T::from_f64(0.088844724872) * t12;
         let t856 = t854 + t855;
-        let t857 = t2 * t68;
-        let t858 = t3 * t68;
+        let t857 = t3 * t68;
+        let t858 = t2 * t68;
         let t859 = t849 - t857;
         let t860 = t859 - t853;
         let t861 = t850 + t858;
         let t862 = t861 - t856;
-        let t863 = t3 * t4;
-        let t864 = t3 * t5;
+        // Column `joint2` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link4`: v, vr, ar and the body force
+        let t863 = t2 * t5;
+        let t864 = t2 * t4;
         let t865 = T::from_f64(-0.0825) * t12;
         let t866 = T::from_f64(0.0825) * t794;
         let t867 = t796 + t865;
-        let t868 = t4 * t793;
+        let t868 = t5 * t793;
         let t869 = -t868;
-        let t870 = t5 * t12;
+        let t870 = t4 * t12;
         let t871 = t869 - t870;
-        let t872 = t5 * t793;
-        let t873 = t4 * t12;
+        let t872 = t4 * t793;
+        let t873 = t5 * t12;
         let t874 = t872 - t873;
-        let t875 = t4 * t794;
+        let t875 = t5 * t794;
         let t876 = T::from_f64(0.316) * t875;
-        let t877 = t5 * t794;
+        let t877 = t4 * t794;
         let t878 = T::from_f64(-0.0825) * t877;
         let t879 = t876 + t878;
         let t880 = T::from_f64(-0.316) * t877;
         let t881 = T::from_f64(-0.0825) * t875;
         let t882 = t880 + t881;
         let t883 = -t867;
-        let t884 = t2 * t78;
+        let t884 = t3 * t78;
         let t885 = t88 * t864;
         let t886 = t885 - t884;
         let t887 = t88 * t863;
-        let t888 = t2 * t75;
+        let t888 = t3 * t75;
         let t889 = t887 + t888;
         let t890 = t75 * t864;
         let t891 = -t890;
@@ -1490,9 +1686,9 @@ mod generated {
         let t913 = T::from_f64(0.08883142486392542) * t889;
         let t914 = T::from_f64(0.08883142486392542) * t893;
         let t915 = t103 * t864;
-        let t916 = t2 * t98;
+        let t916 = t3 * t98;
         let t917 = t916 - t915;
-        let t918 = t2 * t93;
+        let t918 = t3 * t93;
         let t919 = -t918;
         let t920 = t103 * t863;
         let t921 = t919 - t920;
@@ -1500,9 +1696,9 @@ mod generated {
         let t923 = t93 * t864;
         let t924 = t922 + t923;
         let t925 = t72 * t864;
-        let t926 = t2 * t86;
+        let t926 = t3 * t86;
         let t927 = t925 + t926;
-        let t928 = t2 * t82;
+        let t928 = t3 * t82;
         let t929 = t72 * t863;
         let t930 = t929 - t928;
         let t931 = t86 * t863;
@@ -1542,9 +1738,9 @@ mod generated {
         let t965 = T::from_f64(-0.374644408005) * t871;
         let t966 = t964 + t965;
         let t967 = t118 * t864;
-        let t968 = t2 * t117;
+        let t968 = t3 * t117;
         let t969 = t968 - t967;
-        let t970 = t2 * t116;
+        let t970 = t3 * t116;
         let t971 = -t970;
         let t972 = t118 * t863;
         let t973 = t971 - t972;
@@ -1557,11 +1753,13 @@ mod generated {
         let t980 = t979 - t963;
         let t981 = t957 + t976;
         let t982 = t981 - t966;
-        let t983 = t6 * t863;
-        let t984 = t2 * t7;
+        // Column `joint2` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link5`: v, vr, ar and the body force
+        let t983 = t7 * t863;
+        let t984 = t3 * t6;
         let t985 = t983 + t984;
-        let t986 = t7 * t863;
-        let t987 = t2 * t6;
+        let t986 = t6 * t863;
+        let t987 = t3 * t7;
         let t988 = t987 - t986;
         let t989 = T::from_f64(-0.0825) * t874;
         let t990 = T::from_f64(-0.384) * t871;
@@ -1570,18 +1768,18 @@ mod generated {
         let t993 = t879 + t992;
         let t994 = t866 + t882;
         let t995 = t883 - t991;
-        let t996 = t6 * t871;
-        let t997 = t7 * t794;
+        let t996 = t7 * t871;
+        let t997 = t6 * t794;
         let t998 = t996 + t997;
-        let t999 = t7 * t871;
-        let t1000 = t6 * t794;
+        let t999 = t6 * t871;
+        let t1000 = t7 * t794;
         let t1001 = t1000 - t999;
-        let t1002 = t6 * t993;
-        let t1003 = t7 * t995;
+        let t1002 = t7 * t993;
+        let t1003 = t6 * t995;
         let t1004 = t1002 - t1003;
-        let t1005 = t7 * t993;
+        let t1005 = t6 * t993;
         let t1006 = -t1005;
-        let t1007 = t6 * t995;
+        let t1007 = t7 * t995;
         let t1008 = t1006 - t1007;
         let t1009 = t133 * t864;
         let t1010 = -t1009;
@@ -1683,25 +1881,27 @@ mod generated {
         let t1106 = t1105 - t1089;
         let t1107 = t1083 + t1102;
         let t1108 = t1107 - t1092;
-        let t1109 = t8 * t985;
-        let t1110 = t9 * t864;
+        // Column `joint2` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link6`: v, vr, ar and the body force
+        let t1109 = t9 * t985;
+        let t1110 = t8 * t864;
         let t1111 = t1109 - t1110;
-        let t1112 = t9 * t985;
+        let t1112 = t8 * t985;
         let t1113 = -t1112;
-        let t1114 = t8 * t864;
+        let t1114 = t9 * t864;
         let t1115 = t1113 - t1114;
-        let t1116 = t8 * t998;
-        let t1117 = t9 * t874;
+        let t1116 = t9 * t998;
+        let t1117 = t8 * t874;
         let t1118 = t1116 + t1117;
-        let t1119 = t9 * t998;
-        let t1120 = t8 * t874;
+        let t1119 = t8 * t998;
+        let t1120 = t9 * t874;
         let t1121 = t1120 - t1119;
         let t1122 = -t1001;
-        let t1123 = t8 * t1004;
-        let t1124 = t9 * t994;
+        let t1123 = t9 * t1004;
+        let t1124 = t8 * t994;
         let t1125 = t1123 + t1124;
-        let t1126 = t9 * t1004;
-        let t1127 = t8 * t994;
+        let t1126 = t8 * t1004;
+        let t1127 = t9 * t994;
         let t1128 = t1127 - t1126;
         let t1129 = t177 * t988;
         let t1130 = -t1129;
@@ -1802,30 +2002,32 @@ mod generated {
         let t1225 = t1224 - t1208;
         let t1226 = t1202 + t1221;
         let t1227 = t1226 - t1211;
-        let t1228 = t10 * t1111;
-        let t1229 = t11 * t988;
+        // Column `joint2` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link7`: v, vr, ar and the body force
+        let t1228 = t11 * t1111;
+        let t1229 = t10 * t988;
         let t1230 = t1228 - t1229;
-        let t1231 = t11 * t1111;
+        let t1231 = t10 * t1111;
         let t1232 = -t1231;
-        let t1233 = t10 * t988;
+        let t1233 = t11 * t988;
         let t1234 = t1232 - t1233;
         let t1235 = T::from_f64(-0.088) * t1001;
         let t1236 = t1128 + t1235;
         let t1237 = T::from_f64(-0.088) * t1121;
         let t1238 = t1237 - t1008;
-        let t1239 = t10 * t1118;
-        let t1240 = t11 * t1001;
+        let t1239 = t11 * t1118;
+        let t1240 = t10 * t1001;
         let t1241 = t1239 - t1240;
-        let t1242 = t11 * t1118;
+        let t1242 = t10 * t1118;
         let t1243 = -t1242;
-        let t1244 = t10 * t1001;
+        let t1244 = t11 * t1001;
         let t1245 = t1243 - t1244;
         let t1246 = -t1121;
-        let t1247 = t10 * t1125;
-        let t1248 = t11 * t1238;
+        let t1247 = t11 * t1125;
+        let t1248 = t10 * t1238;
         let t1249 = t1247 + t1248;
-        let t1250 = t11 * t1125;
-        let t1251 = t10 * t1238;
+        let t1250 = t10 * t1125;
+        let t1251 = t11 * t1238;
         let t1252 = t1251 - t1250;
         let t1253 = t224 * t1115;
         let t1254 = -t1253;
@@ -1926,17 +2128,19 @@ mod generated {
         let t1349 = t1348 - t1332;
         let t1350 = t1326 + t1345;
         let t1351 = t1350 - t1335;
-        let t1352 = t10 * t1347;
-        let t1353 = t11 * t1349;
+        // Column `joint2` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint7`: its torque and the force on its parent
+        let t1352 = t11 * t1347;
+        let t1353 = t10 * t1349;
         let t1354 = t1352 - t1353;
-        let t1355 = t11 * t1347;
-        let t1356 = t10 * t1349;
+        let t1355 = t10 * t1347;
+        let t1356 = t11 * t1349;
         let t1357 = t1355 + t1356;
-        let t1358 = t10 * t1317;
-        let t1359 = t11 * t1320;
+        let t1358 = t11 * t1317;
+        let t1359 = t10 * t1320;
         let t1360 = t1358 - t1359;
-        let t1361 = t11 * t1317;
-        let t1362 = t10 * t1320;
+        let t1361 = t10 * t1317;
+        let t1362 = t11 * t1320;
         let t1363 = t1361 + t1362;
         let t1364 = T::from_f64(-0.088) * t1357;
         let t1365 = T::from_f64(-0.088) * t1351;
@@ -1948,17 +2152,19 @@ mod generated {
         let t1371 = t1223 + t1354;
         let t1372 = t1225 - t1351;
         let t1373 = t1227 + t1357;
-        let t1374 = t8 * t1371;
-        let t1375 = t9 * t1372;
+        // Column `joint2` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint6`: its torque and the force on its parent
+        let t1374 = t9 * t1371;
+        let t1375 = t8 * t1372;
         let t1376 = t1374 - t1375;
-        let t1377 = t9 * t1371;
-        let t1378 = t8 * t1372;
+        let t1377 = t8 * t1371;
+        let t1378 = t9 * t1372;
         let t1379 = t1377 + t1378;
-        let t1380 = t8 * t1368;
-        let t1381 = t9 * t1369;
+        let t1380 = t9 * t1368;
+        let t1381 = t8 * t1369;
         let t1382 = t1380 - t1381;
-        let t1383 = t9 * t1368;
-        let t1384 = t8 * t1369;
+        let t1383 = t8 * t1368;
+        let t1384 = t9 * t1369;
         let t1385 = t1383 + t1384;
         let t1386 = t1074 + t1382;
         let t1387 = t1077 - t1370;
@@ -1966,19 +2172,21 @@ mod generated {
         let t1389 = t1104 + t1376;
         let t1390 = t1106 - t1373;
         let t1391 = t1108 + t1379;
-        let t1392 = t6 * t1389;
-        let t1393 = t7 * t1390;
+        // Column `joint2` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint5`: its torque and the force on its parent
+        let t1392 = t7 * t1389;
+        let t1393 = t6 * t1390;
         let t1394 = t1392 - t1393;
-        let t1395 = t7 * t1389;
+        let t1395 = t6 * t1389;
         let t1396 = -t1395;
-        let t1397 = t6 * t1390;
+        let t1397 = t7 * t1390;
         let t1398 = t1396 - t1397;
-        let t1399 = t6 * t1386;
-        let t1400 = t7 * t1387;
+        let t1399 = t7 * t1386;
+        let t1400 = t6 * t1387;
         let t1401 = t1399 - t1400;
-        let t1402 = t7 * t1386;
+        let t1402 = t6 * t1386;
         let t1403 = -t1402;
-        let t1404 = t6 * t1387;
+        let t1404 = t7 * t1387;
         let t1405 = t1403 - t1404;
         let t1406 = T::from_f64(0.384) * t1398;
         let t1407 = T::from_f64(0.0825) * t1398;
@@ -1994,17 +2202,19 @@ mod generated {
         let t1417 = t978 + t1394;
         let t1418 = t980 + t1391;
         let t1419 = t982 + t1398;
-        let t1420 = t4 * t1417;
-        let t1421 = t5 * t1418;
+        // Column `joint2` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint4`: its torque and the force on its parent
+        let t1420 = t5 * t1417;
+        let t1421 = t4 * t1418;
         let t1422 = t1420 - t1421;
-        let t1423 = t5 * t1417;
-        let t1424 = t4 * t1418;
+        let t1423 = t4 * t1417;
+        let t1424 = t5 * t1418;
         let t1425 = t1423 + t1424;
-        let t1426 = t4 * t1414;
-        let t1427 = t5 * t1415;
+        let t1426 = t5 * t1414;
+        let t1427 = t4 * t1415;
         let t1428 = t1426 - t1427;
-        let t1429 = t5 * t1414;
-        let t1430 = t4 * t1415;
+        let t1429 = t4 * t1414;
+        let t1430 = t5 * t1415;
         let t1431 = t1429 + t1430;
         let t1432 = T::from_f64(-0.0825) * t1425;
         let t1433 = T::from_f64(-0.0825) * t1419;
@@ -2015,17 +2225,19 @@ mod generated {
         let t1438 = t848 + t1435;
         let t1439 = t860 + t1422;
         let t1440 = t862 - t1419;
-        let t1441 = t2 * t1439;
-        let t1442 = t3 * t1440;
+        // Column `joint2` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint3`: its torque and the force on its parent
+        let t1441 = t3 * t1439;
+        let t1442 = t2 * t1440;
         let t1443 = t1441 - t1442;
-        let t1444 = t3 * t1439;
-        let t1445 = t2 * t1440;
+        let t1444 = t2 * t1439;
+        let t1445 = t3 * t1440;
         let t1446 = t1444 + t1445;
-        let t1447 = t2 * t1436;
-        let t1448 = t3 * t1437;
+        let t1447 = t3 * t1436;
+        let t1448 = t2 * t1437;
         let t1449 = t1447 - t1448;
-        let t1450 = t3 * t1436;
-        let t1451 = t2 * t1437;
+        let t1450 = t2 * t1436;
+        let t1451 = t3 * t1437;
         let t1452 = t1450 + t1451;
         let t1453 = T::from_f64(-0.316) * t1446;
         let t1454 = T::from_f64(0.316) * t1443;
@@ -2033,10 +2245,14 @@ mod generated {
         let t1456 = t1452 + t1454;
         let t1457 = t791 + t1455;
         let t1458 = t792 - t1438;
-        let t1459 = t1 * t1457;
+        // Column `joint2` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint2`: its torque and the force on its parent
+        let t1459 = t0 * t1457;
         let t1460 = -t1459;
-        let t1461 = t0 * t1458;
+        let t1461 = t1 * t1458;
         let t1462 = t1460 - t1461;
+        // Column `joint3` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link3`: v, vr, ar and the body force
         let t1463 = T::from_f64(0.06381125515309852) * t35;
         let t1464 = T::from_f64(-0.06381125515309852) * t32;
         let t1465 = t1463 - t52;
@@ -2045,18 +2261,20 @@ mod generated {
         let t1468 = t59 - t70;
         let t1469 = t1467 + t1468;
         let t1470 = t61 - t62;
+        // Column `joint3` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link4`: v, vr, ar and the body force
         let t1471 = T::from_f64(-0.0825) * t32;
         let t1472 = -t80;
-        let t1473 = t4 * t41;
+        let t1473 = t5 * t41;
         let t1474 = T::from_f64(0.0825) * t76;
         let t1475 = t1473 + t1474;
-        let t1476 = t5 * t41;
+        let t1476 = t4 * t41;
         let t1477 = T::from_f64(0.0825) * t73;
         let t1478 = t1477 - t1476;
-        let t1479 = t4 * t88;
-        let t1480 = t5 * t88;
-        let t1481 = t4 * t75;
-        let t1482 = t5 * t78;
+        let t1479 = t5 * t88;
+        let t1480 = t4 * t88;
+        let t1481 = t5 * t75;
+        let t1482 = t4 * t78;
         let t1483 = t1481 - t1482;
         let t1484 = t84 + t1479;
         let t1485 = t1472 - t1480;
@@ -2079,15 +2297,15 @@ mod generated {
         let t1502 = T::from_f64(-0.08883142486392542) * t1479;
         let t1503 = T::from_f64(0.08883142486392542) * t1480;
         let t1504 = T::from_f64(0.08883142486392542) * t1483;
-        let t1505 = t4 * t103;
-        let t1506 = t5 * t103;
-        let t1507 = t5 * t98;
-        let t1508 = t4 * t93;
+        let t1505 = t5 * t103;
+        let t1506 = t4 * t103;
+        let t1507 = t4 * t98;
+        let t1508 = t5 * t93;
         let t1509 = t1507 - t1508;
-        let t1510 = t4 * t72;
-        let t1511 = t5 * t72;
-        let t1512 = t5 * t86;
-        let t1513 = t4 * t82;
+        let t1510 = t5 * t72;
+        let t1511 = t4 * t72;
+        let t1512 = t4 * t86;
+        let t1513 = t5 * t82;
         let t1514 = t1512 - t1513;
         let t1515 = t1475 - t1510;
         let t1516 = t1478 + t1511;
@@ -2122,10 +2340,10 @@ mod generated {
         let t1545 = T::from_f64(0.19076837715) * t80;
         let t1546 = T::from_f64(-0.374644408005) * t84;
         let t1547 = t1545 + t1546;
-        let t1548 = t4 * t118;
-        let t1549 = t5 * t118;
-        let t1550 = t5 * t117;
-        let t1551 = t4 * t116;
+        let t1548 = t5 * t118;
+        let t1549 = t4 * t118;
+        let t1550 = t4 * t117;
+        let t1551 = t5 * t116;
         let t1552 = t1550 - t1551;
         let t1553 = t1536 + t1548;
         let t1554 = t1553 - t1541;
@@ -2133,8 +2351,10 @@ mod generated {
         let t1556 = t1555 - t1544;
         let t1557 = t1538 + t1552;
         let t1558 = t1557 - t1547;
-        let t1559 = t5 * t6;
-        let t1560 = t5 * t7;
+        // Column `joint3` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link5`: v, vr, ar and the body force
+        let t1559 = t4 * t7;
+        let t1560 = t4 * t6;
         let t1561 = T::from_f64(0.0825) * t80;
         let t1562 = T::from_f64(-0.384) * t84;
         let t1563 = t1561 + t1562;
@@ -2142,25 +2362,25 @@ mod generated {
         let t1565 = t1475 + t1564;
         let t1566 = t1471 + t1478;
         let t1567 = t38 - t1563;
-        let t1568 = t6 * t84;
-        let t1569 = t7 * t32;
+        let t1568 = t7 * t84;
+        let t1569 = t6 * t32;
         let t1570 = t1568 - t1569;
-        let t1571 = t7 * t84;
+        let t1571 = t6 * t84;
         let t1572 = -t1571;
-        let t1573 = t6 * t32;
+        let t1573 = t7 * t32;
         let t1574 = t1572 - t1573;
-        let t1575 = t6 * t1565;
-        let t1576 = t7 * t1567;
+        let t1575 = t7 * t1565;
+        let t1576 = t6 * t1567;
         let t1577 = t1575 - t1576;
-        let t1578 = t7 * t1565;
+        let t1578 = t6 * t1565;
         let t1579 = -t1578;
-        let t1580 = t6 * t1567;
+        let t1580 = t7 * t1567;
         let t1581 = t1579 - t1580;
-        let t1582 = t4 * t133;
+        let t1582 = t5 * t133;
         let t1583 = t141 * t1560;
         let t1584 = t1582 + t1583;
         let t1585 = t141 * t1559;
-        let t1586 = t4 * t129;
+        let t1586 = t5 * t129;
         let t1587 = t1585 - t1586;
         let t1588 = t129 * t1560;
         let t1589 = -t1588;
@@ -2189,9 +2409,9 @@ mod generated {
         let t1612 = T::from_f64(0.040878727023062236) * t1591;
         let t1613 = t156 * t1560;
         let t1614 = -t1613;
-        let t1615 = t4 * t151;
+        let t1615 = t5 * t151;
         let t1616 = t1614 - t1615;
-        let t1617 = t4 * t146;
+        let t1617 = t5 * t146;
         let t1618 = t156 * t1559;
         let t1619 = t1617 - t1618;
         let t1620 = t151 * t1559;
@@ -2199,9 +2419,9 @@ mod generated {
         let t1622 = t1620 + t1621;
         let t1623 = t125 * t1560;
         let t1624 = -t1623;
-        let t1625 = t4 * t140;
+        let t1625 = t5 * t140;
         let t1626 = t1624 - t1625;
-        let t1627 = t4 * t136;
+        let t1627 = t5 * t136;
         let t1628 = t125 * t1559;
         let t1629 = t1627 - t1628;
         let t1630 = t140 * t1559;
@@ -2242,9 +2462,9 @@ mod generated {
         let t1665 = t1663 + t1664;
         let t1666 = t171 * t1560;
         let t1667 = -t1666;
-        let t1668 = t4 * t170;
+        let t1668 = t5 * t170;
         let t1669 = t1667 - t1668;
-        let t1670 = t4 * t169;
+        let t1670 = t5 * t169;
         let t1671 = t171 * t1559;
         let t1672 = t1670 - t1671;
         let t1673 = t170 * t1559;
@@ -2256,25 +2476,27 @@ mod generated {
         let t1679 = t1678 - t1662;
         let t1680 = t1656 + t1675;
         let t1681 = t1680 - t1665;
-        let t1682 = t8 * t1559;
-        let t1683 = t4 * t9;
+        // Column `joint3` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link6`: v, vr, ar and the body force
+        let t1682 = t9 * t1559;
+        let t1683 = t5 * t8;
         let t1684 = t1682 + t1683;
-        let t1685 = t9 * t1559;
-        let t1686 = t4 * t8;
+        let t1685 = t8 * t1559;
+        let t1686 = t5 * t9;
         let t1687 = t1686 - t1685;
-        let t1688 = t8 * t1570;
-        let t1689 = t9 * t80;
+        let t1688 = t9 * t1570;
+        let t1689 = t8 * t80;
         let t1690 = t1688 - t1689;
-        let t1691 = t9 * t1570;
+        let t1691 = t8 * t1570;
         let t1692 = -t1691;
-        let t1693 = t8 * t80;
+        let t1693 = t9 * t80;
         let t1694 = t1692 - t1693;
         let t1695 = -t1574;
-        let t1696 = t8 * t1577;
-        let t1697 = t9 * t1566;
+        let t1696 = t9 * t1577;
+        let t1697 = t8 * t1566;
         let t1698 = t1696 + t1697;
-        let t1699 = t9 * t1577;
-        let t1700 = t8 * t1566;
+        let t1699 = t8 * t1577;
+        let t1700 = t9 * t1566;
         let t1701 = t1700 - t1699;
         let t1702 = t177 * t1560;
         let t1703 = t184 * t1687;
@@ -2373,29 +2595,31 @@ mod generated {
         let t1796 = t1795 - t1780;
         let t1797 = t1774 + t1792;
         let t1798 = t1797 - t1783;
-        let t1799 = t10 * t1684;
-        let t1800 = t11 * t1560;
+        // Column `joint3` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link7`: v, vr, ar and the body force
+        let t1799 = t11 * t1684;
+        let t1800 = t10 * t1560;
         let t1801 = t1799 + t1800;
-        let t1802 = t11 * t1684;
-        let t1803 = t10 * t1560;
+        let t1802 = t10 * t1684;
+        let t1803 = t11 * t1560;
         let t1804 = t1803 - t1802;
         let t1805 = T::from_f64(-0.088) * t1574;
         let t1806 = t1701 + t1805;
         let t1807 = T::from_f64(-0.088) * t1694;
         let t1808 = t1807 - t1581;
-        let t1809 = t10 * t1690;
-        let t1810 = t11 * t1574;
+        let t1809 = t11 * t1690;
+        let t1810 = t10 * t1574;
         let t1811 = t1809 - t1810;
-        let t1812 = t11 * t1690;
+        let t1812 = t10 * t1690;
         let t1813 = -t1812;
-        let t1814 = t10 * t1574;
+        let t1814 = t11 * t1574;
         let t1815 = t1813 - t1814;
         let t1816 = -t1694;
-        let t1817 = t10 * t1698;
-        let t1818 = t11 * t1808;
+        let t1817 = t11 * t1698;
+        let t1818 = t10 * t1808;
         let t1819 = t1817 + t1818;
-        let t1820 = t11 * t1698;
-        let t1821 = t10 * t1808;
+        let t1820 = t10 * t1698;
+        let t1821 = t11 * t1808;
         let t1822 = t1821 - t1820;
         let t1823 = t224 * t1687;
         let t1824 = -t1823;
@@ -2496,17 +2720,19 @@ mod generated {
         let t1919 = t1918 - t1902;
         let t1920 = t1896 + t1915;
         let t1921 = t1920 - t1905;
-        let t1922 = t10 * t1917;
-        let t1923 = t11 * t1919;
+        // Column `joint3` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint7`: its torque and the force on its parent
+        let t1922 = t11 * t1917;
+        let t1923 = t10 * t1919;
         let t1924 = t1922 - t1923;
-        let t1925 = t11 * t1917;
-        let t1926 = t10 * t1919;
+        let t1925 = t10 * t1917;
+        let t1926 = t11 * t1919;
         let t1927 = t1925 + t1926;
-        let t1928 = t10 * t1887;
-        let t1929 = t11 * t1890;
+        let t1928 = t11 * t1887;
+        let t1929 = t10 * t1890;
         let t1930 = t1928 - t1929;
-        let t1931 = t11 * t1887;
-        let t1932 = t10 * t1890;
+        let t1931 = t10 * t1887;
+        let t1932 = t11 * t1890;
         let t1933 = t1931 + t1932;
         let t1934 = T::from_f64(-0.088) * t1927;
         let t1935 = T::from_f64(-0.088) * t1921;
@@ -2518,17 +2744,19 @@ mod generated {
         let t1941 = t1794 + t1924;
         let t1942 = t1796 - t1921;
         let t1943 = t1798 + t1927;
-        let t1944 = t8 * t1941;
-        let t1945 = t9 * t1942;
+        // Column `joint3` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint6`: its torque and the force on its parent
+        let t1944 = t9 * t1941;
+        let t1945 = t8 * t1942;
         let t1946 = t1944 - t1945;
-        let t1947 = t9 * t1941;
-        let t1948 = t8 * t1942;
+        let t1947 = t8 * t1941;
+        let t1948 = t9 * t1942;
         let t1949 = t1947 + t1948;
-        let t1950 = t8 * t1938;
-        let t1951 = t9 * t1939;
+        let t1950 = t9 * t1938;
+        let t1951 = t8 * t1939;
         let t1952 = t1950 - t1951;
-        let t1953 = t9 * t1938;
-        let t1954 = t8 * t1939;
+        let t1953 = t8 * t1938;
+        let t1954 = t9 * t1939;
         let t1955 = t1953 + t1954;
         let t1956 = t1647 + t1952;
         let t1957 = t1650 - t1940;
@@ -2536,19 +2764,21 @@ mod generated {
         let t1959 = t1677 + t1946;
         let t1960 = t1679 - t1943;
         let t1961 = t1681 + t1949;
-        let t1962 = t6 * t1959;
-        let t1963 = t7 * t1960;
+        // Column `joint3` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint5`: its torque and the force on its parent
+        let t1962 = t7 * t1959;
+        let t1963 = t6 * t1960;
         let t1964 = t1962 - t1963;
-        let t1965 = t7 * t1959;
+        let t1965 = t6 * t1959;
         let t1966 = -t1965;
-        let t1967 = t6 * t1960;
+        let t1967 = t7 * t1960;
         let t1968 = t1966 - t1967;
-        let t1969 = t6 * t1956;
-        let t1970 = t7 * t1957;
+        let t1969 = t7 * t1956;
+        let t1970 = t6 * t1957;
         let t1971 = t1969 - t1970;
-        let t1972 = t7 * t1956;
+        let t1972 = t6 * t1956;
         let t1973 = -t1972;
-        let t1974 = t6 * t1957;
+        let t1974 = t7 * t1957;
         let t1975 = t1973 - t1974;
         let t1976 = T::from_f64(0.384) * t1968;
         let t1977 = T::from_f64(0.0825) * t1968;
@@ -2564,17 +2794,19 @@ mod generated {
         let t1987 = t1554 + t1964;
         let t1988 = t1556 + t1961;
         let t1989 = t1558 + t1968;
-        let t1990 = t4 * t1987;
-        let t1991 = t5 * t1988;
+        // Column `joint3` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint4`: its torque and the force on its parent
+        let t1990 = t5 * t1987;
+        let t1991 = t4 * t1988;
         let t1992 = t1990 - t1991;
-        let t1993 = t5 * t1987;
-        let t1994 = t4 * t1988;
+        let t1993 = t4 * t1987;
+        let t1994 = t5 * t1988;
         let t1995 = t1993 + t1994;
-        let t1996 = t4 * t1984;
-        let t1997 = t5 * t1985;
+        let t1996 = t5 * t1984;
+        let t1997 = t4 * t1985;
         let t1998 = t1996 - t1997;
-        let t1999 = t5 * t1984;
-        let t2000 = t4 * t1985;
+        let t1999 = t4 * t1984;
+        let t2000 = t5 * t1985;
         let t2001 = t1999 + t2000;
         let t2002 = T::from_f64(-0.0825) * t1995;
         let t2003 = T::from_f64(-0.0825) * t1989;
@@ -2584,25 +2816,31 @@ mod generated {
         let t2007 = t1466 + t2004;
         let t2008 = t1469 + t1992;
         let t2009 = t1470 - t1989;
-        let t2010 = t2 * t2008;
-        let t2011 = t3 * t2009;
+        // Column `joint3` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint3`: its torque and the force on its parent
+        let t2010 = t3 * t2008;
+        let t2011 = t2 * t2009;
         let t2012 = t2010 - t2011;
-        let t2013 = t3 * t2008;
-        let t2014 = t2 * t2009;
+        let t2013 = t2 * t2008;
+        let t2014 = t3 * t2009;
         let t2015 = t2013 + t2014;
-        let t2016 = t2 * t2006;
-        let t2017 = t3 * t2007;
+        let t2016 = t3 * t2006;
+        let t2017 = t2 * t2007;
         let t2018 = t2016 - t2017;
-        let t2019 = t3 * t2006;
-        let t2020 = t2 * t2007;
+        let t2019 = t2 * t2006;
+        let t2020 = t3 * t2007;
         let t2021 = t2019 + t2020;
         let t2022 = T::from_f64(-0.316) * t2015;
         let t2023 = T::from_f64(0.316) * t2012;
         let t2024 = t2018 + t2022;
         let t2025 = t2021 + t2023;
-        let t2026 = t1 * t2024;
-        let t2027 = t0 * t2005;
+        // Column `joint3` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint2`: its torque and the force on its parent
+        let t2026 = t0 * t2024;
+        let t2027 = t1 * t2005;
         let t2028 = t2027 - t2026;
+        // Column `joint4` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link4`: v, vr, ar and the body force
         let t2029 = -t75;
         let t2030 = T::from_f64(0.08883142486392542) * t78;
         let t2031 = T::from_f64(-0.08883142486392542) * t75;
@@ -2615,21 +2853,23 @@ mod generated {
         let t2038 = t105 - t117;
         let t2039 = t2034 + t2038;
         let t2040 = t108 - t109;
+        // Column `joint4` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link5`: v, vr, ar and the body force
         let t2041 = T::from_f64(0.0825) * t75;
         let t2042 = T::from_f64(-0.384) * t78;
         let t2043 = t2041 + t2042;
-        let t2044 = t6 * t78;
-        let t2045 = t7 * t78;
-        let t2046 = t6 * t86;
-        let t2047 = t7 * t2043;
+        let t2044 = t7 * t78;
+        let t2045 = t6 * t78;
+        let t2046 = t7 * t86;
+        let t2047 = t6 * t2043;
         let t2048 = t2046 + t2047;
-        let t2049 = t7 * t86;
-        let t2050 = t6 * t2043;
+        let t2049 = t6 * t86;
+        let t2050 = t7 * t2043;
         let t2051 = t2050 - t2049;
-        let t2052 = t6 * t141;
-        let t2053 = t7 * t141;
-        let t2054 = t6 * t129;
-        let t2055 = t7 * t133;
+        let t2052 = t7 * t141;
+        let t2053 = t6 * t141;
+        let t2054 = t7 * t129;
+        let t2055 = t6 * t133;
         let t2056 = t2055 - t2054;
         let t2057 = t2044 - t2052;
         let t2058 = t2053 - t2045;
@@ -2652,15 +2892,15 @@ mod generated {
         let t2075 = T::from_f64(0.040878727023062236) * t2052;
         let t2076 = T::from_f64(-0.040878727023062236) * t2053;
         let t2077 = T::from_f64(0.040878727023062236) * t2056;
-        let t2078 = t6 * t156;
-        let t2079 = t7 * t156;
-        let t2080 = t7 * t151;
-        let t2081 = t6 * t146;
+        let t2078 = t7 * t156;
+        let t2079 = t6 * t156;
+        let t2080 = t6 * t151;
+        let t2081 = t7 * t146;
         let t2082 = t2081 - t2080;
-        let t2083 = t6 * t125;
-        let t2084 = t7 * t125;
-        let t2085 = t7 * t140;
-        let t2086 = t6 * t136;
+        let t2083 = t7 * t125;
+        let t2084 = t6 * t125;
+        let t2085 = t6 * t140;
+        let t2086 = t7 * t136;
         let t2087 = t2086 - t2085;
         let t2088 = t2048 - t2083;
         let t2089 = t2051 + t2084;
@@ -2695,10 +2935,10 @@ mod generated {
         let t2118 = T::from_f64(0.014653732538) * t2045;
         let t2119 = T::from_f64(-0.05034347249) * t2044;
         let t2120 = t2118 + t2119;
-        let t2121 = t6 * t171;
-        let t2122 = t7 * t171;
-        let t2123 = t7 * t170;
-        let t2124 = t6 * t169;
+        let t2121 = t7 * t171;
+        let t2122 = t6 * t171;
+        let t2123 = t6 * t170;
+        let t2124 = t7 * t169;
         let t2125 = t2124 - t2123;
         let t2126 = t2109 - t2121;
         let t2127 = t2126 - t2114;
@@ -2706,28 +2946,30 @@ mod generated {
         let t2129 = t2128 - t2117;
         let t2130 = t2111 + t2125;
         let t2131 = t2130 - t2120;
-        let t2132 = t7 * t8;
-        let t2133 = t7 * t9;
-        let t2134 = t8 * t2044;
-        let t2135 = t9 * t75;
+        // Column `joint4` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link6`: v, vr, ar and the body force
+        let t2132 = t6 * t9;
+        let t2133 = t6 * t8;
+        let t2134 = t9 * t2044;
+        let t2135 = t8 * t75;
         let t2136 = t2134 - t2135;
-        let t2137 = t9 * t2044;
+        let t2137 = t8 * t2044;
         let t2138 = -t2137;
-        let t2139 = t8 * t75;
+        let t2139 = t9 * t75;
         let t2140 = t2138 - t2139;
-        let t2141 = t8 * t2048;
-        let t2142 = t9 * t82;
+        let t2141 = t9 * t2048;
+        let t2142 = t8 * t82;
         let t2143 = t2141 - t2142;
-        let t2144 = t9 * t2048;
+        let t2144 = t8 * t2048;
         let t2145 = -t2144;
-        let t2146 = t8 * t82;
+        let t2146 = t9 * t82;
         let t2147 = t2145 - t2146;
-        let t2148 = t6 * t177;
+        let t2148 = t7 * t177;
         let t2149 = t184 * t2133;
         let t2150 = t2148 - t2149;
         let t2151 = t184 * t2132;
         let t2152 = -t2151;
-        let t2153 = t6 * t174;
+        let t2153 = t7 * t174;
         let t2154 = t2152 - t2153;
         let t2155 = t174 * t2133;
         let t2156 = t177 * t2132;
@@ -2754,9 +2996,9 @@ mod generated {
         let t2177 = T::from_f64(0.012421393360758344) * t2154;
         let t2178 = T::from_f64(0.012421393360758344) * t2157;
         let t2179 = t199 * t2133;
-        let t2180 = t6 * t194;
+        let t2180 = t7 * t194;
         let t2181 = t2179 - t2180;
-        let t2182 = t6 * t189;
+        let t2182 = t7 * t189;
         let t2183 = t199 * t2132;
         let t2184 = t2182 + t2183;
         let t2185 = t194 * t2132;
@@ -2765,9 +3007,9 @@ mod generated {
         let t2188 = t2186 - t2187;
         let t2189 = t140 * t2133;
         let t2190 = -t2189;
-        let t2191 = t6 * t183;
+        let t2191 = t7 * t183;
         let t2192 = t2190 - t2191;
-        let t2193 = t6 * t180;
+        let t2193 = t7 * t180;
         let t2194 = t140 * t2132;
         let t2195 = t2193 - t2194;
         let t2196 = t183 * t2132;
@@ -2808,9 +3050,9 @@ mod generated {
         let t2231 = T::from_f64(0.023526756935) * t2136;
         let t2232 = t2230 + t2231;
         let t2233 = t214 * t2133;
-        let t2234 = t6 * t213;
+        let t2234 = t7 * t213;
         let t2235 = t2233 - t2234;
-        let t2236 = t6 * t212;
+        let t2236 = t7 * t212;
         let t2237 = t214 * t2132;
         let t2238 = t2236 + t2237;
         let t2239 = t213 * t2132;
@@ -2823,28 +3065,30 @@ mod generated {
         let t2246 = t2245 - t2229;
         let t2247 = t2223 + t2242;
         let t2248 = t2247 - t2232;
-        let t2249 = t10 * t2132;
-        let t2250 = t6 * t11;
+        // Column `joint4` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link7`: v, vr, ar and the body force
+        let t2249 = t11 * t2132;
+        let t2250 = t7 * t10;
         let t2251 = t2250 - t2249;
-        let t2252 = t11 * t2132;
-        let t2253 = t6 * t10;
+        let t2252 = t10 * t2132;
+        let t2253 = t7 * t11;
         let t2254 = t2252 + t2253;
         let t2255 = T::from_f64(0.088) * t2045;
         let t2256 = t2147 + t2255;
         let t2257 = T::from_f64(-0.088) * t2140;
         let t2258 = t2257 - t2051;
-        let t2259 = t10 * t2136;
-        let t2260 = t11 * t2045;
+        let t2259 = t11 * t2136;
+        let t2260 = t10 * t2045;
         let t2261 = t2259 + t2260;
-        let t2262 = t11 * t2136;
-        let t2263 = t10 * t2045;
+        let t2262 = t10 * t2136;
+        let t2263 = t11 * t2045;
         let t2264 = t2263 - t2262;
         let t2265 = -t2140;
-        let t2266 = t10 * t2143;
-        let t2267 = t11 * t2258;
+        let t2266 = t11 * t2143;
+        let t2267 = t10 * t2258;
         let t2268 = t2266 + t2267;
-        let t2269 = t11 * t2143;
-        let t2270 = t10 * t2258;
+        let t2269 = t10 * t2143;
+        let t2270 = t11 * t2258;
         let t2271 = t2270 - t2269;
         let t2272 = t224 * t2133;
         let t2273 = -t2272;
@@ -2945,17 +3189,19 @@ mod generated {
         let t2368 = t2367 - t2351;
         let t2369 = t2345 + t2364;
         let t2370 = t2369 - t2354;
-        let t2371 = t10 * t2366;
-        let t2372 = t11 * t2368;
+        // Column `joint4` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint7`: its torque and the force on its parent
+        let t2371 = t11 * t2366;
+        let t2372 = t10 * t2368;
         let t2373 = t2371 - t2372;
-        let t2374 = t11 * t2366;
-        let t2375 = t10 * t2368;
+        let t2374 = t10 * t2366;
+        let t2375 = t11 * t2368;
         let t2376 = t2374 + t2375;
-        let t2377 = t10 * t2336;
-        let t2378 = t11 * t2339;
+        let t2377 = t11 * t2336;
+        let t2378 = t10 * t2339;
         let t2379 = t2377 - t2378;
-        let t2380 = t11 * t2336;
-        let t2381 = t10 * t2339;
+        let t2380 = t10 * t2336;
+        let t2381 = t11 * t2339;
         let t2382 = t2380 + t2381;
         let t2383 = T::from_f64(-0.088) * t2376;
         let t2384 = T::from_f64(-0.088) * t2370;
@@ -2967,17 +3213,19 @@ mod generated {
         let t2390 = t2244 + t2373;
         let t2391 = t2246 - t2370;
         let t2392 = t2248 + t2376;
-        let t2393 = t8 * t2390;
-        let t2394 = t9 * t2391;
+        // Column `joint4` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint6`: its torque and the force on its parent
+        let t2393 = t9 * t2390;
+        let t2394 = t8 * t2391;
         let t2395 = t2393 - t2394;
-        let t2396 = t9 * t2390;
-        let t2397 = t8 * t2391;
+        let t2396 = t8 * t2390;
+        let t2397 = t9 * t2391;
         let t2398 = t2396 + t2397;
-        let t2399 = t8 * t2387;
-        let t2400 = t9 * t2388;
+        let t2399 = t9 * t2387;
+        let t2400 = t8 * t2388;
         let t2401 = t2399 - t2400;
-        let t2402 = t9 * t2387;
-        let t2403 = t8 * t2388;
+        let t2402 = t8 * t2387;
+        let t2403 = t9 * t2388;
         let t2404 = t2402 + t2403;
         let t2405 = t2102 + t2401;
         let t2406 = t2105 - t2389;
@@ -2985,19 +3233,21 @@ mod generated {
         let t2408 = t2127 + t2395;
         let t2409 = t2129 - t2392;
         let t2410 = t2131 + t2398;
-        let t2411 = t6 * t2408;
-        let t2412 = t7 * t2409;
+        // Column `joint4` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint5`: its torque and the force on its parent
+        let t2411 = t7 * t2408;
+        let t2412 = t6 * t2409;
         let t2413 = t2411 - t2412;
-        let t2414 = t7 * t2408;
+        let t2414 = t6 * t2408;
         let t2415 = -t2414;
-        let t2416 = t6 * t2409;
+        let t2416 = t7 * t2409;
         let t2417 = t2415 - t2416;
-        let t2418 = t6 * t2405;
-        let t2419 = t7 * t2406;
+        let t2418 = t7 * t2405;
+        let t2419 = t6 * t2406;
         let t2420 = t2418 - t2419;
-        let t2421 = t7 * t2405;
+        let t2421 = t6 * t2405;
         let t2422 = -t2421;
-        let t2423 = t6 * t2406;
+        let t2423 = t7 * t2406;
         let t2424 = t2422 - t2423;
         let t2425 = T::from_f64(0.384) * t2417;
         let t2426 = T::from_f64(0.0825) * t2417;
@@ -3012,41 +3262,49 @@ mod generated {
         let t2435 = t2039 + t2413;
         let t2436 = t2040 + t2410;
         let t2437 = t2417 - t2037;
-        let t2438 = t4 * t2435;
-        let t2439 = t5 * t2436;
+        // Column `joint4` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint4`: its torque and the force on its parent
+        let t2438 = t5 * t2435;
+        let t2439 = t4 * t2436;
         let t2440 = t2438 - t2439;
-        let t2441 = t5 * t2435;
-        let t2442 = t4 * t2436;
+        let t2441 = t4 * t2435;
+        let t2442 = t5 * t2436;
         let t2443 = t2441 + t2442;
-        let t2444 = t4 * t2433;
-        let t2445 = t5 * t2434;
+        let t2444 = t5 * t2433;
+        let t2445 = t4 * t2434;
         let t2446 = t2444 - t2445;
-        let t2447 = t5 * t2433;
-        let t2448 = t4 * t2434;
+        let t2447 = t4 * t2433;
+        let t2448 = t5 * t2434;
         let t2449 = t2447 + t2448;
         let t2450 = T::from_f64(-0.0825) * t2443;
         let t2451 = T::from_f64(-0.0825) * t2437;
         let t2452 = t2450 - t2432;
         let t2453 = t2449 + t2451;
-        let t2454 = t2 * t2440;
-        let t2455 = t3 * t2437;
+        // Column `joint4` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint3`: its torque and the force on its parent
+        let t2454 = t3 * t2440;
+        let t2455 = t2 * t2437;
         let t2456 = t2454 + t2455;
-        let t2457 = t3 * t2440;
-        let t2458 = t2 * t2437;
+        let t2457 = t2 * t2440;
+        let t2458 = t3 * t2437;
         let t2459 = t2457 - t2458;
-        let t2460 = t2 * t2446;
-        let t2461 = t3 * t2452;
+        let t2460 = t3 * t2446;
+        let t2461 = t2 * t2452;
         let t2462 = t2460 - t2461;
-        let t2463 = t3 * t2446;
-        let t2464 = t2 * t2452;
+        let t2463 = t2 * t2446;
+        let t2464 = t3 * t2452;
         let t2465 = t2463 + t2464;
         let t2466 = T::from_f64(-0.316) * t2459;
         let t2467 = T::from_f64(0.316) * t2456;
         let t2468 = t2462 + t2466;
         let t2469 = t2465 + t2467;
-        let t2470 = t1 * t2468;
-        let t2471 = t0 * t2453;
+        // Column `joint4` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint2`: its torque and the force on its parent
+        let t2470 = t0 * t2468;
+        let t2471 = t1 * t2453;
         let t2472 = t2471 - t2470;
+        // Column `joint5` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link5`: v, vr, ar and the body force
         let t2473 = T::from_f64(0.040878727023062236) * t133;
         let t2474 = T::from_f64(-0.040878727023062236) * t129;
         let t2475 = t2473 - t151;
@@ -3058,15 +3316,17 @@ mod generated {
         let t2481 = t158 - t170;
         let t2482 = t2477 + t2481;
         let t2483 = t161 - t162;
-        let t2484 = t8 * t133;
-        let t2485 = t9 * t133;
+        // Column `joint5` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link6`: v, vr, ar and the body force
+        let t2484 = t9 * t133;
+        let t2485 = t8 * t133;
         let t2486 = -t2485;
-        let t2487 = t8 * t140;
-        let t2488 = t9 * t140;
-        let t2489 = t8 * t184;
-        let t2490 = t9 * t184;
-        let t2491 = t8 * t174;
-        let t2492 = t9 * t177;
+        let t2487 = t9 * t140;
+        let t2488 = t8 * t140;
+        let t2489 = t9 * t184;
+        let t2490 = t8 * t184;
+        let t2491 = t9 * t174;
+        let t2492 = t8 * t177;
         let t2493 = t2491 - t2492;
         let t2494 = t2484 + t2489;
         let t2495 = t2486 - t2490;
@@ -3089,13 +3349,13 @@ mod generated {
         let t2512 = T::from_f64(-0.012421393360758344) * t2489;
         let t2513 = T::from_f64(0.012421393360758344) * t2490;
         let t2514 = T::from_f64(0.012421393360758344) * t2493;
-        let t2515 = t8 * t199;
-        let t2516 = t9 * t199;
-        let t2517 = t9 * t194;
-        let t2518 = t8 * t189;
+        let t2515 = t9 * t199;
+        let t2516 = t8 * t199;
+        let t2517 = t8 * t194;
+        let t2518 = t9 * t189;
         let t2519 = t2517 - t2518;
-        let t2520 = t9 * t183;
-        let t2521 = t8 * t180;
+        let t2520 = t8 * t183;
+        let t2521 = t9 * t180;
         let t2522 = t2520 - t2521;
         let t2523 = t136 + t2522;
         let t2524 = T::from_f64(-0.023526756935) * t2523;
@@ -3120,10 +3380,10 @@ mod generated {
         let t2543 = T::from_f64(-0.10024161669500001) * t2485;
         let t2544 = T::from_f64(0.023526756935) * t2484;
         let t2545 = t2543 + t2544;
-        let t2546 = t8 * t214;
-        let t2547 = t9 * t214;
-        let t2548 = t9 * t213;
-        let t2549 = t8 * t212;
+        let t2546 = t9 * t214;
+        let t2547 = t8 * t214;
+        let t2548 = t8 * t213;
+        let t2549 = t9 * t212;
         let t2550 = t2548 - t2549;
         let t2551 = t2534 + t2546;
         let t2552 = t2551 - t2539;
@@ -3131,29 +3391,31 @@ mod generated {
         let t2554 = t2553 - t2542;
         let t2555 = t2536 + t2550;
         let t2556 = t2555 - t2545;
-        let t2557 = t9 * t10;
-        let t2558 = t9 * t11;
+        // Column `joint5` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link7`: v, vr, ar and the body force
+        let t2557 = t8 * t11;
+        let t2558 = t8 * t10;
         let t2559 = T::from_f64(0.088) * t129;
         let t2560 = t2559 - t2488;
         let t2561 = T::from_f64(0.088) * t2485;
         let t2562 = t136 + t2561;
-        let t2563 = t10 * t2484;
-        let t2564 = t11 * t129;
+        let t2563 = t11 * t2484;
+        let t2564 = t10 * t129;
         let t2565 = t2563 + t2564;
-        let t2566 = t11 * t2484;
-        let t2567 = t10 * t129;
+        let t2566 = t10 * t2484;
+        let t2567 = t11 * t129;
         let t2568 = t2567 - t2566;
-        let t2569 = t10 * t2487;
-        let t2570 = t11 * t2562;
+        let t2569 = t11 * t2487;
+        let t2570 = t10 * t2562;
         let t2571 = t2569 + t2570;
-        let t2572 = t11 * t2487;
-        let t2573 = t10 * t2562;
+        let t2572 = t10 * t2487;
+        let t2573 = t11 * t2562;
         let t2574 = t2573 - t2572;
-        let t2575 = t8 * t224;
+        let t2575 = t9 * t224;
         let t2576 = t231 * t2558;
         let t2577 = t2576 - t2575;
         let t2578 = t231 * t2557;
-        let t2579 = t8 * t221;
+        let t2579 = t9 * t221;
         let t2580 = t2578 + t2579;
         let t2581 = t221 * t2558;
         let t2582 = -t2581;
@@ -3181,9 +3443,9 @@ mod generated {
         let t2604 = T::from_f64(0.032938732485369444) * t2580;
         let t2605 = T::from_f64(0.032938732485369444) * t2584;
         let t2606 = t246 * t2558;
-        let t2607 = t8 * t241;
+        let t2607 = t9 * t241;
         let t2608 = t2607 - t2606;
-        let t2609 = t8 * t236;
+        let t2609 = t9 * t236;
         let t2610 = -t2609;
         let t2611 = t246 * t2557;
         let t2612 = t2610 - t2611;
@@ -3191,9 +3453,9 @@ mod generated {
         let t2614 = t236 * t2558;
         let t2615 = t2613 + t2614;
         let t2616 = t216 * t2558;
-        let t2617 = t8 * t230;
+        let t2617 = t9 * t230;
         let t2618 = t2616 + t2617;
-        let t2619 = t8 * t227;
+        let t2619 = t9 * t227;
         let t2620 = t216 * t2557;
         let t2621 = t2620 - t2619;
         let t2622 = t230 * t2557;
@@ -3233,9 +3495,9 @@ mod generated {
         let t2656 = T::from_f64(-0.0020344399586617965) * t2565;
         let t2657 = t2655 + t2656;
         let t2658 = t261 * t2558;
-        let t2659 = t8 * t260;
+        let t2659 = t9 * t260;
         let t2660 = t2659 - t2658;
-        let t2661 = t8 * t259;
+        let t2661 = t9 * t259;
         let t2662 = -t2661;
         let t2663 = t261 * t2557;
         let t2664 = t2662 - t2663;
@@ -3248,17 +3510,19 @@ mod generated {
         let t2671 = t2670 - t2654;
         let t2672 = t2648 + t2667;
         let t2673 = t2672 - t2657;
-        let t2674 = t10 * t2669;
-        let t2675 = t11 * t2671;
+        // Column `joint5` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint7`: its torque and the force on its parent
+        let t2674 = t11 * t2669;
+        let t2675 = t10 * t2671;
         let t2676 = t2674 - t2675;
-        let t2677 = t11 * t2669;
-        let t2678 = t10 * t2671;
+        let t2677 = t10 * t2669;
+        let t2678 = t11 * t2671;
         let t2679 = t2677 + t2678;
-        let t2680 = t10 * t2639;
-        let t2681 = t11 * t2642;
+        let t2680 = t11 * t2639;
+        let t2681 = t10 * t2642;
         let t2682 = t2680 - t2681;
-        let t2683 = t11 * t2639;
-        let t2684 = t10 * t2642;
+        let t2683 = t10 * t2639;
+        let t2684 = t11 * t2642;
         let t2685 = t2683 + t2684;
         let t2686 = T::from_f64(-0.088) * t2679;
         let t2687 = T::from_f64(-0.088) * t2673;
@@ -3270,36 +3534,40 @@ mod generated {
         let t2693 = t2552 + t2676;
         let t2694 = t2554 - t2673;
         let t2695 = t2556 + t2679;
-        let t2696 = t8 * t2693;
-        let t2697 = t9 * t2694;
+        // Column `joint5` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint6`: its torque and the force on its parent
+        let t2696 = t9 * t2693;
+        let t2697 = t8 * t2694;
         let t2698 = t2696 - t2697;
-        let t2699 = t9 * t2693;
-        let t2700 = t8 * t2694;
+        let t2699 = t8 * t2693;
+        let t2700 = t9 * t2694;
         let t2701 = t2699 + t2700;
-        let t2702 = t8 * t2690;
-        let t2703 = t9 * t2691;
+        let t2702 = t9 * t2690;
+        let t2703 = t8 * t2691;
         let t2704 = t2702 - t2703;
-        let t2705 = t9 * t2690;
-        let t2706 = t8 * t2691;
+        let t2705 = t8 * t2690;
+        let t2706 = t9 * t2691;
         let t2707 = t2705 + t2706;
         let t2708 = t2475 + t2704;
         let t2709 = t2476 - t2692;
         let t2710 = t2482 + t2698;
         let t2711 = t2483 - t2695;
         let t2712 = t2701 - t2480;
-        let t2713 = t6 * t2710;
-        let t2714 = t7 * t2711;
+        // Column `joint5` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint5`: its torque and the force on its parent
+        let t2713 = t7 * t2710;
+        let t2714 = t6 * t2711;
         let t2715 = t2713 - t2714;
-        let t2716 = t7 * t2710;
+        let t2716 = t6 * t2710;
         let t2717 = -t2716;
-        let t2718 = t6 * t2711;
+        let t2718 = t7 * t2711;
         let t2719 = t2717 - t2718;
-        let t2720 = t6 * t2708;
-        let t2721 = t7 * t2709;
+        let t2720 = t7 * t2708;
+        let t2721 = t6 * t2709;
         let t2722 = t2720 - t2721;
-        let t2723 = t7 * t2708;
+        let t2723 = t6 * t2708;
         let t2724 = -t2723;
-        let t2725 = t6 * t2709;
+        let t2725 = t7 * t2709;
         let t2726 = t2724 - t2725;
         let t2727 = T::from_f64(0.384) * t2719;
         let t2728 = T::from_f64(-0.0825) * t2719;
@@ -3310,40 +3578,48 @@ mod generated {
         let t2733 = t2722 + t2727;
         let t2734 = t2707 + t2729;
         let t2735 = t2726 + t2732;
-        let t2736 = t4 * t2715;
-        let t2737 = t5 * t2712;
+        // Column `joint5` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint4`: its torque and the force on its parent
+        let t2736 = t5 * t2715;
+        let t2737 = t4 * t2712;
         let t2738 = t2736 - t2737;
-        let t2739 = t5 * t2715;
-        let t2740 = t4 * t2712;
+        let t2739 = t4 * t2715;
+        let t2740 = t5 * t2712;
         let t2741 = t2739 + t2740;
-        let t2742 = t4 * t2733;
-        let t2743 = t5 * t2734;
+        let t2742 = t5 * t2733;
+        let t2743 = t4 * t2734;
         let t2744 = t2742 - t2743;
-        let t2745 = t5 * t2733;
-        let t2746 = t4 * t2734;
+        let t2745 = t4 * t2733;
+        let t2746 = t5 * t2734;
         let t2747 = t2745 + t2746;
         let t2748 = T::from_f64(-0.0825) * t2741;
         let t2749 = t2748 - t2735;
         let t2750 = t2728 + t2747;
-        let t2751 = t2 * t2738;
-        let t2752 = t3 * t2719;
+        // Column `joint5` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint3`: its torque and the force on its parent
+        let t2751 = t3 * t2738;
+        let t2752 = t2 * t2719;
         let t2753 = t2751 + t2752;
-        let t2754 = t3 * t2738;
-        let t2755 = t2 * t2719;
+        let t2754 = t2 * t2738;
+        let t2755 = t3 * t2719;
         let t2756 = t2754 - t2755;
-        let t2757 = t2 * t2744;
-        let t2758 = t3 * t2749;
+        let t2757 = t3 * t2744;
+        let t2758 = t2 * t2749;
         let t2759 = t2757 - t2758;
-        let t2760 = t3 * t2744;
-        let t2761 = t2 * t2749;
+        let t2760 = t2 * t2744;
+        let t2761 = t3 * t2749;
         let t2762 = t2760 + t2761;
         let t2763 = T::from_f64(-0.316) * t2756;
         let t2764 = T::from_f64(0.316) * t2753;
         let t2765 = t2759 + t2763;
         let t2766 = t2762 + t2764;
-        let t2767 = t1 * t2765;
-        let t2768 = t0 * t2750;
+        // Column `joint5` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint2`: its torque and the force on its parent
+        let t2767 = t0 * t2765;
+        let t2768 = t1 * t2750;
         let t2769 = t2768 - t2767;
+        // Column `joint6` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link6`: v, vr, ar and the body force
         let t2770 = T::from_f64(0.012421393360758344) * t177;
         let t2771 = T::from_f64(-0.012421393360758344) * t174;
         let t2772 = t2770 - t194;
@@ -3355,19 +3631,21 @@ mod generated {
         let t2778 = t201 - t213;
         let t2779 = t2774 + t2778;
         let t2780 = t204 - t205;
-        let t2781 = t10 * t177;
-        let t2782 = t11 * t177;
+        // Column `joint6` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link7`: v, vr, ar and the body force
+        let t2781 = t11 * t177;
+        let t2782 = t10 * t177;
         let t2783 = -t2782;
-        let t2784 = t10 * t183;
+        let t2784 = t11 * t183;
         let t2785 = T::from_f64(0.088) * t222;
         let t2786 = t2784 + t2785;
-        let t2787 = t11 * t183;
+        let t2787 = t10 * t183;
         let t2788 = T::from_f64(0.088) * t219;
         let t2789 = t2788 - t2787;
-        let t2790 = t10 * t231;
-        let t2791 = t11 * t231;
-        let t2792 = t10 * t221;
-        let t2793 = t11 * t224;
+        let t2790 = t11 * t231;
+        let t2791 = t10 * t231;
+        let t2792 = t11 * t221;
+        let t2793 = t10 * t224;
         let t2794 = t2792 - t2793;
         let t2795 = t2781 + t2790;
         let t2796 = t2783 - t2791;
@@ -3390,15 +3668,15 @@ mod generated {
         let t2813 = T::from_f64(-0.032938732485369444) * t2790;
         let t2814 = T::from_f64(0.032938732485369444) * t2791;
         let t2815 = T::from_f64(0.032938732485369444) * t2794;
-        let t2816 = t10 * t246;
-        let t2817 = t11 * t246;
-        let t2818 = t11 * t241;
-        let t2819 = t10 * t236;
+        let t2816 = t11 * t246;
+        let t2817 = t10 * t246;
+        let t2818 = t10 * t241;
+        let t2819 = t11 * t236;
         let t2820 = t2818 - t2819;
-        let t2821 = t10 * t216;
-        let t2822 = t11 * t216;
-        let t2823 = t11 * t230;
-        let t2824 = t10 * t227;
+        let t2821 = t11 * t216;
+        let t2822 = t10 * t216;
+        let t2823 = t10 * t230;
+        let t2824 = t11 * t227;
         let t2825 = t2823 - t2824;
         let t2826 = t2786 - t2821;
         let t2827 = t2789 + t2822;
@@ -3433,10 +3711,10 @@ mod generated {
         let t2856 = T::from_f64(-0.002573605371338202) * t2782;
         let t2857 = T::from_f64(-0.0020344399586617965) * t2781;
         let t2858 = t2856 + t2857;
-        let t2859 = t10 * t261;
-        let t2860 = t11 * t261;
-        let t2861 = t11 * t260;
-        let t2862 = t10 * t259;
+        let t2859 = t11 * t261;
+        let t2860 = t10 * t261;
+        let t2861 = t10 * t260;
+        let t2862 = t11 * t259;
         let t2863 = t2861 - t2862;
         let t2864 = t2847 + t2859;
         let t2865 = t2864 - t2852;
@@ -3444,17 +3722,19 @@ mod generated {
         let t2867 = t2866 - t2855;
         let t2868 = t2849 + t2863;
         let t2869 = t2868 - t2858;
-        let t2870 = t10 * t2865;
-        let t2871 = t11 * t2867;
+        // Column `joint6` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint7`: its torque and the force on its parent
+        let t2870 = t11 * t2865;
+        let t2871 = t10 * t2867;
         let t2872 = t2870 - t2871;
-        let t2873 = t11 * t2865;
-        let t2874 = t10 * t2867;
+        let t2873 = t10 * t2865;
+        let t2874 = t11 * t2867;
         let t2875 = t2873 + t2874;
-        let t2876 = t10 * t2840;
-        let t2877 = t11 * t2843;
+        let t2876 = t11 * t2840;
+        let t2877 = t10 * t2843;
         let t2878 = t2876 - t2877;
-        let t2879 = t11 * t2840;
-        let t2880 = t10 * t2843;
+        let t2879 = t10 * t2840;
+        let t2880 = t11 * t2843;
         let t2881 = t2879 + t2880;
         let t2882 = T::from_f64(-0.088) * t2875;
         let t2883 = T::from_f64(-0.088) * t2869;
@@ -3465,29 +3745,33 @@ mod generated {
         let t2888 = t2779 + t2872;
         let t2889 = t2780 - t2869;
         let t2890 = t2875 - t2777;
-        let t2891 = t8 * t2888;
-        let t2892 = t9 * t2889;
+        // Column `joint6` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint6`: its torque and the force on its parent
+        let t2891 = t9 * t2888;
+        let t2892 = t8 * t2889;
         let t2893 = t2891 - t2892;
-        let t2894 = t9 * t2888;
-        let t2895 = t8 * t2889;
+        let t2894 = t8 * t2888;
+        let t2895 = t9 * t2889;
         let t2896 = t2894 + t2895;
-        let t2897 = t8 * t2886;
-        let t2898 = t9 * t2887;
+        let t2897 = t9 * t2886;
+        let t2898 = t8 * t2887;
         let t2899 = t2897 - t2898;
-        let t2900 = t9 * t2886;
-        let t2901 = t8 * t2887;
+        let t2900 = t8 * t2886;
+        let t2901 = t9 * t2887;
         let t2902 = t2900 + t2901;
-        let t2903 = t6 * t2893;
-        let t2904 = t7 * t2890;
+        // Column `joint6` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint5`: its torque and the force on its parent
+        let t2903 = t7 * t2893;
+        let t2904 = t6 * t2890;
         let t2905 = t2903 + t2904;
-        let t2906 = t7 * t2893;
-        let t2907 = t6 * t2890;
+        let t2906 = t6 * t2893;
+        let t2907 = t7 * t2890;
         let t2908 = t2907 - t2906;
-        let t2909 = t6 * t2899;
-        let t2910 = t7 * t2885;
+        let t2909 = t7 * t2899;
+        let t2910 = t6 * t2885;
         let t2911 = t2909 + t2910;
-        let t2912 = t7 * t2899;
-        let t2913 = t6 * t2885;
+        let t2912 = t6 * t2899;
+        let t2913 = t7 * t2885;
         let t2914 = t2913 - t2912;
         let t2915 = T::from_f64(0.384) * t2908;
         let t2916 = T::from_f64(-0.0825) * t2908;
@@ -3498,40 +3782,48 @@ mod generated {
         let t2921 = t2911 + t2915;
         let t2922 = t2902 + t2917;
         let t2923 = t2914 + t2920;
-        let t2924 = t4 * t2905;
-        let t2925 = t5 * t2896;
+        // Column `joint6` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint4`: its torque and the force on its parent
+        let t2924 = t5 * t2905;
+        let t2925 = t4 * t2896;
         let t2926 = t2924 - t2925;
-        let t2927 = t5 * t2905;
-        let t2928 = t4 * t2896;
+        let t2927 = t4 * t2905;
+        let t2928 = t5 * t2896;
         let t2929 = t2927 + t2928;
-        let t2930 = t4 * t2921;
-        let t2931 = t5 * t2922;
+        let t2930 = t5 * t2921;
+        let t2931 = t4 * t2922;
         let t2932 = t2930 - t2931;
-        let t2933 = t5 * t2921;
-        let t2934 = t4 * t2922;
+        let t2933 = t4 * t2921;
+        let t2934 = t5 * t2922;
         let t2935 = t2933 + t2934;
         let t2936 = T::from_f64(-0.0825) * t2929;
         let t2937 = t2936 - t2923;
         let t2938 = t2916 + t2935;
-        let t2939 = t2 * t2926;
-        let t2940 = t3 * t2908;
+        // Column `joint6` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint3`: its torque and the force on its parent
+        let t2939 = t3 * t2926;
+        let t2940 = t2 * t2908;
         let t2941 = t2939 + t2940;
-        let t2942 = t3 * t2926;
-        let t2943 = t2 * t2908;
+        let t2942 = t2 * t2926;
+        let t2943 = t3 * t2908;
         let t2944 = t2942 - t2943;
-        let t2945 = t2 * t2932;
-        let t2946 = t3 * t2937;
+        let t2945 = t3 * t2932;
+        let t2946 = t2 * t2937;
         let t2947 = t2945 - t2946;
-        let t2948 = t3 * t2932;
-        let t2949 = t2 * t2937;
+        let t2948 = t2 * t2932;
+        let t2949 = t3 * t2937;
         let t2950 = t2948 + t2949;
         let t2951 = T::from_f64(-0.316) * t2944;
         let t2952 = T::from_f64(0.316) * t2941;
         let t2953 = t2947 + t2951;
         let t2954 = t2950 + t2952;
-        let t2955 = t1 * t2953;
-        let t2956 = t0 * t2938;
+        // Column `joint6` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint2`: its torque and the force on its parent
+        let t2955 = t0 * t2953;
+        let t2956 = t1 * t2938;
         let t2957 = t2956 - t2955;
+        // Column `joint7` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link7`: v, vr, ar and the body force
         let t2958 = T::from_f64(0.032938732485369444) * t224;
         let t2959 = T::from_f64(-0.032938732485369444) * t221;
         let t2960 = t2958 - t241;
@@ -3543,45 +3835,51 @@ mod generated {
         let t2966 = t248 - t260;
         let t2967 = t2962 + t2966;
         let t2968 = t251 - t252;
-        let t2969 = t10 * t2967;
-        let t2970 = t11 * t2968;
+        // Column `joint7` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint7`: its torque and the force on its parent
+        let t2969 = t11 * t2967;
+        let t2970 = t10 * t2968;
         let t2971 = t2969 - t2970;
-        let t2972 = t11 * t2967;
-        let t2973 = t10 * t2968;
+        let t2972 = t10 * t2967;
+        let t2973 = t11 * t2968;
         let t2974 = t2972 + t2973;
-        let t2975 = t10 * t2960;
-        let t2976 = t11 * t2961;
+        let t2975 = t11 * t2960;
+        let t2976 = t10 * t2961;
         let t2977 = t2975 - t2976;
-        let t2978 = t11 * t2960;
-        let t2979 = t10 * t2961;
+        let t2978 = t10 * t2960;
+        let t2979 = t11 * t2961;
         let t2980 = t2978 + t2979;
         let t2981 = T::from_f64(0.088) * t2965;
         let t2982 = t2980 + t2981;
-        let t2983 = t8 * t2971;
-        let t2984 = t9 * t2965;
+        // Column `joint7` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint6`: its torque and the force on its parent
+        let t2983 = t9 * t2971;
+        let t2984 = t8 * t2965;
         let t2985 = t2983 - t2984;
-        let t2986 = t9 * t2971;
-        let t2987 = t8 * t2965;
+        let t2986 = t8 * t2971;
+        let t2987 = t9 * t2965;
         let t2988 = t2986 + t2987;
-        let t2989 = t8 * t2977;
-        let t2990 = t9 * t2974;
+        let t2989 = t9 * t2977;
+        let t2990 = t8 * t2974;
         let t2991 = T::from_f64(0.088) * t2990;
         let t2992 = t2989 + t2991;
-        let t2993 = t9 * t2977;
-        let t2994 = t8 * t2974;
+        let t2993 = t8 * t2977;
+        let t2994 = t9 * t2974;
         let t2995 = T::from_f64(-0.088) * t2994;
         let t2996 = t2993 + t2995;
-        let t2997 = t6 * t2985;
-        let t2998 = t7 * t2974;
+        // Column `joint7` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint5`: its torque and the force on its parent
+        let t2997 = t7 * t2985;
+        let t2998 = t6 * t2974;
         let t2999 = t2997 + t2998;
-        let t3000 = t7 * t2985;
-        let t3001 = t6 * t2974;
+        let t3000 = t6 * t2985;
+        let t3001 = t7 * t2974;
         let t3002 = t3001 - t3000;
-        let t3003 = t6 * t2992;
-        let t3004 = t7 * t2982;
+        let t3003 = t7 * t2992;
+        let t3004 = t6 * t2982;
         let t3005 = t3003 + t3004;
-        let t3006 = t7 * t2992;
-        let t3007 = t6 * t2982;
+        let t3006 = t6 * t2992;
+        let t3007 = t7 * t2982;
         let t3008 = t3007 - t3006;
         let t3009 = T::from_f64(0.384) * t3002;
         let t3010 = T::from_f64(-0.0825) * t3002;
@@ -3592,40 +3890,47 @@ mod generated {
         let t3015 = t3005 + t3009;
         let t3016 = t2996 + t3011;
         let t3017 = t3008 + t3014;
-        let t3018 = t4 * t2999;
-        let t3019 = t5 * t2988;
+        // Column `joint7` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint4`: its torque and the force on its parent
+        let t3018 = t5 * t2999;
+        let t3019 = t4 * t2988;
         let t3020 = t3018 - t3019;
-        let t3021 = t5 * t2999;
-        let t3022 = t4 * t2988;
+        let t3021 = t4 * t2999;
+        let t3022 = t5 * t2988;
         let t3023 = t3021 + t3022;
-        let t3024 = t4 * t3015;
-        let t3025 = t5 * t3016;
+        let t3024 = t5 * t3015;
+        let t3025 = t4 * t3016;
         let t3026 = t3024 - t3025;
-        let t3027 = t5 * t3015;
-        let t3028 = t4 * t3016;
+        let t3027 = t4 * t3015;
+        let t3028 = t5 * t3016;
         let t3029 = t3027 + t3028;
         let t3030 = T::from_f64(-0.0825) * t3023;
         let t3031 = t3030 - t3017;
         let t3032 = t3010 + t3029;
-        let t3033 = t2 * t3020;
-        let t3034 = t3 * t3002;
+        // Column `joint7` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint3`: its torque and the force on its parent
+        let t3033 = t3 * t3020;
+        let t3034 = t2 * t3002;
         let t3035 = t3033 + t3034;
-        let t3036 = t3 * t3020;
-        let t3037 = t2 * t3002;
+        let t3036 = t2 * t3020;
+        let t3037 = t3 * t3002;
         let t3038 = t3036 - t3037;
-        let t3039 = t2 * t3026;
-        let t3040 = t3 * t3031;
+        let t3039 = t3 * t3026;
+        let t3040 = t2 * t3031;
         let t3041 = t3039 - t3040;
-        let t3042 = t3 * t3026;
-        let t3043 = t2 * t3031;
+        let t3042 = t2 * t3026;
+        let t3043 = t3 * t3031;
         let t3044 = t3042 + t3043;
         let t3045 = T::from_f64(-0.316) * t3038;
         let t3046 = T::from_f64(0.316) * t3035;
         let t3047 = t3041 + t3045;
         let t3048 = t3044 + t3046;
-        let t3049 = t1 * t3047;
-        let t3050 = t0 * t3032;
+        // Column `joint7` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint2`: its torque and the force on its parent
+        let t3049 = t0 * t3047;
+        let t3050 = t1 * t3032;
         let t3051 = t3050 - t3049;
+        // C(q, q̇).
         [
             [t788, t1462, t2028, t2472, t2769, t2957, t3051],
             [t784, t1456, t2025, t2469, t2766, t2954, t3048],
@@ -3636,40 +3941,51 @@ mod generated {
             [t666, t1323, t1893, t2342, t2645, t2846, T::from_f64(0.0)],
         ]
     }
-    /// G(q).
+    /// G(q), the gravity torques (controller.md §1).
     pub fn gravity<T: Real>(q: &[T; DOF]) -> [T; DOF] {
-        let (t1, t0) = q[1].sin_cos();
-        let (t3, t2) = q[2].sin_cos();
-        let (t5, t4) = q[3].sin_cos();
-        let (t7, t6) = q[4].sin_cos();
-        let (t9, t8) = q[5].sin_cos();
-        let (t11, t10) = q[6].sin_cos();
-        let t12 = T::from_f64(0.0221804724897) * t0;
-        let t13 = T::from_f64(-0.0221804724897) * t1;
-        let t14 = T::from_f64(0.01993386669246) * t0;
-        let t15 = T::from_f64(-0.18226700140319999) * t1;
+        // Joint `joint2`: the transform from link `link2`'s parent
+        let (t0, t1) = q[1].sin_cos();
+        // Joint `joint3`: the transform from link `link3`'s parent
+        let (t2, t3) = q[2].sin_cos();
+        // Joint `joint4`: the transform from link `link4`'s parent
+        let (t4, t5) = q[3].sin_cos();
+        // Joint `joint5`: the transform from link `link5`'s parent
+        let (t6, t7) = q[4].sin_cos();
+        // Joint `joint6`: the transform from link `link6`'s parent
+        let (t8, t9) = q[5].sin_cos();
+        // Joint `joint7`: the transform from link `link7`'s parent
+        let (t10, t11) = q[6].sin_cos();
+        // Newton–Euler forward pass (controller.md §3), link `link2`: v, vr, ar and the body force
+        let t12 = T::from_f64(0.0221804724897) * t1;
+        let t13 = T::from_f64(-0.0221804724897) * t0;
+        let t14 = T::from_f64(0.01993386669246) * t1;
+        let t15 = T::from_f64(-0.18226700140319999) * t0;
         let t16 = t14 + t15;
-        let t17 = t1 * t2;
-        let t18 = t1 * t3;
-        let t19 = T::from_f64(1.24321310088048) * t0;
+        // G(q), the pass at rest (controller.md §1), Newton–Euler forward pass (controller.md §3),
+        // link `link3`: v, vr, ar and the body force
+        let t17 = t0 * t3;
+        let t18 = t0 * t2;
+        let t19 = T::from_f64(1.24321310088048) * t1;
         let t20 = T::from_f64(2.10629159367048) * t18;
         let t21 = t19 + t20;
         let t22 = T::from_f64(2.10629159367048) * t17;
-        let t23 = T::from_f64(-0.87156675099432) * t0;
+        let t23 = T::from_f64(-0.87156675099432) * t1;
         let t24 = t22 + t23;
         let t25 = T::from_f64(0.87156675099432) * t18;
         let t26 = T::from_f64(1.24321310088048) * t17;
         let t27 = t25 + t26;
         let t28 = T::from_f64(-31.67260524) * t17;
         let t29 = T::from_f64(31.67260524) * t18;
-        let t30 = t4 * t17;
+        // G(q), the pass at rest (controller.md §1), Newton–Euler forward pass (controller.md §3),
+        // link `link4`: v, vr, ar and the body force
+        let t30 = t5 * t17;
         let t31 = T::from_f64(-9.81) * t30;
-        let t32 = t0 * t5;
+        let t32 = t1 * t4;
         let t33 = T::from_f64(9.81) * t32;
         let t34 = t31 + t33;
-        let t35 = t5 * t17;
+        let t35 = t4 * t17;
         let t36 = T::from_f64(9.81) * t35;
-        let t37 = t0 * t4;
+        let t37 = t1 * t5;
         let t38 = T::from_f64(9.81) * t37;
         let t39 = t36 + t38;
         let t40 = T::from_f64(-3.67526164252905) * t18;
@@ -3681,16 +3997,21 @@ mod generated {
         let t46 = T::from_f64(-0.19076837715) * t39;
         let t47 = T::from_f64(-0.374644408005) * t34;
         let t48 = t46 + t47;
+        // From the URDF: 3.587895 is the mass of link `link4`.
         let t49 = T::from_f64(3.587895) * t34;
         let t50 = T::from_f64(-35.19724995) * t18;
-        let t51 = t6 * t34;
-        let t52 = t7 * t18;
+        // G(q), the pass at rest (controller.md §1), Newton–Euler forward pass (controller.md §3),
+        // link `link5`: v, vr, ar and the body force
+        let t51 = t7 * t34;
+        let t52 = t6 * t18;
         let t53 = T::from_f64(9.81) * t52;
         let t54 = t51 + t53;
-        let t55 = t7 * t34;
-        let t56 = t6 * t18;
+        let t55 = t6 * t34;
+        let t56 = t7 * t18;
         let t57 = T::from_f64(9.81) * t56;
         let t58 = t57 - t55;
+        // From the URDF: 0.05034347249 is the mass of link `link5` times its centre of mass's y
+        // offset.
         let t59 = T::from_f64(0.05034347249) * t39;
         let t60 = T::from_f64(0.047121686402) * t58;
         let t61 = t59 + t60;
@@ -3700,14 +4021,17 @@ mod generated {
         let t65 = T::from_f64(-0.014653732538) * t58;
         let t66 = T::from_f64(-0.05034347249) * t54;
         let t67 = t65 + t66;
+        // From the URDF: 1.225946 is the mass of link `link5`.
         let t68 = T::from_f64(1.225946) * t54;
         let t69 = T::from_f64(1.225946) * t58;
         let t70 = T::from_f64(1.225946) * t39;
-        let t71 = t8 * t54;
-        let t72 = t9 * t39;
+        // G(q), the pass at rest (controller.md §1), Newton–Euler forward pass (controller.md §3),
+        // link `link6`: v, vr, ar and the body force
+        let t71 = t9 * t54;
+        let t72 = t8 * t39;
         let t73 = t71 + t72;
-        let t74 = t9 * t54;
-        let t75 = t8 * t39;
+        let t74 = t8 * t54;
+        let t75 = t9 * t39;
         let t76 = t75 - t74;
         let t77 = T::from_f64(0.023526756935) * t58;
         let t78 = T::from_f64(0.017527158935000002) * t76;
@@ -3718,14 +4042,17 @@ mod generated {
         let t83 = T::from_f64(0.10024161669500001) * t76;
         let t84 = T::from_f64(0.023526756935) * t73;
         let t85 = t83 + t84;
+        // From the URDF: 1.666555 is the mass of link `link6`.
         let t86 = T::from_f64(1.666555) * t73;
         let t87 = T::from_f64(-1.666555) * t58;
-        let t88 = t10 * t73;
-        let t89 = t11 * t58;
+        // G(q), the pass at rest (controller.md §1), Newton–Euler forward pass (controller.md §3),
+        // link `link7`: v, vr, ar and the body force
+        let t88 = t11 * t73;
+        let t89 = t10 * t58;
         let t90 = t88 - t89;
-        let t91 = t11 * t73;
+        let t91 = t10 * t73;
         let t92 = -t91;
-        let t93 = t10 * t58;
+        let t93 = t11 * t58;
         let t94 = t92 - t93;
         let t95 = T::from_f64(-0.0020344399586617965) * t76;
         let t96 = T::from_f64(-0.145315948634) * t94;
@@ -3736,21 +4063,23 @@ mod generated {
         let t101 = T::from_f64(0.002573605371338202) * t94;
         let t102 = T::from_f64(-0.0020344399586617965) * t90;
         let t103 = t101 + t102;
-        let t104 = t10 * t90;
+        // G(q), the pass at rest (controller.md §1), Newton–Euler backward pass, joint `joint7`:
+        // its torque and the force on its parent
+        let t104 = t11 * t90;
         let t105 = T::from_f64(1.465522) * t104;
-        let t106 = t11 * t94;
+        let t106 = t10 * t94;
         let t107 = T::from_f64(-1.465522) * t106;
         let t108 = t105 + t107;
-        let t109 = t11 * t90;
+        let t109 = t10 * t90;
         let t110 = T::from_f64(1.465522) * t109;
-        let t111 = t10 * t94;
+        let t111 = t11 * t94;
         let t112 = T::from_f64(1.465522) * t111;
         let t113 = t110 + t112;
-        let t114 = t10 * t97;
-        let t115 = t11 * t100;
+        let t114 = t11 * t97;
+        let t115 = t10 * t100;
         let t116 = t114 - t115;
-        let t117 = t11 * t97;
-        let t118 = t10 * t100;
+        let t117 = t10 * t97;
+        let t118 = t11 * t100;
         let t119 = t117 + t118;
         let t120 = T::from_f64(-0.088) * t113;
         let t121 = T::from_f64(0.128965936) * t76;
@@ -3761,19 +4090,21 @@ mod generated {
         let t126 = t85 + t123;
         let t127 = t86 + t108;
         let t128 = t87 + t113;
-        let t129 = t8 * t127;
-        let t130 = t9 * t76;
+        // G(q), the pass at rest (controller.md §1), Newton–Euler backward pass, joint `joint6`:
+        // its torque and the force on its parent
+        let t129 = t9 * t127;
+        let t130 = t8 * t76;
         let t131 = T::from_f64(-3.1320769999999998) * t130;
         let t132 = t129 + t131;
-        let t133 = t9 * t127;
-        let t134 = t8 * t76;
+        let t133 = t8 * t127;
+        let t134 = t9 * t76;
         let t135 = T::from_f64(3.1320769999999998) * t134;
         let t136 = t133 + t135;
-        let t137 = t8 * t124;
-        let t138 = t9 * t125;
+        let t137 = t9 * t124;
+        let t138 = t8 * t125;
         let t139 = t137 - t138;
-        let t140 = t9 * t124;
-        let t141 = t8 * t125;
+        let t140 = t8 * t124;
+        let t141 = t9 * t125;
         let t142 = t140 + t141;
         let t143 = t61 + t139;
         let t144 = t64 - t126;
@@ -3781,19 +4112,21 @@ mod generated {
         let t146 = t68 + t132;
         let t147 = t69 - t128;
         let t148 = t70 + t136;
-        let t149 = t6 * t146;
-        let t150 = t7 * t147;
+        // G(q), the pass at rest (controller.md §1), Newton–Euler backward pass, joint `joint5`:
+        // its torque and the force on its parent
+        let t149 = t7 * t146;
+        let t150 = t6 * t147;
         let t151 = t149 - t150;
-        let t152 = t7 * t146;
+        let t152 = t6 * t146;
         let t153 = -t152;
-        let t154 = t6 * t147;
+        let t154 = t7 * t147;
         let t155 = t153 - t154;
-        let t156 = t6 * t143;
-        let t157 = t7 * t144;
+        let t156 = t7 * t143;
+        let t157 = t6 * t144;
         let t158 = t156 - t157;
-        let t159 = t7 * t143;
+        let t159 = t6 * t143;
         let t160 = -t159;
-        let t161 = t6 * t144;
+        let t161 = t7 * t144;
         let t162 = t160 - t161;
         let t163 = T::from_f64(0.384) * t155;
         let t164 = T::from_f64(0.0825) * t155;
@@ -3810,17 +4143,19 @@ mod generated {
         let t175 = T::from_f64(4.813841) * t39;
         let t176 = t136 + t175;
         let t177 = t50 + t155;
-        let t178 = t4 * t174;
-        let t179 = t5 * t176;
+        // G(q), the pass at rest (controller.md §1), Newton–Euler backward pass, joint `joint4`:
+        // its torque and the force on its parent
+        let t178 = t5 * t174;
+        let t179 = t4 * t176;
         let t180 = t178 - t179;
-        let t181 = t5 * t174;
-        let t182 = t4 * t176;
+        let t181 = t4 * t174;
+        let t182 = t5 * t176;
         let t183 = t181 + t182;
-        let t184 = t4 * t171;
-        let t185 = t5 * t172;
+        let t184 = t5 * t171;
+        let t185 = t4 * t172;
         let t186 = t184 - t185;
-        let t187 = t5 * t171;
-        let t188 = t4 * t172;
+        let t187 = t4 * t171;
+        let t188 = t5 * t172;
         let t189 = t187 + t188;
         let t190 = T::from_f64(-0.0825) * t183;
         let t191 = T::from_f64(-0.0825) * t177;
@@ -3831,17 +4166,19 @@ mod generated {
         let t196 = t27 + t193;
         let t197 = t28 + t180;
         let t198 = t29 - t177;
-        let t199 = t2 * t197;
-        let t200 = t3 * t198;
+        // G(q), the pass at rest (controller.md §1), Newton–Euler backward pass, joint `joint3`:
+        // its torque and the force on its parent
+        let t199 = t3 * t197;
+        let t200 = t2 * t198;
         let t201 = t199 - t200;
-        let t202 = t3 * t197;
-        let t203 = t2 * t198;
+        let t202 = t2 * t197;
+        let t203 = t3 * t198;
         let t204 = t202 + t203;
-        let t205 = t2 * t194;
-        let t206 = t3 * t195;
+        let t205 = t3 * t194;
+        let t206 = t2 * t195;
         let t207 = t205 - t206;
-        let t208 = t3 * t194;
-        let t209 = t2 * t195;
+        let t208 = t2 * t194;
+        let t209 = t3 * t195;
         let t210 = t208 + t209;
         let t211 = T::from_f64(-0.316) * t204;
         let t212 = T::from_f64(0.316) * t201;
@@ -3850,10 +4187,13 @@ mod generated {
         let t215 = t12 + t213;
         let t216 = t13 - t196;
         let t217 = t16 + t214;
-        let t218 = t1 * t215;
+        // G(q), the pass at rest (controller.md §1), Newton–Euler backward pass, joint `joint2`:
+        // its torque and the force on its parent
+        let t218 = t0 * t215;
         let t219 = -t218;
-        let t220 = t0 * t216;
+        let t220 = t1 * t216;
         let t221 = t219 - t220;
+        // G(q).
         [t221, t217, t196, t173, t145, t126, t103]
     }
     /// M(q) q̈r + C(q, q̇) q̇r + G(q), the Slotine–Li reference torque (controller.md §3).
@@ -3863,23 +4203,33 @@ mod generated {
         qd_r: &[T; DOF],
         qdd_r: &[T; DOF],
     ) -> [T; DOF] {
-        let (t1, t0) = q[1].sin_cos();
-        let (t3, t2) = q[2].sin_cos();
-        let (t5, t4) = q[3].sin_cos();
-        let (t7, t6) = q[4].sin_cos();
-        let (t9, t8) = q[5].sin_cos();
-        let (t11, t10) = q[6].sin_cos();
+        // Joint `joint2`: the transform from link `link2`'s parent
+        let (t0, t1) = q[1].sin_cos();
+        // Joint `joint3`: the transform from link `link3`'s parent
+        let (t2, t3) = q[2].sin_cos();
+        // Joint `joint4`: the transform from link `link4`'s parent
+        let (t4, t5) = q[3].sin_cos();
+        // Joint `joint5`: the transform from link `link5`'s parent
+        let (t6, t7) = q[4].sin_cos();
+        // Joint `joint6`: the transform from link `link6`'s parent
+        let (t8, t9) = q[5].sin_cos();
+        // Joint `joint7`: the transform from link `link7`'s parent
+        let (t10, t11) = q[6].sin_cos();
+        // Newton–Euler forward pass (controller.md §3), link `link1`: v, vr, ar and the body force
+        // From the URDF: 0.009213163777211224 is the rotational inertia of link `link1` about its
+        // frame's origin, izz.
         let t12 = T::from_f64(0.009213163777211224) * qdd_r[0];
-        let t13 = t1 * qd[0];
-        let t14 = t0 * qd[0];
-        let t15 = t1 * qd_r[0];
-        let t16 = t0 * qd_r[0];
+        // Newton–Euler forward pass (controller.md §3), link `link2`: v, vr, ar and the body force
+        let t13 = t0 * qd[0];
+        let t14 = t1 * qd[0];
+        let t15 = t0 * qd_r[0];
+        let t16 = t1 * qd_r[0];
         let t17 = qd_r[1] * t14;
         let t18 = -t17;
         let t19 = qd_r[1] * t13;
-        let t20 = t1 * qdd_r[0];
-        let t21 = t0 * qdd_r[0];
-        let t22 = T::from_f64(-9.81) * t1;
+        let t20 = t0 * qdd_r[0];
+        let t21 = t1 * qdd_r[0];
+        let t22 = T::from_f64(-9.81) * t0;
         let t23 = t18 - t20;
         let t24 = t19 - t21;
         let t25 = qd[1] * t16;
@@ -3895,6 +4245,8 @@ mod generated {
         let t35 = T::from_f64(0.00850351162402155) * t32;
         let t36 = T::from_f64(-0.00398335888393552) * t33;
         let t37 = t35 + t36;
+        // From the URDF: 0.01026110182100817 is the rotational inertia of link `link2` about its
+        // frame's origin, ixz.
         let t38 = T::from_f64(0.01026110182100817) * t34;
         let t39 = t37 + t38;
         let t40 = T::from_f64(-0.00398335888393552) * t32;
@@ -3905,6 +4257,8 @@ mod generated {
         let t45 = T::from_f64(0.01026110182100817) * t32;
         let t46 = T::from_f64(0.0007689361029463999) * t33;
         let t47 = t45 + t46;
+        // From the URDF: 0.026534991901690206 is the rotational inertia of link `link2` about its
+        // frame's origin, izz.
         let t48 = T::from_f64(0.026534991901690206) * t34;
         let t49 = t47 + t48;
         let t50 = T::from_f64(0.03158139411895335) * t26;
@@ -3935,10 +4289,10 @@ mod generated {
         let t75 = t15 * t62;
         let t76 = t16 * t57;
         let t77 = t76 - t75;
-        let t78 = T::from_f64(0.0221804724897) * t0;
-        let t79 = T::from_f64(-0.0221804724897) * t1;
-        let t80 = T::from_f64(0.01993386669246) * t0;
-        let t81 = T::from_f64(-0.18226700140319999) * t1;
+        let t78 = T::from_f64(0.0221804724897) * t1;
+        let t79 = T::from_f64(-0.0221804724897) * t0;
+        let t80 = T::from_f64(0.01993386669246) * t1;
+        let t81 = T::from_f64(-0.18226700140319999) * t0;
         let t82 = t80 + t81;
         let t83 = t39 + t50;
         let t84 = t71 + t83;
@@ -3949,11 +4303,12 @@ mod generated {
         let t89 = t49 + t52;
         let t90 = t77 + t89;
         let t91 = t82 + t90;
-        let t92 = t2 * t13;
-        let t93 = t3 * qd[1];
+        // Newton–Euler forward pass (controller.md §3), link `link3`: v, vr, ar and the body force
+        let t92 = t3 * t13;
+        let t93 = t2 * qd[1];
         let t94 = t93 - t92;
-        let t95 = t3 * t13;
-        let t96 = t2 * qd[1];
+        let t95 = t2 * t13;
+        let t96 = t3 * qd[1];
         let t97 = t95 + t96;
         let t98 = T::from_f64(0.316) * t96;
         let t99 = T::from_f64(0.316) * t95;
@@ -3962,11 +4317,11 @@ mod generated {
         let t102 = T::from_f64(0.316) * t92;
         let t103 = t101 + t102;
         let t104 = qd[2] + t14;
-        let t105 = t2 * t15;
-        let t106 = t3 * qd_r[1];
+        let t105 = t3 * t15;
+        let t106 = t2 * qd_r[1];
         let t107 = t106 - t105;
-        let t108 = t3 * t15;
-        let t109 = t2 * qd_r[1];
+        let t108 = t2 * t15;
+        let t109 = t3 * qd_r[1];
         let t110 = t108 + t109;
         let t111 = qd_r[2] + t16;
         let t112 = qd_r[2] * t97;
@@ -3975,19 +4330,19 @@ mod generated {
         let t115 = qd_r[2] * t100;
         let t116 = T::from_f64(0.316) * qdd_r[1];
         let t117 = t22 + t116;
-        let t118 = t2 * t23;
-        let t119 = t3 * qdd_r[1];
+        let t118 = t3 * t23;
+        let t119 = t2 * qdd_r[1];
         let t120 = t118 + t119;
-        let t121 = t3 * t23;
-        let t122 = t2 * qdd_r[1];
+        let t121 = t2 * t23;
+        let t122 = t3 * qdd_r[1];
         let t123 = t122 - t121;
-        let t124 = t2 * t117;
+        let t124 = t3 * t117;
         let t125 = T::from_f64(-0.316) * t121;
         let t126 = t124 + t125;
-        let t127 = t3 * t117;
+        let t127 = t2 * t117;
         let t128 = T::from_f64(-0.316) * t118;
         let t129 = t128 - t127;
-        let t130 = T::from_f64(9.81) * t0;
+        let t130 = T::from_f64(9.81) * t1;
         let t131 = qdd_r[2] - t24;
         let t132 = t112 + t120;
         let t133 = t123 - t113;
@@ -4006,18 +4361,28 @@ mod generated {
         let t146 = t133 - t141;
         let t147 = t131 - t144;
         let t148 = T::from_f64(0.05649492601407083) * t145;
+        // From the URDF: -0.008248333140675744 is the rotational inertia of link `link3` about its
+        // frame's origin, ixy.
         let t149 = T::from_f64(-0.008248333140675744) * t146;
         let t150 = t148 + t149;
+        // From the URDF: -0.005487648106562256 is the rotational inertia of link `link3` about its
+        // frame's origin, ixz.
         let t151 = T::from_f64(-0.005487648106562256) * t147;
         let t152 = t150 + t151;
         let t153 = T::from_f64(-0.008248333140675744) * t145;
+        // From the URDF: 0.05287838199960611 is the rotational inertia of link `link3` about its
+        // frame's origin, iyy.
         let t154 = T::from_f64(0.05287838199960611) * t146;
         let t155 = t153 + t154;
+        // From the URDF: -0.004377257121839581 is the rotational inertia of link `link3` about its
+        // frame's origin, iyz.
         let t156 = T::from_f64(-0.004377257121839581) * t147;
         let t157 = t155 + t156;
         let t158 = T::from_f64(-0.005487648106562256) * t145;
         let t159 = T::from_f64(-0.004377257121839581) * t146;
         let t160 = t158 + t159;
+        // From the URDF: 0.01824920229252011 is the rotational inertia of link `link3` about its
+        // frame's origin, izz.
         let t161 = T::from_f64(0.01824920229252011) * t147;
         let t162 = t160 + t161;
         let t163 = T::from_f64(0.06381125515309852) * t138;
@@ -4073,6 +4438,7 @@ mod generated {
         let t213 = t162 + t165;
         let t214 = t189 + t213;
         let t215 = t206 + t214;
+        // From the URDF: 3.228604 is the mass of link `link3`.
         let t216 = T::from_f64(3.228604) * t134;
         let t217 = T::from_f64(3.228604) * t135;
         let t218 = T::from_f64(0.126729164208) * t131;
@@ -4105,29 +4471,30 @@ mod generated {
         let t245 = t244 - t220;
         let t246 = t217 + t243;
         let t247 = t246 - t223;
+        // Newton–Euler forward pass (controller.md §3), link `link4`: v, vr, ar and the body force
         let t248 = T::from_f64(0.0825) * t104;
         let t249 = t103 + t248;
-        let t250 = t4 * t94;
-        let t251 = t5 * t104;
+        let t250 = t5 * t94;
+        let t251 = t4 * t104;
         let t252 = t250 + t251;
-        let t253 = t5 * t94;
-        let t254 = t4 * t104;
+        let t253 = t4 * t94;
+        let t254 = t5 * t104;
         let t255 = t254 - t253;
-        let t256 = t4 * t100;
-        let t257 = t5 * t97;
+        let t256 = t5 * t100;
+        let t257 = t4 * t97;
         let t258 = T::from_f64(-0.0825) * t257;
         let t259 = t256 + t258;
-        let t260 = t5 * t100;
-        let t261 = t4 * t97;
+        let t260 = t4 * t100;
+        let t261 = t5 * t97;
         let t262 = T::from_f64(-0.0825) * t261;
         let t263 = t262 - t260;
         let t264 = -t249;
         let t265 = qd[3] - t97;
-        let t266 = t4 * t107;
-        let t267 = t5 * t111;
+        let t266 = t5 * t107;
+        let t267 = t4 * t111;
         let t268 = t266 + t267;
-        let t269 = t5 * t107;
-        let t270 = t4 * t111;
+        let t269 = t4 * t107;
+        let t270 = t5 * t111;
         let t271 = t270 - t269;
         let t272 = qd_r[3] - t110;
         let t273 = qd_r[3] * t255;
@@ -4138,17 +4505,17 @@ mod generated {
         let t278 = t135 + t277;
         let t279 = T::from_f64(-0.0825) * t133;
         let t280 = t130 + t279;
-        let t281 = t4 * t132;
-        let t282 = t5 * t131;
+        let t281 = t5 * t132;
+        let t282 = t4 * t131;
         let t283 = t281 + t282;
-        let t284 = t5 * t132;
-        let t285 = t4 * t131;
+        let t284 = t4 * t132;
+        let t285 = t5 * t131;
         let t286 = t285 - t284;
-        let t287 = t4 * t134;
-        let t288 = t5 * t280;
+        let t287 = t5 * t134;
+        let t288 = t4 * t280;
         let t289 = t287 + t288;
-        let t290 = t5 * t134;
-        let t291 = t4 * t280;
+        let t290 = t4 * t134;
+        let t291 = t5 * t280;
         let t292 = t291 - t290;
         let t293 = -t278;
         let t294 = qdd_r[3] - t133;
@@ -4169,18 +4536,28 @@ mod generated {
         let t309 = t296 - t304;
         let t310 = t294 - t307;
         let t311 = T::from_f64(0.06767727025085991) * t308;
+        // From the URDF: 0.02771584317362585 is the rotational inertia of link `link4` about its
+        // frame's origin, ixy.
         let t312 = T::from_f64(0.02771584317362585) * t309;
         let t313 = t311 + t312;
+        // From the URDF: 0.0039053550262761003 is the rotational inertia of link `link4` about its
+        // frame's origin, ixz.
         let t314 = T::from_f64(0.0039053550262761003) * t310;
         let t315 = t313 + t314;
         let t316 = T::from_f64(0.02771584317362585) * t308;
+        // From the URDF: 0.03239943042445132 is the rotational inertia of link `link4` about its
+        // frame's origin, iyy.
         let t317 = T::from_f64(0.03239943042445132) * t309;
         let t318 = t316 + t317;
+        // From the URDF: -0.0016444875773692705 is the rotational inertia of link `link4` about its
+        // frame's origin, iyz.
         let t319 = T::from_f64(-0.0016444875773692705) * t310;
         let t320 = t318 + t319;
         let t321 = T::from_f64(0.0039053550262761003) * t308;
         let t322 = T::from_f64(-0.0016444875773692705) * t309;
         let t323 = t321 + t322;
+        // From the URDF: 0.0775861490525396 is the rotational inertia of link `link4` about its
+        // frame's origin, izz.
         let t324 = T::from_f64(0.0775861490525396) * t310;
         let t325 = t323 + t324;
         let t326 = T::from_f64(0.08883142486392542) * t301;
@@ -4223,6 +4600,8 @@ mod generated {
         let t363 = t297 + t356;
         let t364 = t298 + t359;
         let t365 = t362 - t278;
+        // From the URDF: 0.374644408005 is the mass of link `link4` times its centre of mass's y
+        // offset.
         let t366 = T::from_f64(0.374644408005) * t365;
         let t367 = T::from_f64(-0.09850206933) * t364;
         let t368 = t366 + t367;
@@ -4241,6 +4620,7 @@ mod generated {
         let t381 = t325 + t328;
         let t382 = t352 + t381;
         let t383 = t374 + t382;
+        // From the URDF: 3.587895 is the mass of link `link4`.
         let t384 = T::from_f64(3.587895) * t297;
         let t385 = T::from_f64(3.587895) * t298;
         let t386 = T::from_f64(-3.587895) * t278;
@@ -4283,6 +4663,7 @@ mod generated {
         let t423 = t422 - t392;
         let t424 = t386 + t419;
         let t425 = t424 - t395;
+        // Newton–Euler forward pass (controller.md §3), link `link5`: v, vr, ar and the body force
         let t426 = T::from_f64(-0.0825) * t265;
         let t427 = T::from_f64(-0.0825) * t255;
         let t428 = T::from_f64(-0.384) * t252;
@@ -4291,27 +4672,27 @@ mod generated {
         let t431 = t259 + t430;
         let t432 = t263 + t426;
         let t433 = t264 - t429;
-        let t434 = t6 * t252;
-        let t435 = t7 * t265;
+        let t434 = t7 * t252;
+        let t435 = t6 * t265;
         let t436 = t434 - t435;
-        let t437 = t7 * t252;
+        let t437 = t6 * t252;
         let t438 = -t437;
-        let t439 = t6 * t265;
+        let t439 = t7 * t265;
         let t440 = t438 - t439;
-        let t441 = t6 * t431;
-        let t442 = t7 * t433;
+        let t441 = t7 * t431;
+        let t442 = t6 * t433;
         let t443 = t441 - t442;
-        let t444 = t7 * t431;
+        let t444 = t6 * t431;
         let t445 = -t444;
-        let t446 = t6 * t433;
+        let t446 = t7 * t433;
         let t447 = t445 - t446;
         let t448 = qd[4] + t255;
-        let t449 = t6 * t268;
-        let t450 = t7 * t272;
+        let t449 = t7 * t268;
+        let t450 = t6 * t272;
         let t451 = t449 - t450;
-        let t452 = t7 * t268;
+        let t452 = t6 * t268;
         let t453 = -t452;
-        let t454 = t6 * t272;
+        let t454 = t7 * t272;
         let t455 = t453 - t454;
         let t456 = qd_r[4] + t271;
         let t457 = qd_r[4] * t440;
@@ -4326,19 +4707,19 @@ mod generated {
         let t466 = t297 + t465;
         let t467 = t298 + t461;
         let t468 = t293 - t464;
-        let t469 = t6 * t295;
-        let t470 = t7 * t294;
+        let t469 = t7 * t295;
+        let t470 = t6 * t294;
         let t471 = t469 - t470;
-        let t472 = t7 * t295;
+        let t472 = t6 * t295;
         let t473 = -t472;
-        let t474 = t6 * t294;
+        let t474 = t7 * t294;
         let t475 = t473 - t474;
-        let t476 = t6 * t466;
-        let t477 = t7 * t468;
+        let t476 = t7 * t466;
+        let t477 = t6 * t468;
         let t478 = t476 - t477;
-        let t479 = t7 * t466;
+        let t479 = t6 * t466;
         let t480 = -t479;
-        let t481 = t6 * t468;
+        let t481 = t7 * t468;
         let t482 = t480 - t481;
         let t483 = qdd_r[4] + t296;
         let t484 = t457 + t471;
@@ -4360,6 +4741,8 @@ mod generated {
         let t500 = T::from_f64(0.03942757095803552) * t497;
         let t501 = T::from_f64(-0.0015152444733270301) * t498;
         let t502 = t500 + t501;
+        // From the URDF: -0.004600245517563105 is the rotational inertia of link `link5` about its
+        // frame's origin, ixz.
         let t503 = T::from_f64(-0.004600245517563105) * t499;
         let t504 = t502 + t503;
         let t505 = T::from_f64(-0.0015152444733270301) * t497;
@@ -4370,6 +4753,8 @@ mod generated {
         let t510 = T::from_f64(-0.004600245517563105) * t497;
         let t511 = T::from_f64(0.0021640520520981297) * t498;
         let t512 = t510 + t511;
+        // From the URDF: 0.010869510762828563 is the rotational inertia of link `link5` about its
+        // frame's origin, izz.
         let t513 = T::from_f64(0.010869510762828563) * t499;
         let t514 = t512 + t513;
         let t515 = T::from_f64(0.040878727023062236) * t490;
@@ -4411,6 +4796,8 @@ mod generated {
         let t551 = t486 + t544;
         let t552 = t487 + t547;
         let t553 = t467 + t550;
+        // From the URDF: 0.05034347249 is the mass of link `link5` times its centre of mass's y
+        // offset.
         let t554 = T::from_f64(0.05034347249) * t553;
         let t555 = T::from_f64(0.047121686402) * t552;
         let t556 = t554 + t555;
@@ -4429,6 +4816,7 @@ mod generated {
         let t569 = t514 + t517;
         let t570 = t541 + t569;
         let t571 = t562 + t570;
+        // From the URDF: 1.225946 is the mass of link `link5`.
         let t572 = T::from_f64(1.225946) * t486;
         let t573 = T::from_f64(1.225946) * t487;
         let t574 = T::from_f64(1.225946) * t467;
@@ -4471,41 +4859,42 @@ mod generated {
         let t611 = t610 - t580;
         let t612 = t574 + t607;
         let t613 = t612 - t583;
-        let t614 = t8 * t436;
-        let t615 = t9 * t448;
+        // Newton–Euler forward pass (controller.md §3), link `link6`: v, vr, ar and the body force
+        let t614 = t9 * t436;
+        let t615 = t8 * t448;
         let t616 = t614 + t615;
-        let t617 = t9 * t436;
-        let t618 = t8 * t448;
+        let t617 = t8 * t436;
+        let t618 = t9 * t448;
         let t619 = t618 - t617;
-        let t620 = t8 * t443;
-        let t621 = t9 * t432;
+        let t620 = t9 * t443;
+        let t621 = t8 * t432;
         let t622 = t620 + t621;
-        let t623 = t9 * t443;
-        let t624 = t8 * t432;
+        let t623 = t8 * t443;
+        let t624 = t9 * t432;
         let t625 = t624 - t623;
         let t626 = qd[5] - t440;
-        let t627 = t8 * t451;
-        let t628 = t9 * t456;
+        let t627 = t9 * t451;
+        let t628 = t8 * t456;
         let t629 = t627 + t628;
-        let t630 = t9 * t451;
-        let t631 = t8 * t456;
+        let t630 = t8 * t451;
+        let t631 = t9 * t456;
         let t632 = t631 - t630;
         let t633 = qd_r[5] - t455;
         let t634 = qd_r[5] * t619;
         let t635 = qd_r[5] * t616;
         let t636 = qd_r[5] * t625;
         let t637 = qd_r[5] * t622;
-        let t638 = t8 * t484;
-        let t639 = t9 * t483;
+        let t638 = t9 * t484;
+        let t639 = t8 * t483;
         let t640 = t638 + t639;
-        let t641 = t9 * t484;
-        let t642 = t8 * t483;
+        let t641 = t8 * t484;
+        let t642 = t9 * t483;
         let t643 = t642 - t641;
-        let t644 = t8 * t486;
-        let t645 = t9 * t467;
+        let t644 = t9 * t486;
+        let t645 = t8 * t467;
         let t646 = t644 + t645;
-        let t647 = t9 * t486;
-        let t648 = t8 * t467;
+        let t647 = t8 * t486;
+        let t648 = t9 * t467;
         let t649 = t648 - t647;
         let t650 = qdd_r[5] - t485;
         let t651 = t634 + t640;
@@ -4525,18 +4914,28 @@ mod generated {
         let t665 = t652 - t660;
         let t666 = t650 - t663;
         let t667 = T::from_f64(0.0024804603581707893) * t664;
+        // From the URDF: 0.001524110902883315 is the rotational inertia of link `link6` about its
+        // frame's origin, ixy.
         let t668 = T::from_f64(0.001524110902883315) * t665;
         let t669 = t667 + t668;
+        // From the URDF: -0.0001037589172186847 is the rotational inertia of link `link6` about its
+        // frame's origin, ixz.
         let t670 = T::from_f64(-0.0001037589172186847) * t666;
         let t671 = t669 + t670;
         let t672 = T::from_f64(0.001524110902883315) * t664;
+        // From the URDF: 0.01056776613310695 is the rotational inertia of link `link6` about its
+        // frame's origin, iyy.
         let t673 = T::from_f64(0.01056776613310695) * t665;
         let t674 = t672 + t673;
+        // From the URDF: 9.3569097314605e-5 is the rotational inertia of link `link6` about its
+        // frame's origin, iyz.
         let t675 = T::from_f64(0.000093569097314605) * t666;
         let t676 = t674 + t675;
         let t677 = T::from_f64(-0.0001037589172186847) * t664;
         let t678 = T::from_f64(0.000093569097314605) * t665;
         let t679 = t677 + t678;
+        // From the URDF: 0.011794560230238949 is the rotational inertia of link `link6` about its
+        // frame's origin, izz.
         let t680 = T::from_f64(0.011794560230238949) * t666;
         let t681 = t679 + t680;
         let t682 = T::from_f64(0.012421393360758344) * t657;
@@ -4579,6 +4978,8 @@ mod generated {
         let t719 = t653 + t712;
         let t720 = t654 + t715;
         let t721 = t718 - t487;
+        // From the URDF: -0.023526756935 is the mass of link `link6` times its centre of mass's y
+        // offset.
         let t722 = T::from_f64(-0.023526756935) * t721;
         let t723 = T::from_f64(0.017527158935000002) * t720;
         let t724 = t722 + t723;
@@ -4597,6 +4998,7 @@ mod generated {
         let t737 = t681 + t684;
         let t738 = t708 + t737;
         let t739 = t730 + t738;
+        // From the URDF: 1.666555 is the mass of link `link6`.
         let t740 = T::from_f64(1.666555) * t653;
         let t741 = T::from_f64(1.666555) * t654;
         let t742 = T::from_f64(-1.666555) * t487;
@@ -4639,28 +5041,29 @@ mod generated {
         let t779 = t778 - t748;
         let t780 = t742 + t775;
         let t781 = t780 - t751;
+        // Newton–Euler forward pass (controller.md §3), link `link7`: v, vr, ar and the body force
         let t782 = T::from_f64(0.088) * t626;
         let t783 = t625 + t782;
         let t784 = T::from_f64(-0.088) * t619;
         let t785 = t784 - t447;
-        let t786 = t10 * t616;
-        let t787 = t11 * t626;
+        let t786 = t11 * t616;
+        let t787 = t10 * t626;
         let t788 = t786 + t787;
-        let t789 = t11 * t616;
-        let t790 = t10 * t626;
+        let t789 = t10 * t616;
+        let t790 = t11 * t626;
         let t791 = t790 - t789;
-        let t792 = t10 * t622;
-        let t793 = t11 * t785;
+        let t792 = t11 * t622;
+        let t793 = t10 * t785;
         let t794 = t792 + t793;
-        let t795 = t11 * t622;
-        let t796 = t10 * t785;
+        let t795 = t10 * t622;
+        let t796 = t11 * t785;
         let t797 = t796 - t795;
         let t798 = qd[6] - t619;
-        let t799 = t10 * t629;
-        let t800 = t11 * t633;
+        let t799 = t11 * t629;
+        let t800 = t10 * t633;
         let t801 = t799 + t800;
-        let t802 = t11 * t629;
-        let t803 = t10 * t633;
+        let t802 = t10 * t629;
+        let t803 = t11 * t633;
         let t804 = t803 - t802;
         let t805 = qd_r[6] - t632;
         let t806 = qd_r[6] * t791;
@@ -4671,17 +5074,17 @@ mod generated {
         let t811 = t654 + t810;
         let t812 = T::from_f64(-0.088) * t652;
         let t813 = t812 - t487;
-        let t814 = t10 * t651;
-        let t815 = t11 * t650;
+        let t814 = t11 * t651;
+        let t815 = t10 * t650;
         let t816 = t814 + t815;
-        let t817 = t11 * t651;
-        let t818 = t10 * t650;
+        let t817 = t10 * t651;
+        let t818 = t11 * t650;
         let t819 = t818 - t817;
-        let t820 = t10 * t653;
-        let t821 = t11 * t813;
+        let t820 = t11 * t653;
+        let t821 = t10 * t813;
         let t822 = t820 + t821;
-        let t823 = t11 * t653;
-        let t824 = t10 * t813;
+        let t823 = t10 * t653;
+        let t824 = t11 * t813;
         let t825 = t824 - t823;
         let t826 = qdd_r[6] - t652;
         let t827 = t806 + t816;
@@ -4701,11 +5104,15 @@ mod generated {
         let t841 = t828 - t836;
         let t842 = t826 - t839;
         let t843 = T::from_f64(0.03080787839094959) * t840;
+        // From the URDF: 0.0003913912816842481 is the rotational inertia of link `link7` about its
+        // frame's origin, ixy.
         let t844 = T::from_f64(0.0003913912816842481) * t841;
         let t845 = t843 + t844;
         let t846 = T::from_f64(-0.0009653051699191116) * t842;
         let t847 = t845 + t846;
         let t848 = T::from_f64(0.0003913912816842481) * t840;
+        // From the URDF: 0.028386934612428354 is the rotational inertia of link `link7` about its
+        // frame's origin, iyy.
         let t849 = T::from_f64(0.028386934612428354) * t841;
         let t850 = t848 + t849;
         let t851 = T::from_f64(-0.001255536598272898) * t842;
@@ -4815,17 +5222,18 @@ mod generated {
         let t955 = t954 - t924;
         let t956 = t918 + t951;
         let t957 = t956 - t927;
-        let t958 = t10 * t953;
-        let t959 = t11 * t955;
+        // Newton–Euler backward pass, joint `joint7`: its torque and the force on its parent
+        let t958 = t11 * t953;
+        let t959 = t10 * t955;
         let t960 = t958 - t959;
-        let t961 = t11 * t953;
-        let t962 = t10 * t955;
+        let t961 = t10 * t953;
+        let t962 = t11 * t955;
         let t963 = t961 + t962;
-        let t964 = t10 * t909;
-        let t965 = t11 * t912;
+        let t964 = t11 * t909;
+        let t965 = t10 * t912;
         let t966 = t964 - t965;
-        let t967 = t11 * t909;
-        let t968 = t10 * t912;
+        let t967 = t10 * t909;
+        let t968 = t11 * t912;
         let t969 = t967 + t968;
         let t970 = T::from_f64(-0.088) * t963;
         let t971 = T::from_f64(-0.088) * t957;
@@ -4837,17 +5245,18 @@ mod generated {
         let t977 = t777 + t960;
         let t978 = t779 - t957;
         let t979 = t781 + t963;
-        let t980 = t8 * t977;
-        let t981 = t9 * t978;
+        // Newton–Euler backward pass, joint `joint6`: its torque and the force on its parent
+        let t980 = t9 * t977;
+        let t981 = t8 * t978;
         let t982 = t980 - t981;
-        let t983 = t9 * t977;
-        let t984 = t8 * t978;
+        let t983 = t8 * t977;
+        let t984 = t9 * t978;
         let t985 = t983 + t984;
-        let t986 = t8 * t974;
-        let t987 = t9 * t975;
+        let t986 = t9 * t974;
+        let t987 = t8 * t975;
         let t988 = t986 - t987;
-        let t989 = t9 * t974;
-        let t990 = t8 * t975;
+        let t989 = t8 * t974;
+        let t990 = t9 * t975;
         let t991 = t989 + t990;
         let t992 = t565 + t988;
         let t993 = t568 - t976;
@@ -4855,19 +5264,20 @@ mod generated {
         let t995 = t609 + t982;
         let t996 = t611 - t979;
         let t997 = t613 + t985;
-        let t998 = t6 * t995;
-        let t999 = t7 * t996;
+        // Newton–Euler backward pass, joint `joint5`: its torque and the force on its parent
+        let t998 = t7 * t995;
+        let t999 = t6 * t996;
         let t1000 = t998 - t999;
-        let t1001 = t7 * t995;
+        let t1001 = t6 * t995;
         let t1002 = -t1001;
-        let t1003 = t6 * t996;
+        let t1003 = t7 * t996;
         let t1004 = t1002 - t1003;
-        let t1005 = t6 * t992;
-        let t1006 = t7 * t993;
+        let t1005 = t7 * t992;
+        let t1006 = t6 * t993;
         let t1007 = t1005 - t1006;
-        let t1008 = t7 * t992;
+        let t1008 = t6 * t992;
         let t1009 = -t1008;
-        let t1010 = t6 * t993;
+        let t1010 = t7 * t993;
         let t1011 = t1009 - t1010;
         let t1012 = T::from_f64(0.384) * t1004;
         let t1013 = T::from_f64(0.0825) * t1004;
@@ -4883,17 +5293,18 @@ mod generated {
         let t1023 = t421 + t1000;
         let t1024 = t423 + t997;
         let t1025 = t425 + t1004;
-        let t1026 = t4 * t1023;
-        let t1027 = t5 * t1024;
+        // Newton–Euler backward pass, joint `joint4`: its torque and the force on its parent
+        let t1026 = t5 * t1023;
+        let t1027 = t4 * t1024;
         let t1028 = t1026 - t1027;
-        let t1029 = t5 * t1023;
-        let t1030 = t4 * t1024;
+        let t1029 = t4 * t1023;
+        let t1030 = t5 * t1024;
         let t1031 = t1029 + t1030;
-        let t1032 = t4 * t1020;
-        let t1033 = t5 * t1021;
+        let t1032 = t5 * t1020;
+        let t1033 = t4 * t1021;
         let t1034 = t1032 - t1033;
-        let t1035 = t5 * t1020;
-        let t1036 = t4 * t1021;
+        let t1035 = t4 * t1020;
+        let t1036 = t5 * t1021;
         let t1037 = t1035 + t1036;
         let t1038 = T::from_f64(-0.0825) * t1031;
         let t1039 = T::from_f64(-0.0825) * t1025;
@@ -4904,17 +5315,18 @@ mod generated {
         let t1044 = t215 + t1041;
         let t1045 = t245 + t1028;
         let t1046 = t247 - t1025;
-        let t1047 = t2 * t1045;
-        let t1048 = t3 * t1046;
+        // Newton–Euler backward pass, joint `joint3`: its torque and the force on its parent
+        let t1047 = t3 * t1045;
+        let t1048 = t2 * t1046;
         let t1049 = t1047 - t1048;
-        let t1050 = t3 * t1045;
-        let t1051 = t2 * t1046;
+        let t1050 = t2 * t1045;
+        let t1051 = t3 * t1046;
         let t1052 = t1050 + t1051;
-        let t1053 = t2 * t1042;
-        let t1054 = t3 * t1043;
+        let t1053 = t3 * t1042;
+        let t1054 = t2 * t1043;
         let t1055 = t1053 - t1054;
-        let t1056 = t3 * t1042;
-        let t1057 = t2 * t1043;
+        let t1056 = t2 * t1042;
+        let t1057 = t3 * t1043;
         let t1058 = t1056 + t1057;
         let t1059 = T::from_f64(-0.316) * t1052;
         let t1060 = T::from_f64(0.316) * t1049;
@@ -4923,60 +5335,74 @@ mod generated {
         let t1063 = t85 + t1061;
         let t1064 = t88 - t1044;
         let t1065 = t91 + t1062;
-        let t1066 = t1 * t1063;
+        // Newton–Euler backward pass, joint `joint2`: its torque and the force on its parent
+        let t1066 = t0 * t1063;
         let t1067 = -t1066;
-        let t1068 = t0 * t1064;
+        let t1068 = t1 * t1064;
         let t1069 = t1067 - t1068;
         let t1070 = t12 + t1069;
+        // τ_ref.
         [t1070, t1065, t1044, t1022, t994, t976, t915]
     }
-    /// q̈ = M(q)⁻¹(τ − C(q, q̇) q̇ − G(q)).
+    /// q̈ = M(q)⁻¹(τ − C(q, q̇) q̇ − G(q)), the forward dynamics (â of controller.md eq. (3) at τ − τ̂d).
     pub fn forward_dynamics<T: Real>(
         q: &[T; DOF],
         qd: &[T; DOF],
         tau: &[T; DOF],
     ) -> [T; DOF] {
         let tau_hat = [T::from_f64(0.0); DOF];
-        let (t1, t0) = q[1].sin_cos();
-        let (t3, t2) = q[2].sin_cos();
-        let (t5, t4) = q[3].sin_cos();
-        let (t7, t6) = q[4].sin_cos();
-        let (t9, t8) = q[5].sin_cos();
-        let (t11, t10) = q[6].sin_cos();
-        let t12 = T::from_f64(0.002573605371338202) * t10;
-        let t13 = T::from_f64(-0.0020344399586617965) * t11;
+        // Joint `joint2`: the transform from link `link2`'s parent
+        let (t0, t1) = q[1].sin_cos();
+        // Joint `joint3`: the transform from link `link3`'s parent
+        let (t2, t3) = q[2].sin_cos();
+        // Joint `joint4`: the transform from link `link4`'s parent
+        let (t4, t5) = q[3].sin_cos();
+        // Joint `joint5`: the transform from link `link5`'s parent
+        let (t6, t7) = q[4].sin_cos();
+        // Joint `joint6`: the transform from link `link6`'s parent
+        let (t8, t9) = q[5].sin_cos();
+        // Joint `joint7`: the transform from link `link7`'s parent
+        let (t10, t11) = q[6].sin_cos();
+        // M(q) by the composite-rigid-body algorithm, the composite inertia of link `link7` in its
+        // parent's frame
+        let t12 = T::from_f64(0.002573605371338202) * t11;
+        let t13 = T::from_f64(-0.0020344399586617965) * t10;
         let t14 = t12 + t13;
-        let t15 = T::from_f64(0.002573605371338202) * t11;
-        let t16 = T::from_f64(0.0020344399586617965) * t10;
+        let t15 = T::from_f64(0.002573605371338202) * t10;
+        let t16 = T::from_f64(0.0020344399586617965) * t11;
         let t17 = t15 + t16;
-        let t18 = T::from_f64(0.03080787839094959) * t10;
-        let t19 = T::from_f64(-0.0003913912816842481) * t11;
+        let t18 = T::from_f64(0.03080787839094959) * t11;
+        let t19 = T::from_f64(-0.0003913912816842481) * t10;
         let t20 = t18 + t19;
-        let t21 = T::from_f64(0.03080787839094959) * t11;
-        let t22 = T::from_f64(0.0003913912816842481) * t10;
+        let t21 = T::from_f64(0.03080787839094959) * t10;
+        // From the URDF: 0.0003913912816842481 is the rotational inertia of link `link7` about its
+        // frame's origin, ixy.
+        let t22 = T::from_f64(0.0003913912816842481) * t11;
         let t23 = t21 + t22;
-        let t24 = T::from_f64(-0.028386934612428354) * t11;
+        let t24 = T::from_f64(-0.028386934612428354) * t10;
         let t25 = t22 + t24;
-        let t26 = T::from_f64(0.0003913912816842481) * t11;
-        let t27 = T::from_f64(0.028386934612428354) * t10;
+        let t26 = T::from_f64(0.0003913912816842481) * t10;
+        // From the URDF: 0.028386934612428354 is the rotational inertia of link `link7` about its
+        // frame's origin, iyy.
+        let t27 = T::from_f64(0.028386934612428354) * t11;
         let t28 = t26 + t27;
-        let t29 = T::from_f64(-0.0009653051699191116) * t10;
-        let t30 = T::from_f64(0.001255536598272898) * t11;
+        let t29 = T::from_f64(-0.0009653051699191116) * t11;
+        let t30 = T::from_f64(0.001255536598272898) * t10;
         let t31 = t29 + t30;
-        let t32 = T::from_f64(-0.0009653051699191116) * t11;
-        let t33 = T::from_f64(-0.001255536598272898) * t10;
+        let t32 = T::from_f64(-0.0009653051699191116) * t10;
+        let t33 = T::from_f64(-0.001255536598272898) * t11;
         let t34 = t32 + t33;
-        let t35 = t10 * t20;
-        let t36 = t11 * t25;
+        let t35 = t11 * t20;
+        let t36 = t10 * t25;
         let t37 = t35 - t36;
-        let t38 = T::from_f64(0.0009653051699191116) * t10;
-        let t39 = T::from_f64(-0.001255536598272898) * t11;
+        let t38 = T::from_f64(0.0009653051699191116) * t11;
+        let t39 = T::from_f64(-0.001255536598272898) * t10;
         let t40 = t38 + t39;
-        let t41 = t10 * t23;
-        let t42 = t11 * t28;
+        let t41 = t11 * t23;
+        let t42 = t10 * t28;
         let t43 = t41 - t42;
-        let t44 = t11 * t23;
-        let t45 = t10 * t28;
+        let t44 = t10 * t23;
+        let t45 = t11 * t28;
         let t46 = t44 + t45;
         let t47 = T::from_f64(0.176) * t14;
         let t48 = T::from_f64(0.011349002367999999) + t47;
@@ -4987,86 +5413,102 @@ mod generated {
         let t53 = T::from_f64(-0.017527158935000002) + t17;
         let t54 = T::from_f64(0.0024804603581707893) + t37;
         let t55 = T::from_f64(0.028599420468467897) + t47;
+        // From the URDF: 0.011794560230238949 is the rotational inertia of link `link6` about its
+        // frame's origin, izz.
         let t56 = T::from_f64(0.011794560230238949) + t51;
         let t57 = T::from_f64(0.014311914382675314) + t40;
+        // From the URDF: -0.0001037589172186847 is the rotational inertia of link `link6` about its
+        // frame's origin, ixz.
         let t58 = T::from_f64(-0.0001037589172186847) + t50;
+        // From the URDF: 9.3569097314605e-5 is the rotational inertia of link `link6` about its
+        // frame's origin, iyz.
         let t59 = T::from_f64(0.000093569097314605) - t34;
-        let t60 = t8 * t52;
-        let t61 = T::from_f64(0.168842705569) * t9;
+        // M(q) by the composite-rigid-body algorithm, the composite inertia of link `link6` in its
+        // parent's frame
+        let t60 = t9 * t52;
+        let t61 = T::from_f64(0.168842705569) * t8;
         let t62 = t60 + t61;
-        let t63 = t9 * t52;
-        let t64 = T::from_f64(-0.168842705569) * t8;
+        let t63 = t8 * t52;
+        let t64 = T::from_f64(-0.168842705569) * t9;
         let t65 = t63 + t64;
-        let t66 = t8 * t54;
-        let t67 = t9 * t57;
+        let t66 = t9 * t54;
+        let t67 = t8 * t57;
         let t68 = t66 - t67;
-        let t69 = t9 * t54;
-        let t70 = t8 * t57;
+        let t69 = t8 * t54;
+        let t70 = t9 * t57;
         let t71 = t69 + t70;
-        let t72 = t9 * t55;
+        let t72 = t8 * t55;
         let t73 = t70 - t72;
-        let t74 = t8 * t55;
+        let t74 = t9 * t55;
         let t75 = t67 + t74;
-        let t76 = t8 * t58;
-        let t77 = t9 * t59;
+        let t76 = t9 * t58;
+        let t77 = t8 * t59;
         let t78 = t76 - t77;
-        let t79 = t9 * t58;
-        let t80 = t8 * t59;
+        let t79 = t8 * t58;
+        let t80 = t9 * t59;
         let t81 = t79 + t80;
-        let t82 = t8 * t68;
-        let t83 = t9 * t73;
+        let t82 = t9 * t68;
+        let t83 = t8 * t73;
         let t84 = t82 - t83;
         let t85 = t77 - t76;
-        let t86 = t8 * t71;
-        let t87 = t9 * t75;
+        let t86 = t9 * t71;
+        let t87 = t8 * t75;
         let t88 = t86 - t87;
-        let t89 = t9 * t71;
-        let t90 = t8 * t75;
+        let t89 = t8 * t71;
+        let t90 = t9 * t75;
         let t91 = t89 + t90;
         let t92 = T::from_f64(-0.014653732538) + t62;
+        // From the URDF: 0.05034347249 is the mass of link `link5` times its centre of mass's y
+        // offset.
         let t93 = T::from_f64(0.05034347249) - t53;
         let t94 = T::from_f64(-0.047121686402) + t65;
         let t95 = T::from_f64(0.03942757095803552) + t84;
         let t96 = T::from_f64(0.04325493255549934) + t51;
+        // From the URDF: 0.010869510762828563 is the rotational inertia of link `link5` about its
+        // frame's origin, izz.
         let t97 = T::from_f64(0.010869510762828563) + t91;
         let t98 = T::from_f64(-0.0015152444733270301) + t85;
+        // From the URDF: -0.004600245517563105 is the rotational inertia of link `link5` about its
+        // frame's origin, ixz.
         let t99 = T::from_f64(-0.004600245517563105) + t88;
         let t100 = T::from_f64(0.0021640520520981297) - t81;
-        let t101 = t6 * t92;
-        let t102 = t7 * t93;
+        // M(q) by the composite-rigid-body algorithm, the composite inertia of link `link5` in its
+        // parent's frame
+        let t101 = t7 * t92;
+        let t102 = t6 * t93;
         let t103 = t101 - t102;
-        let t104 = t7 * t92;
+        let t104 = t6 * t92;
         let t105 = -t104;
-        let t106 = t6 * t93;
+        let t106 = t7 * t93;
         let t107 = t105 - t106;
-        let t108 = t6 * t95;
-        let t109 = t7 * t98;
+        let t108 = t7 * t95;
+        let t109 = t6 * t98;
         let t110 = -t109;
         let t111 = t108 - t109;
-        let t112 = t7 * t95;
+        let t112 = t6 * t95;
         let t113 = -t112;
-        let t114 = t6 * t98;
+        let t114 = t7 * t98;
         let t115 = t113 - t114;
-        let t116 = t7 * t96;
+        let t116 = t6 * t96;
         let t117 = t114 - t116;
-        let t118 = t6 * t96;
+        let t118 = t7 * t96;
         let t119 = t110 - t118;
-        let t120 = t6 * t99;
-        let t121 = t7 * t100;
+        let t120 = t7 * t99;
+        let t121 = t6 * t100;
         let t122 = t120 - t121;
-        let t123 = t7 * t99;
+        let t123 = t6 * t99;
         let t124 = -t123;
-        let t125 = t6 * t100;
+        let t125 = t7 * t100;
         let t126 = t124 - t125;
-        let t127 = t6 * t111;
-        let t128 = t7 * t117;
+        let t127 = t7 * t111;
+        let t128 = t6 * t117;
         let t129 = t127 - t128;
-        let t130 = t6 * t115;
-        let t131 = t7 * t119;
+        let t130 = t7 * t115;
+        let t131 = t6 * t119;
         let t132 = t130 - t131;
-        let t133 = t7 * t115;
+        let t133 = t6 * t115;
         let t134 = -t133;
-        let t135 = t6 * t119;
+        let t135 = t7 * t119;
         let t136 = t134 - t135;
         let t137 = T::from_f64(-0.165) * t103;
         let t138 = T::from_f64(0.02966179404375) + t137;
@@ -5089,42 +5531,54 @@ mod generated {
         let t155 = T::from_f64(2.0010035536029998) + t65;
         let t156 = T::from_f64(0.09850206933) + t107;
         let t157 = T::from_f64(0.06767727025085991) + t146;
+        // From the URDF: 0.03239943042445132 is the rotational inertia of link `link4` about its
+        // frame's origin, iyy.
         let t158 = T::from_f64(0.03239943042445132) + t150;
+        // From the URDF: 0.0775861490525396 is the rotational inertia of link `link4` about its
+        // frame's origin, izz.
         let t159 = T::from_f64(0.0775861490525396) + t153;
+        // From the URDF: 0.02771584317362585 is the rotational inertia of link `link4` about its
+        // frame's origin, ixy.
         let t160 = T::from_f64(0.02771584317362585) + t147;
+        // From the URDF: 0.0039053550262761003 is the rotational inertia of link `link4` about its
+        // frame's origin, ixz.
         let t161 = T::from_f64(0.0039053550262761003) + t149;
+        // From the URDF: -0.0016444875773692705 is the rotational inertia of link `link4` about its
+        // frame's origin, iyz.
         let t162 = T::from_f64(-0.0016444875773692705) + t152;
-        let t163 = t4 * t154;
-        let t164 = t5 * t155;
+        // M(q) by the composite-rigid-body algorithm, the composite inertia of link `link4` in its
+        // parent's frame
+        let t163 = t5 * t154;
+        let t164 = t4 * t155;
         let t165 = t163 - t164;
-        let t166 = t5 * t154;
-        let t167 = t4 * t155;
+        let t166 = t4 * t154;
+        let t167 = t5 * t155;
         let t168 = t166 + t167;
-        let t169 = t4 * t157;
-        let t170 = t5 * t160;
+        let t169 = t5 * t157;
+        let t170 = t4 * t160;
         let t171 = t169 - t170;
-        let t172 = t5 * t157;
-        let t173 = t4 * t160;
+        let t172 = t4 * t157;
+        let t173 = t5 * t160;
         let t174 = t172 + t173;
-        let t175 = t5 * t158;
+        let t175 = t4 * t158;
         let t176 = t173 - t175;
-        let t177 = t4 * t158;
+        let t177 = t5 * t158;
         let t178 = t170 + t177;
-        let t179 = t4 * t161;
-        let t180 = t5 * t162;
+        let t179 = t5 * t161;
+        let t180 = t4 * t162;
         let t181 = t179 - t180;
-        let t182 = t5 * t161;
-        let t183 = t4 * t162;
+        let t182 = t4 * t161;
+        let t183 = t5 * t162;
         let t184 = t182 + t183;
-        let t185 = t4 * t171;
-        let t186 = t5 * t176;
+        let t185 = t5 * t171;
+        let t186 = t4 * t176;
         let t187 = t185 - t186;
         let t188 = t180 - t179;
-        let t189 = t4 * t174;
-        let t190 = t5 * t178;
+        let t189 = t5 * t174;
+        let t190 = t4 * t178;
         let t191 = t189 - t190;
-        let t192 = t5 * t174;
-        let t193 = t4 * t178;
+        let t192 = t4 * t174;
+        let t193 = t5 * t178;
         let t194 = t192 + t193;
         let t195 = T::from_f64(0.165) * t165;
         let t196 = T::from_f64(0.0540819043875) + t195;
@@ -5138,42 +5592,54 @@ mod generated {
         let t204 = T::from_f64(0.126729164208) - t156;
         let t205 = T::from_f64(-0.214708623208) + t168;
         let t206 = T::from_f64(0.05649492601407083) + t187;
+        // From the URDF: 0.05287838199960611 is the rotational inertia of link `link3` about its
+        // frame's origin, iyy.
         let t207 = T::from_f64(0.05287838199960611) + t201;
+        // From the URDF: 0.01824920229252011 is the rotational inertia of link `link3` about its
+        // frame's origin, izz.
         let t208 = T::from_f64(0.01824920229252011) + t202;
+        // From the URDF: -0.008248333140675744 is the rotational inertia of link `link3` about its
+        // frame's origin, ixy.
         let t209 = T::from_f64(-0.008248333140675744) + t198;
+        // From the URDF: -0.005487648106562256 is the rotational inertia of link `link3` about its
+        // frame's origin, ixz.
         let t210 = T::from_f64(-0.005487648106562256) + t200;
+        // From the URDF: -0.004377257121839581 is the rotational inertia of link `link3` about its
+        // frame's origin, iyz.
         let t211 = T::from_f64(-0.004377257121839581) - t184;
-        let t212 = t2 * t203;
-        let t213 = t3 * t204;
+        // M(q) by the composite-rigid-body algorithm, the composite inertia of link `link3` in its
+        // parent's frame
+        let t212 = t3 * t203;
+        let t213 = t2 * t204;
         let t214 = t212 - t213;
-        let t215 = t3 * t203;
-        let t216 = t2 * t204;
+        let t215 = t2 * t203;
+        let t216 = t3 * t204;
         let t217 = t215 + t216;
-        let t218 = t2 * t206;
-        let t219 = t3 * t209;
+        let t218 = t3 * t206;
+        let t219 = t2 * t209;
         let t220 = t218 - t219;
-        let t221 = t3 * t206;
-        let t222 = t2 * t209;
+        let t221 = t2 * t206;
+        let t222 = t3 * t209;
         let t223 = t221 + t222;
-        let t224 = t3 * t207;
+        let t224 = t2 * t207;
         let t225 = t222 - t224;
-        let t226 = t2 * t207;
+        let t226 = t3 * t207;
         let t227 = t219 + t226;
-        let t228 = t2 * t210;
-        let t229 = t3 * t211;
+        let t228 = t3 * t210;
+        let t229 = t2 * t211;
         let t230 = t228 - t229;
-        let t231 = t3 * t210;
-        let t232 = t2 * t211;
+        let t231 = t2 * t210;
+        let t232 = t3 * t211;
         let t233 = t231 + t232;
-        let t234 = t2 * t220;
-        let t235 = t3 * t225;
+        let t234 = t3 * t220;
+        let t235 = t2 * t225;
         let t236 = t234 - t235;
         let t237 = t229 - t228;
-        let t238 = t2 * t223;
-        let t239 = t3 * t227;
+        let t238 = t3 * t223;
+        let t239 = t2 * t227;
         let t240 = t238 - t239;
-        let t241 = t3 * t223;
-        let t242 = t2 * t227;
+        let t241 = t2 * t223;
+        let t242 = t3 * t227;
         let t243 = t241 + t242;
         let t244 = T::from_f64(0.632) * t205;
         let t245 = T::from_f64(1.115843068832) + t244;
@@ -5186,99 +5652,111 @@ mod generated {
         let t252 = t243 + t245;
         let t253 = T::from_f64(0.00850351162402155) + t247;
         let t254 = T::from_f64(0.04637348700471507) + t202;
+        // From the URDF: 0.026534991901690206 is the rotational inertia of link `link2` about its
+        // frame's origin, izz.
         let t255 = T::from_f64(0.026534991901690206) + t252;
         let t256 = T::from_f64(-0.00398335888393552) + t249;
+        // From the URDF: 0.01026110182100817 is the rotational inertia of link `link2` about its
+        // frame's origin, ixz.
         let t257 = T::from_f64(0.01026110182100817) + t240;
         let t258 = T::from_f64(0.0007689361029463999) + t251;
-        let t259 = t1 * t256;
+        // M(q) by the composite-rigid-body algorithm, the composite inertia of link `link2` in its
+        // parent's frame
+        let t259 = t0 * t256;
         let t260 = -t259;
-        let t261 = t1 * t253;
+        let t261 = t0 * t253;
         let t262 = -t261;
-        let t263 = t0 * t256;
+        let t263 = t1 * t256;
         let t264 = t262 - t263;
-        let t265 = t0 * t254;
+        let t265 = t1 * t254;
         let t266 = t260 - t265;
-        let t267 = t1 * t257;
+        let t267 = t0 * t257;
         let t268 = -t267;
-        let t269 = t0 * t258;
+        let t269 = t1 * t258;
         let t270 = t268 - t269;
-        let t271 = t1 * t264;
+        let t271 = t0 * t264;
         let t272 = -t271;
-        let t273 = t0 * t266;
+        let t273 = t1 * t266;
         let t274 = t272 - t273;
+        // From the URDF: 0.009213163777211224 is the rotational inertia of link `link1` about its
+        // frame's origin, izz.
         let t275 = T::from_f64(0.009213163777211224) + t274;
+        // M(q) by the composite-rigid-body algorithm, the column of joint `joint3`
         let t276 = -t216;
         let t277 = t276 - t215;
         let t278 = T::from_f64(0.316) * t277;
         let t279 = t230 + t246;
         let t280 = t233 + t278;
-        let t281 = t1 * t279;
-        let t282 = t0 * t208;
+        let t281 = t0 * t279;
+        let t282 = t1 * t208;
         let t283 = t282 - t281;
+        // M(q) by the composite-rigid-body algorithm, the column of joint `joint4`
         let t284 = -t167;
         let t285 = t284 - t166;
         let t286 = T::from_f64(-0.0825) * t165;
         let t287 = t286 - t159;
-        let t288 = t2 * t285;
-        let t289 = t3 * t285;
-        let t290 = t2 * t181;
-        let t291 = t3 * t287;
+        let t288 = t3 * t285;
+        let t289 = t2 * t285;
+        let t290 = t3 * t181;
+        let t291 = t2 * t287;
         let t292 = t290 - t291;
-        let t293 = t3 * t181;
-        let t294 = t2 * t287;
+        let t293 = t2 * t181;
+        let t294 = t3 * t287;
         let t295 = t293 + t294;
         let t296 = T::from_f64(-0.316) * t289;
         let t297 = T::from_f64(0.316) * t288;
         let t298 = t292 + t296;
         let t299 = t295 + t297;
-        let t300 = t1 * t298;
-        let t301 = t0 * t184;
+        let t300 = t0 * t298;
+        let t301 = t1 * t184;
         let t302 = t301 - t300;
+        // M(q) by the composite-rigid-body algorithm, the column of joint `joint5`
         let t303 = t102 - t101;
         let t304 = T::from_f64(0.384) * t303;
         let t305 = T::from_f64(-0.0825) * t303;
         let t306 = T::from_f64(0.0825) * t303;
         let t307 = t122 + t304;
         let t308 = t97 + t306;
-        let t309 = t4 * t107;
-        let t310 = t5 * t107;
-        let t311 = t4 * t307;
-        let t312 = t5 * t308;
+        let t309 = t5 * t107;
+        let t310 = t4 * t107;
+        let t311 = t5 * t307;
+        let t312 = t4 * t308;
         let t313 = t311 - t312;
-        let t314 = t5 * t307;
-        let t315 = t4 * t308;
+        let t314 = t4 * t307;
+        let t315 = t5 * t308;
         let t316 = t314 + t315;
         let t317 = T::from_f64(-0.0825) * t310;
         let t318 = t317 - t152;
         let t319 = t305 + t316;
-        let t320 = t2 * t309;
-        let t321 = t3 * t303;
+        let t320 = t3 * t309;
+        let t321 = t2 * t303;
         let t322 = t320 + t321;
-        let t323 = t3 * t309;
-        let t324 = t2 * t303;
+        let t323 = t2 * t309;
+        let t324 = t3 * t303;
         let t325 = t323 - t324;
-        let t326 = t2 * t313;
-        let t327 = t3 * t318;
+        let t326 = t3 * t313;
+        let t327 = t2 * t318;
         let t328 = t326 - t327;
-        let t329 = t3 * t313;
-        let t330 = t2 * t318;
+        let t329 = t2 * t313;
+        let t330 = t3 * t318;
         let t331 = t329 + t330;
         let t332 = T::from_f64(-0.316) * t325;
         let t333 = T::from_f64(0.316) * t322;
         let t334 = t328 + t332;
         let t335 = t331 + t333;
-        let t336 = t1 * t334;
-        let t337 = t0 * t319;
+        let t336 = t0 * t334;
+        let t337 = t1 * t319;
         let t338 = t337 - t336;
-        let t339 = T::from_f64(0.168842705569) * t8;
+        // M(q) by the composite-rigid-body algorithm, the column of joint `joint6`
+        let t339 = T::from_f64(0.168842705569) * t9;
         let t340 = t339 - t63;
-        let t341 = t6 * t340;
-        let t342 = t7 * t340;
-        let t343 = t6 * t78;
-        let t344 = t7 * t56;
+        let t341 = t7 * t340;
+        let t342 = t6 * t340;
+        let t343 = t7 * t78;
+        let t344 = t6 * t56;
         let t345 = t343 + t344;
-        let t346 = t7 * t78;
-        let t347 = t6 * t56;
+        let t346 = t6 * t78;
+        let t347 = t7 * t56;
         let t348 = t347 - t346;
         let t349 = T::from_f64(-0.384) * t342;
         let t350 = T::from_f64(0.0825) * t342;
@@ -5289,64 +5767,65 @@ mod generated {
         let t355 = t345 + t349;
         let t356 = t81 + t351;
         let t357 = t348 + t354;
-        let t358 = t4 * t341;
-        let t359 = t5 * t62;
+        let t358 = t5 * t341;
+        let t359 = t4 * t62;
         let t360 = t358 - t359;
-        let t361 = t5 * t341;
-        let t362 = t4 * t62;
+        let t361 = t4 * t341;
+        let t362 = t5 * t62;
         let t363 = t361 + t362;
-        let t364 = t4 * t355;
-        let t365 = t5 * t356;
+        let t364 = t5 * t355;
+        let t365 = t4 * t356;
         let t366 = t364 - t365;
-        let t367 = t5 * t355;
-        let t368 = t4 * t356;
+        let t367 = t4 * t355;
+        let t368 = t5 * t356;
         let t369 = t367 + t368;
         let t370 = T::from_f64(-0.0825) * t363;
         let t371 = t370 - t357;
         let t372 = t350 + t369;
-        let t373 = t2 * t360;
-        let t374 = t3 * t342;
+        let t373 = t3 * t360;
+        let t374 = t2 * t342;
         let t375 = t373 - t374;
-        let t376 = t3 * t360;
-        let t377 = t2 * t342;
+        let t376 = t2 * t360;
+        let t377 = t3 * t342;
         let t378 = t376 + t377;
-        let t379 = t2 * t366;
-        let t380 = t3 * t371;
+        let t379 = t3 * t366;
+        let t380 = t2 * t371;
         let t381 = t379 - t380;
-        let t382 = t3 * t366;
-        let t383 = t2 * t371;
+        let t382 = t2 * t366;
+        let t383 = t3 * t371;
         let t384 = t382 + t383;
         let t385 = T::from_f64(-0.316) * t378;
         let t386 = T::from_f64(0.316) * t375;
         let t387 = t381 + t385;
         let t388 = t384 + t386;
-        let t389 = t1 * t387;
-        let t390 = t0 * t372;
+        let t389 = t0 * t387;
+        let t390 = t1 * t372;
         let t391 = t390 - t389;
-        let t392 = T::from_f64(-0.0020344399586617965) * t10;
-        let t393 = T::from_f64(-0.002573605371338202) * t11;
+        // M(q) by the composite-rigid-body algorithm, the column of joint `joint7`
+        let t392 = T::from_f64(-0.0020344399586617965) * t11;
+        let t393 = T::from_f64(-0.002573605371338202) * t10;
         let t394 = t392 + t393;
         let t395 = T::from_f64(-0.088) * t14;
         let t396 = T::from_f64(-0.006682651967360946) + t395;
-        let t397 = t8 * t394;
-        let t398 = t9 * t394;
-        let t399 = t8 * t31;
-        let t400 = t9 * t396;
+        let t397 = t9 * t394;
+        let t398 = t8 * t394;
+        let t399 = t9 * t31;
+        let t400 = t8 * t396;
         let t401 = t399 - t400;
-        let t402 = t9 * t31;
-        let t403 = t8 * t396;
+        let t402 = t8 * t31;
+        let t403 = t9 * t396;
         let t404 = t402 + t403;
-        let t405 = t6 * t397;
-        let t406 = t7 * t14;
+        let t405 = t7 * t397;
+        let t406 = t6 * t14;
         let t407 = t405 + t406;
-        let t408 = t7 * t397;
-        let t409 = t6 * t14;
+        let t408 = t6 * t397;
+        let t409 = t7 * t14;
         let t410 = t409 - t408;
-        let t411 = t6 * t401;
-        let t412 = t7 * t34;
+        let t411 = t7 * t401;
+        let t412 = t6 * t34;
         let t413 = t411 + t412;
-        let t414 = t7 * t401;
-        let t415 = t6 * t34;
+        let t414 = t6 * t401;
+        let t415 = t7 * t34;
         let t416 = t415 - t414;
         let t417 = T::from_f64(0.384) * t410;
         let t418 = T::from_f64(-0.0825) * t410;
@@ -5357,42 +5836,43 @@ mod generated {
         let t423 = t413 + t417;
         let t424 = t404 + t419;
         let t425 = t416 + t422;
-        let t426 = t4 * t407;
-        let t427 = t5 * t398;
+        let t426 = t5 * t407;
+        let t427 = t4 * t398;
         let t428 = t426 - t427;
-        let t429 = t5 * t407;
-        let t430 = t4 * t398;
+        let t429 = t4 * t407;
+        let t430 = t5 * t398;
         let t431 = t429 + t430;
-        let t432 = t4 * t423;
-        let t433 = t5 * t424;
+        let t432 = t5 * t423;
+        let t433 = t4 * t424;
         let t434 = t432 - t433;
-        let t435 = t5 * t423;
-        let t436 = t4 * t424;
+        let t435 = t4 * t423;
+        let t436 = t5 * t424;
         let t437 = t435 + t436;
         let t438 = T::from_f64(-0.0825) * t431;
         let t439 = t438 - t425;
         let t440 = t418 + t437;
-        let t441 = t2 * t428;
-        let t442 = t3 * t410;
+        let t441 = t3 * t428;
+        let t442 = t2 * t410;
         let t443 = t441 + t442;
-        let t444 = t3 * t428;
-        let t445 = t2 * t410;
+        let t444 = t2 * t428;
+        let t445 = t3 * t410;
         let t446 = t444 - t445;
-        let t447 = t2 * t434;
-        let t448 = t3 * t439;
+        let t447 = t3 * t434;
+        let t448 = t2 * t439;
         let t449 = t447 - t448;
-        let t450 = t3 * t434;
-        let t451 = t2 * t439;
+        let t450 = t2 * t434;
+        let t451 = t3 * t439;
         let t452 = t450 + t451;
         let t453 = T::from_f64(-0.316) * t446;
         let t454 = T::from_f64(0.316) * t443;
         let t455 = t449 + t453;
         let t456 = t452 + t454;
-        let t457 = t1 * t455;
-        let t458 = t0 * t440;
+        let t457 = t0 * t455;
+        let t458 = t1 * t440;
         let t459 = t458 - t457;
-        let t460 = t1 * qd[0];
-        let t461 = t0 * qd[0];
+        // Newton–Euler forward pass (controller.md §3), link `link2`: v, vr, ar and the body force
+        let t460 = t0 * qd[0];
+        let t461 = t1 * qd[0];
         let t462 = T::from_f64(-0.00850351162402155) * t460;
         let t463 = T::from_f64(0.00398335888393552) * t461;
         let t464 = t462 + t463;
@@ -5408,16 +5888,17 @@ mod generated {
         let t474 = t472 + t473;
         let t475 = T::from_f64(0.026534991901690206) * qd[1];
         let t476 = t474 + t475;
-        let t477 = T::from_f64(0.0221804724897) * t0;
-        let t478 = T::from_f64(-0.0221804724897) * t1;
-        let t479 = T::from_f64(0.01993386669246) * t0;
-        let t480 = T::from_f64(-0.18226700140319999) * t1;
+        let t477 = T::from_f64(0.0221804724897) * t1;
+        let t478 = T::from_f64(-0.0221804724897) * t0;
+        let t479 = T::from_f64(0.01993386669246) * t1;
+        let t480 = T::from_f64(-0.18226700140319999) * t0;
         let t481 = t479 + t480;
-        let t482 = t2 * t460;
-        let t483 = t3 * qd[1];
+        // Newton–Euler forward pass (controller.md §3), link `link3`: v, vr, ar and the body force
+        let t482 = t3 * t460;
+        let t483 = t2 * qd[1];
         let t484 = t483 - t482;
-        let t485 = t3 * t460;
-        let t486 = t2 * qd[1];
+        let t485 = t2 * t460;
+        let t486 = t3 * qd[1];
         let t487 = t485 + t486;
         let t488 = T::from_f64(0.316) * t486;
         let t489 = T::from_f64(0.316) * t485;
@@ -5426,7 +5907,7 @@ mod generated {
         let t492 = T::from_f64(0.316) * t482;
         let t493 = t491 + t492;
         let t494 = qd[2] + t461;
-        let t495 = T::from_f64(9.81) * t0;
+        let t495 = T::from_f64(9.81) * t1;
         let t496 = T::from_f64(0.05649492601407083) * t484;
         let t497 = T::from_f64(-0.008248333140675744) * t487;
         let t498 = t496 + t497;
@@ -5442,6 +5923,7 @@ mod generated {
         let t508 = t506 + t507;
         let t509 = T::from_f64(0.01824920229252011) * t494;
         let t510 = t508 + t509;
+        // From the URDF: 3.228604 is the mass of link `link3`.
         let t511 = T::from_f64(3.228604) * t490;
         let t512 = T::from_f64(3.228604) * t493;
         let t513 = T::from_f64(0.126729164208) * t494;
@@ -5455,20 +5937,21 @@ mod generated {
         let t521 = t519 + t520;
         let t522 = t511 - t515;
         let t523 = t512 - t518;
+        // Newton–Euler forward pass (controller.md §3), link `link4`: v, vr, ar and the body force
         let t524 = T::from_f64(0.0825) * t494;
         let t525 = t493 + t524;
-        let t526 = t4 * t484;
-        let t527 = t5 * t494;
+        let t526 = t5 * t484;
+        let t527 = t4 * t494;
         let t528 = t526 + t527;
-        let t529 = t5 * t484;
-        let t530 = t4 * t494;
+        let t529 = t4 * t484;
+        let t530 = t5 * t494;
         let t531 = t530 - t529;
-        let t532 = t4 * t490;
-        let t533 = t5 * t487;
+        let t532 = t5 * t490;
+        let t533 = t4 * t487;
         let t534 = T::from_f64(-0.0825) * t533;
         let t535 = t532 + t534;
-        let t536 = t5 * t490;
-        let t537 = t4 * t487;
+        let t536 = t4 * t490;
+        let t537 = t5 * t487;
         let t538 = T::from_f64(-0.0825) * t537;
         let t539 = t538 - t536;
         let t540 = -t525;
@@ -5488,9 +5971,12 @@ mod generated {
         let t554 = t552 + t553;
         let t555 = T::from_f64(0.0775861490525396) * t541;
         let t556 = t554 + t555;
+        // From the URDF: 3.587895 is the mass of link `link4`.
         let t557 = T::from_f64(3.587895) * t535;
         let t558 = T::from_f64(3.587895) * t539;
         let t559 = T::from_f64(-3.587895) * t525;
+        // From the URDF: 0.374644408005 is the mass of link `link4` times its centre of mass's y
+        // offset.
         let t560 = T::from_f64(0.374644408005) * t541;
         let t561 = T::from_f64(-0.09850206933) * t531;
         let t562 = t560 + t561;
@@ -5503,6 +5989,7 @@ mod generated {
         let t569 = t557 - t562;
         let t570 = t558 - t565;
         let t571 = t559 - t568;
+        // Newton–Euler forward pass (controller.md §3), link `link5`: v, vr, ar and the body force
         let t572 = T::from_f64(-0.0825) * t541;
         let t573 = T::from_f64(-0.0825) * t531;
         let t574 = T::from_f64(-0.384) * t528;
@@ -5511,19 +5998,19 @@ mod generated {
         let t577 = t535 + t576;
         let t578 = t539 + t572;
         let t579 = t540 - t575;
-        let t580 = t6 * t528;
-        let t581 = t7 * t541;
+        let t580 = t7 * t528;
+        let t581 = t6 * t541;
         let t582 = t580 - t581;
-        let t583 = t7 * t528;
+        let t583 = t6 * t528;
         let t584 = -t583;
-        let t585 = t6 * t541;
+        let t585 = t7 * t541;
         let t586 = t584 - t585;
-        let t587 = t6 * t577;
-        let t588 = t7 * t579;
+        let t587 = t7 * t577;
+        let t588 = t6 * t579;
         let t589 = t587 - t588;
-        let t590 = t7 * t577;
+        let t590 = t6 * t577;
         let t591 = -t590;
-        let t592 = t6 * t579;
+        let t592 = t7 * t579;
         let t593 = t591 - t592;
         let t594 = qd[4] + t531;
         let t595 = T::from_f64(0.03942757095803552) * t582;
@@ -5541,6 +6028,7 @@ mod generated {
         let t607 = t605 + t606;
         let t608 = T::from_f64(0.010869510762828563) * t594;
         let t609 = t607 + t608;
+        // From the URDF: 1.225946 is the mass of link `link5`.
         let t610 = T::from_f64(1.225946) * t589;
         let t611 = T::from_f64(1.225946) * t593;
         let t612 = T::from_f64(1.225946) * t578;
@@ -5556,25 +6044,30 @@ mod generated {
         let t622 = t610 - t615;
         let t623 = t611 - t618;
         let t624 = t612 - t621;
-        let t625 = t8 * t582;
-        let t626 = t9 * t594;
+        // Newton–Euler forward pass (controller.md §3), link `link6`: v, vr, ar and the body force
+        let t625 = t9 * t582;
+        let t626 = t8 * t594;
         let t627 = t625 + t626;
-        let t628 = t9 * t582;
-        let t629 = t8 * t594;
+        let t628 = t8 * t582;
+        let t629 = t9 * t594;
         let t630 = t629 - t628;
-        let t631 = t8 * t589;
-        let t632 = t9 * t578;
+        let t631 = t9 * t589;
+        let t632 = t8 * t578;
         let t633 = t631 + t632;
-        let t634 = t9 * t589;
-        let t635 = t8 * t578;
+        let t634 = t8 * t589;
+        let t635 = t9 * t578;
         let t636 = t635 - t634;
         let t637 = qd[5] - t586;
         let t638 = T::from_f64(0.0024804603581707893) * t627;
+        // From the URDF: 0.001524110902883315 is the rotational inertia of link `link6` about its
+        // frame's origin, ixy.
         let t639 = T::from_f64(0.001524110902883315) * t630;
         let t640 = t638 + t639;
         let t641 = T::from_f64(-0.0001037589172186847) * t637;
         let t642 = t640 + t641;
         let t643 = T::from_f64(0.001524110902883315) * t627;
+        // From the URDF: 0.01056776613310695 is the rotational inertia of link `link6` about its
+        // frame's origin, iyy.
         let t644 = T::from_f64(0.01056776613310695) * t630;
         let t645 = t643 + t644;
         let t646 = T::from_f64(0.000093569097314605) * t637;
@@ -5584,9 +6077,12 @@ mod generated {
         let t650 = t648 + t649;
         let t651 = T::from_f64(0.011794560230238949) * t637;
         let t652 = t650 + t651;
+        // From the URDF: 1.666555 is the mass of link `link6`.
         let t653 = T::from_f64(1.666555) * t633;
         let t654 = T::from_f64(1.666555) * t636;
         let t655 = T::from_f64(-1.666555) * t593;
+        // From the URDF: -0.023526756935 is the mass of link `link6` times its centre of mass's y
+        // offset.
         let t656 = T::from_f64(-0.023526756935) * t637;
         let t657 = T::from_f64(0.017527158935000002) * t630;
         let t658 = t656 + t657;
@@ -5599,21 +6095,22 @@ mod generated {
         let t665 = t653 - t658;
         let t666 = t654 - t661;
         let t667 = t655 - t664;
+        // Newton–Euler forward pass (controller.md §3), link `link7`: v, vr, ar and the body force
         let t668 = T::from_f64(0.088) * t637;
         let t669 = t636 + t668;
         let t670 = T::from_f64(-0.088) * t630;
         let t671 = t670 - t593;
-        let t672 = t10 * t627;
-        let t673 = t11 * t637;
+        let t672 = t11 * t627;
+        let t673 = t10 * t637;
         let t674 = t672 + t673;
-        let t675 = t11 * t627;
-        let t676 = t10 * t637;
+        let t675 = t10 * t627;
+        let t676 = t11 * t637;
         let t677 = t676 - t675;
-        let t678 = t10 * t633;
-        let t679 = t11 * t671;
+        let t678 = t11 * t633;
+        let t679 = t10 * t671;
         let t680 = t678 + t679;
-        let t681 = t11 * t633;
-        let t682 = t10 * t671;
+        let t681 = t10 * t633;
+        let t682 = t11 * t671;
         let t683 = t682 - t681;
         let t684 = qd[6] - t630;
         let t685 = T::from_f64(0.03080787839094959) * t674;
@@ -5646,10 +6143,14 @@ mod generated {
         let t712 = t700 - t705;
         let t713 = t701 - t708;
         let t714 = t702 - t711;
-        let t715 = t1 * t2;
+        // G(q), the pass at rest (controller.md §1), Newton–Euler forward pass (controller.md §3),
+        // link `link3`: v, vr, ar and the body force
+        let t715 = t0 * t3;
         let t716 = T::from_f64(-9.81) * t715;
-        let t717 = t1 * t3;
+        let t717 = t0 * t2;
         let t718 = T::from_f64(9.81) * t717;
+        // C q̇ + G, the pass at q̇r = q̇, Newton–Euler forward pass (controller.md §3), link
+        // `link2`: v, vr, ar and the body force
         let t719 = qd[1] * t461;
         let t720 = qd[1] * t460;
         let t721 = T::from_f64(-0.00850351162402155) * t719;
@@ -5677,12 +6178,14 @@ mod generated {
         let t743 = t478 + t742;
         let t744 = t729 + t739;
         let t745 = t481 + t744;
+        // C q̇ + G, the pass at q̇r = q̇, Newton–Euler forward pass (controller.md §3), link
+        // `link3`: v, vr, ar and the body force
         let t746 = qd[2] * t487;
         let t747 = qd[2] * t484;
         let t748 = qd[2] * t493;
         let t749 = qd[2] * t490;
-        let t750 = t2 * t719;
-        let t751 = t3 * t719;
+        let t750 = t3 * t719;
+        let t751 = t2 * t719;
         let t752 = T::from_f64(0.316) * t751;
         let t753 = t716 + t752;
         let t754 = T::from_f64(0.316) * t750;
@@ -5757,6 +6260,8 @@ mod generated {
         let t823 = t822 - t811;
         let t824 = t808 + t821;
         let t825 = t824 - t814;
+        // C q̇ + G, the pass at q̇r = q̇, Newton–Euler forward pass (controller.md §3), link
+        // `link4`: v, vr, ar and the body force
         let t826 = qd[3] * t531;
         let t827 = qd[3] * t528;
         let t828 = qd[3] * t539;
@@ -5766,18 +6271,18 @@ mod generated {
         let t832 = t759 + t830;
         let t833 = T::from_f64(-0.0825) * t757;
         let t834 = t495 + t833;
-        let t835 = t4 * t756;
-        let t836 = t5 * t720;
+        let t835 = t5 * t756;
+        let t836 = t4 * t720;
         let t837 = t835 - t836;
-        let t838 = t5 * t756;
+        let t838 = t4 * t756;
         let t839 = -t838;
-        let t840 = t4 * t720;
+        let t840 = t5 * t720;
         let t841 = t839 - t840;
-        let t842 = t4 * t758;
-        let t843 = t5 * t834;
+        let t842 = t5 * t758;
+        let t843 = t4 * t834;
         let t844 = t842 + t843;
-        let t845 = t5 * t758;
-        let t846 = t4 * t834;
+        let t845 = t4 * t758;
+        let t846 = t5 * t834;
         let t847 = t846 - t845;
         let t848 = -t832;
         let t849 = t826 + t837;
@@ -5863,6 +6368,8 @@ mod generated {
         let t929 = t928 - t913;
         let t930 = t907 + t925;
         let t931 = t930 - t916;
+        // C q̇ + G, the pass at q̇r = q̇, Newton–Euler forward pass (controller.md §3), link
+        // `link5`: v, vr, ar and the body force
         let t932 = qd[4] * t586;
         let t933 = qd[4] * t582;
         let t934 = qd[4] * t593;
@@ -5874,18 +6381,18 @@ mod generated {
         let t940 = t851 + t939;
         let t941 = t831 + t852;
         let t942 = t848 - t938;
-        let t943 = t6 * t849;
-        let t944 = t7 * t757;
+        let t943 = t7 * t849;
+        let t944 = t6 * t757;
         let t945 = t943 + t944;
-        let t946 = t7 * t849;
-        let t947 = t6 * t757;
+        let t946 = t6 * t849;
+        let t947 = t7 * t757;
         let t948 = t947 - t946;
-        let t949 = t6 * t940;
-        let t950 = t7 * t942;
+        let t949 = t7 * t940;
+        let t950 = t6 * t942;
         let t951 = t949 - t950;
-        let t952 = t7 * t940;
+        let t952 = t6 * t940;
         let t953 = -t952;
-        let t954 = t6 * t942;
+        let t954 = t7 * t942;
         let t955 = t953 - t954;
         let t956 = t932 + t945;
         let t957 = t948 - t933;
@@ -5969,21 +6476,23 @@ mod generated {
         let t1035 = t1034 - t1019;
         let t1036 = t1013 + t1031;
         let t1037 = t1036 - t1022;
+        // C q̇ + G, the pass at q̇r = q̇, Newton–Euler forward pass (controller.md §3), link
+        // `link6`: v, vr, ar and the body force
         let t1038 = qd[5] * t630;
         let t1039 = qd[5] * t627;
         let t1040 = qd[5] * t636;
         let t1041 = qd[5] * t633;
-        let t1042 = t8 * t956;
-        let t1043 = t9 * t850;
+        let t1042 = t9 * t956;
+        let t1043 = t8 * t850;
         let t1044 = t1042 + t1043;
-        let t1045 = t9 * t956;
-        let t1046 = t8 * t850;
+        let t1045 = t8 * t956;
+        let t1046 = t9 * t850;
         let t1047 = t1046 - t1045;
-        let t1048 = t8 * t958;
-        let t1049 = t9 * t941;
+        let t1048 = t9 * t958;
+        let t1049 = t8 * t941;
         let t1050 = t1048 + t1049;
-        let t1051 = t9 * t958;
-        let t1052 = t8 * t941;
+        let t1051 = t8 * t958;
+        let t1052 = t9 * t941;
         let t1053 = t1052 - t1051;
         let t1054 = t1038 + t1044;
         let t1055 = t1047 - t1039;
@@ -6068,6 +6577,8 @@ mod generated {
         let t1134 = t1133 - t1118;
         let t1135 = t1112 + t1130;
         let t1136 = t1135 - t1121;
+        // C q̇ + G, the pass at q̇r = q̇, Newton–Euler forward pass (controller.md §3), link
+        // `link7`: v, vr, ar and the body force
         let t1137 = qd[6] * t677;
         let t1138 = qd[6] * t674;
         let t1139 = qd[6] * t683;
@@ -6076,18 +6587,18 @@ mod generated {
         let t1142 = t1057 + t1141;
         let t1143 = T::from_f64(-0.088) * t1055;
         let t1144 = t1143 - t959;
-        let t1145 = t10 * t1054;
-        let t1146 = t11 * t957;
+        let t1145 = t11 * t1054;
+        let t1146 = t10 * t957;
         let t1147 = t1145 - t1146;
-        let t1148 = t11 * t1054;
+        let t1148 = t10 * t1054;
         let t1149 = -t1148;
-        let t1150 = t10 * t957;
+        let t1150 = t11 * t957;
         let t1151 = t1149 - t1150;
-        let t1152 = t10 * t1056;
-        let t1153 = t11 * t1144;
+        let t1152 = t11 * t1056;
+        let t1153 = t10 * t1144;
         let t1154 = t1152 + t1153;
-        let t1155 = t11 * t1056;
-        let t1156 = t10 * t1144;
+        let t1155 = t10 * t1056;
+        let t1156 = t11 * t1144;
         let t1157 = t1156 - t1155;
         let t1158 = t1137 + t1147;
         let t1159 = t1151 - t1138;
@@ -6172,17 +6683,19 @@ mod generated {
         let t1238 = t1237 - t1222;
         let t1239 = t1216 + t1234;
         let t1240 = t1239 - t1225;
-        let t1241 = t10 * t1236;
-        let t1242 = t11 * t1238;
+        // C q̇ + G, the pass at q̇r = q̇, Newton–Euler backward pass, joint `joint7`: its torque
+        // and the force on its parent
+        let t1241 = t11 * t1236;
+        let t1242 = t10 * t1238;
         let t1243 = t1241 - t1242;
-        let t1244 = t11 * t1236;
-        let t1245 = t10 * t1238;
+        let t1244 = t10 * t1236;
+        let t1245 = t11 * t1238;
         let t1246 = t1244 + t1245;
-        let t1247 = t10 * t1209;
-        let t1248 = t11 * t1211;
+        let t1247 = t11 * t1209;
+        let t1248 = t10 * t1211;
         let t1249 = t1247 - t1248;
-        let t1250 = t11 * t1209;
-        let t1251 = t10 * t1211;
+        let t1250 = t10 * t1209;
+        let t1251 = t11 * t1211;
         let t1252 = t1250 + t1251;
         let t1253 = T::from_f64(-0.088) * t1246;
         let t1254 = T::from_f64(-0.088) * t1240;
@@ -6194,17 +6707,19 @@ mod generated {
         let t1260 = t1132 + t1243;
         let t1261 = t1134 - t1240;
         let t1262 = t1136 + t1246;
-        let t1263 = t8 * t1260;
-        let t1264 = t9 * t1261;
+        // C q̇ + G, the pass at q̇r = q̇, Newton–Euler backward pass, joint `joint6`: its torque
+        // and the force on its parent
+        let t1263 = t9 * t1260;
+        let t1264 = t8 * t1261;
         let t1265 = t1263 - t1264;
-        let t1266 = t9 * t1260;
-        let t1267 = t8 * t1261;
+        let t1266 = t8 * t1260;
+        let t1267 = t9 * t1261;
         let t1268 = t1266 + t1267;
-        let t1269 = t8 * t1257;
-        let t1270 = t9 * t1258;
+        let t1269 = t9 * t1257;
+        let t1270 = t8 * t1258;
         let t1271 = t1269 - t1270;
-        let t1272 = t9 * t1257;
-        let t1273 = t8 * t1258;
+        let t1272 = t8 * t1257;
+        let t1273 = t9 * t1258;
         let t1274 = t1272 + t1273;
         let t1275 = t1006 + t1271;
         let t1276 = t1008 - t1259;
@@ -6212,19 +6727,21 @@ mod generated {
         let t1278 = t1033 + t1265;
         let t1279 = t1035 - t1262;
         let t1280 = t1037 + t1268;
-        let t1281 = t6 * t1278;
-        let t1282 = t7 * t1279;
+        // C q̇ + G, the pass at q̇r = q̇, Newton–Euler backward pass, joint `joint5`: its torque
+        // and the force on its parent
+        let t1281 = t7 * t1278;
+        let t1282 = t6 * t1279;
         let t1283 = t1281 - t1282;
-        let t1284 = t7 * t1278;
+        let t1284 = t6 * t1278;
         let t1285 = -t1284;
-        let t1286 = t6 * t1279;
+        let t1286 = t7 * t1279;
         let t1287 = t1285 - t1286;
-        let t1288 = t6 * t1275;
-        let t1289 = t7 * t1276;
+        let t1288 = t7 * t1275;
+        let t1289 = t6 * t1276;
         let t1290 = t1288 - t1289;
-        let t1291 = t7 * t1275;
+        let t1291 = t6 * t1275;
         let t1292 = -t1291;
-        let t1293 = t6 * t1276;
+        let t1293 = t7 * t1276;
         let t1294 = t1292 - t1293;
         let t1295 = T::from_f64(0.384) * t1287;
         let t1296 = T::from_f64(0.0825) * t1287;
@@ -6240,17 +6757,19 @@ mod generated {
         let t1306 = t927 + t1283;
         let t1307 = t929 + t1280;
         let t1308 = t931 + t1287;
-        let t1309 = t4 * t1306;
-        let t1310 = t5 * t1307;
+        // C q̇ + G, the pass at q̇r = q̇, Newton–Euler backward pass, joint `joint4`: its torque
+        // and the force on its parent
+        let t1309 = t5 * t1306;
+        let t1310 = t4 * t1307;
         let t1311 = t1309 - t1310;
-        let t1312 = t5 * t1306;
-        let t1313 = t4 * t1307;
+        let t1312 = t4 * t1306;
+        let t1313 = t5 * t1307;
         let t1314 = t1312 + t1313;
-        let t1315 = t4 * t1303;
-        let t1316 = t5 * t1304;
+        let t1315 = t5 * t1303;
+        let t1316 = t4 * t1304;
         let t1317 = t1315 - t1316;
-        let t1318 = t5 * t1303;
-        let t1319 = t4 * t1304;
+        let t1318 = t4 * t1303;
+        let t1319 = t5 * t1304;
         let t1320 = t1318 + t1319;
         let t1321 = T::from_f64(-0.0825) * t1314;
         let t1322 = T::from_f64(-0.0825) * t1308;
@@ -6261,17 +6780,19 @@ mod generated {
         let t1327 = t806 + t1324;
         let t1328 = t823 + t1311;
         let t1329 = t825 - t1308;
-        let t1330 = t2 * t1328;
-        let t1331 = t3 * t1329;
+        // C q̇ + G, the pass at q̇r = q̇, Newton–Euler backward pass, joint `joint3`: its torque
+        // and the force on its parent
+        let t1330 = t3 * t1328;
+        let t1331 = t2 * t1329;
         let t1332 = t1330 - t1331;
-        let t1333 = t3 * t1328;
-        let t1334 = t2 * t1329;
+        let t1333 = t2 * t1328;
+        let t1334 = t3 * t1329;
         let t1335 = t1333 + t1334;
-        let t1336 = t2 * t1325;
-        let t1337 = t3 * t1326;
+        let t1336 = t3 * t1325;
+        let t1337 = t2 * t1326;
         let t1338 = t1336 - t1337;
-        let t1339 = t3 * t1325;
-        let t1340 = t2 * t1326;
+        let t1339 = t2 * t1325;
+        let t1340 = t3 * t1326;
         let t1341 = t1339 + t1340;
         let t1342 = T::from_f64(-0.316) * t1335;
         let t1343 = T::from_f64(0.316) * t1332;
@@ -6280,10 +6801,13 @@ mod generated {
         let t1346 = t741 + t1344;
         let t1347 = t743 - t1327;
         let t1348 = t745 + t1345;
-        let t1349 = t1 * t1346;
+        // C q̇ + G, the pass at q̇r = q̇, Newton–Euler backward pass, joint `joint2`: its torque
+        // and the force on its parent
+        let t1349 = t0 * t1346;
         let t1350 = -t1349;
-        let t1351 = t0 * t1347;
+        let t1351 = t1 * t1347;
         let t1352 = t1350 - t1351;
+        // â = M⁻¹(τ − τ̂d − C q̇ − G) (controller.md eq. (3))
         let t1353 = tau[0] - tau_hat[0];
         let t1354 = tau[1] - tau_hat[1];
         let t1355 = tau[2] - tau_hat[2];
@@ -6291,6 +6815,7 @@ mod generated {
         let t1357 = tau[4] - tau_hat[4];
         let t1358 = tau[5] - tau_hat[5];
         let t1359 = tau[6] - tau_hat[6];
+        // â = M⁻¹(τ − τ̂d − C q̇ − G) (controller.md eq. (3)), LᵀDL of M
         let t1360 = t1353 - t1352;
         let t1361 = t1354 - t1348;
         let t1362 = t1355 - t1327;
@@ -6555,22 +7080,35 @@ mod generated {
         let t1621 = t34 * t1605;
         let t1622 = T::from_f64(-149.64119108463927) * t1621;
         let t1623 = t1620 + t1622;
+        // q̈.
         [t1569, t1577, t1581, t1587, t1595, t1605, t1623]
     }
     /// p = M(q) q̇, the generalised momentum (controller.md §6c).
     pub fn momentum<T: Real>(q: &[T; DOF], qd: &[T; DOF]) -> [T; DOF] {
-        let (t1, t0) = q[1].sin_cos();
-        let (t3, t2) = q[2].sin_cos();
-        let (t5, t4) = q[3].sin_cos();
-        let (t7, t6) = q[4].sin_cos();
-        let (t9, t8) = q[5].sin_cos();
-        let (t11, t10) = q[6].sin_cos();
+        // Joint `joint2`: the transform from link `link2`'s parent
+        let (t0, t1) = q[1].sin_cos();
+        // Joint `joint3`: the transform from link `link3`'s parent
+        let (t2, t3) = q[2].sin_cos();
+        // Joint `joint4`: the transform from link `link4`'s parent
+        let (t4, t5) = q[3].sin_cos();
+        // Joint `joint5`: the transform from link `link5`'s parent
+        let (t6, t7) = q[4].sin_cos();
+        // Joint `joint6`: the transform from link `link6`'s parent
+        let (t8, t9) = q[5].sin_cos();
+        // Joint `joint7`: the transform from link `link7`'s parent
+        let (t10, t11) = q[6].sin_cos();
+        // Newton–Euler forward pass (controller.md §3), link `link1`: v, vr, ar and the body force
+        // From the URDF: 0.009213163777211224 is the rotational inertia of link `link1` about its
+        // frame's origin, izz.
         let t12 = T::from_f64(0.009213163777211224) * qd[0];
-        let t13 = t1 * qd[0];
-        let t14 = t0 * qd[0];
+        // Newton–Euler forward pass (controller.md §3), link `link2`: v, vr, ar and the body force
+        let t13 = t0 * qd[0];
+        let t14 = t1 * qd[0];
         let t15 = T::from_f64(-0.00850351162402155) * t13;
         let t16 = T::from_f64(0.00398335888393552) * t14;
         let t17 = t15 + t16;
+        // From the URDF: 0.01026110182100817 is the rotational inertia of link `link2` about its
+        // frame's origin, ixz.
         let t18 = T::from_f64(0.01026110182100817) * qd[1];
         let t19 = t17 + t18;
         let t20 = T::from_f64(0.00398335888393552) * t13;
@@ -6581,13 +7119,16 @@ mod generated {
         let t25 = T::from_f64(-0.01026110182100817) * t13;
         let t26 = T::from_f64(-0.0007689361029463999) * t14;
         let t27 = t25 + t26;
+        // From the URDF: 0.026534991901690206 is the rotational inertia of link `link2` about its
+        // frame's origin, izz.
         let t28 = T::from_f64(0.026534991901690206) * qd[1];
         let t29 = t27 + t28;
-        let t30 = t2 * t13;
-        let t31 = t3 * qd[1];
+        // Newton–Euler forward pass (controller.md §3), link `link3`: v, vr, ar and the body force
+        let t30 = t3 * t13;
+        let t31 = t2 * qd[1];
         let t32 = t31 - t30;
-        let t33 = t3 * t13;
-        let t34 = t2 * qd[1];
+        let t33 = t2 * t13;
+        let t34 = t3 * qd[1];
         let t35 = t33 + t34;
         let t36 = T::from_f64(0.316) * t34;
         let t37 = T::from_f64(0.316) * t33;
@@ -6597,20 +7138,31 @@ mod generated {
         let t41 = t39 + t40;
         let t42 = qd[2] + t14;
         let t43 = T::from_f64(0.05649492601407083) * t32;
+        // From the URDF: -0.008248333140675744 is the rotational inertia of link `link3` about its
+        // frame's origin, ixy.
         let t44 = T::from_f64(-0.008248333140675744) * t35;
         let t45 = t43 + t44;
+        // From the URDF: -0.005487648106562256 is the rotational inertia of link `link3` about its
+        // frame's origin, ixz.
         let t46 = T::from_f64(-0.005487648106562256) * t42;
         let t47 = t45 + t46;
         let t48 = T::from_f64(-0.008248333140675744) * t32;
+        // From the URDF: 0.05287838199960611 is the rotational inertia of link `link3` about its
+        // frame's origin, iyy.
         let t49 = T::from_f64(0.05287838199960611) * t35;
         let t50 = t48 + t49;
+        // From the URDF: -0.004377257121839581 is the rotational inertia of link `link3` about its
+        // frame's origin, iyz.
         let t51 = T::from_f64(-0.004377257121839581) * t42;
         let t52 = t50 + t51;
         let t53 = T::from_f64(-0.005487648106562256) * t32;
         let t54 = T::from_f64(-0.004377257121839581) * t35;
         let t55 = t53 + t54;
+        // From the URDF: 0.01824920229252011 is the rotational inertia of link `link3` about its
+        // frame's origin, izz.
         let t56 = T::from_f64(0.01824920229252011) * t42;
         let t57 = t55 + t56;
+        // From the URDF: 3.228604 is the mass of link `link3`.
         let t58 = T::from_f64(3.228604) * t38;
         let t59 = T::from_f64(3.228604) * t41;
         let t60 = T::from_f64(0.126729164208) * t42;
@@ -6621,42 +7173,56 @@ mod generated {
         let t65 = t63 + t64;
         let t66 = t58 - t62;
         let t67 = t59 - t65;
+        // Newton–Euler forward pass (controller.md §3), link `link4`: v, vr, ar and the body force
         let t68 = T::from_f64(0.0825) * t42;
         let t69 = t41 + t68;
-        let t70 = t4 * t32;
-        let t71 = t5 * t42;
+        let t70 = t5 * t32;
+        let t71 = t4 * t42;
         let t72 = t70 + t71;
-        let t73 = t5 * t32;
-        let t74 = t4 * t42;
+        let t73 = t4 * t32;
+        let t74 = t5 * t42;
         let t75 = t74 - t73;
-        let t76 = t4 * t38;
-        let t77 = t5 * t35;
+        let t76 = t5 * t38;
+        let t77 = t4 * t35;
         let t78 = T::from_f64(-0.0825) * t77;
         let t79 = t76 + t78;
-        let t80 = t5 * t38;
-        let t81 = t4 * t35;
+        let t80 = t4 * t38;
+        let t81 = t5 * t35;
         let t82 = T::from_f64(-0.0825) * t81;
         let t83 = t82 - t80;
         let t84 = -t69;
         let t85 = qd[3] - t35;
         let t86 = T::from_f64(0.06767727025085991) * t72;
+        // From the URDF: 0.02771584317362585 is the rotational inertia of link `link4` about its
+        // frame's origin, ixy.
         let t87 = T::from_f64(0.02771584317362585) * t75;
         let t88 = t86 + t87;
+        // From the URDF: 0.0039053550262761003 is the rotational inertia of link `link4` about its
+        // frame's origin, ixz.
         let t89 = T::from_f64(0.0039053550262761003) * t85;
         let t90 = t88 + t89;
         let t91 = T::from_f64(0.02771584317362585) * t72;
+        // From the URDF: 0.03239943042445132 is the rotational inertia of link `link4` about its
+        // frame's origin, iyy.
         let t92 = T::from_f64(0.03239943042445132) * t75;
         let t93 = t91 + t92;
+        // From the URDF: -0.0016444875773692705 is the rotational inertia of link `link4` about its
+        // frame's origin, iyz.
         let t94 = T::from_f64(-0.0016444875773692705) * t85;
         let t95 = t93 + t94;
         let t96 = T::from_f64(0.0039053550262761003) * t72;
         let t97 = T::from_f64(-0.0016444875773692705) * t75;
         let t98 = t96 + t97;
+        // From the URDF: 0.0775861490525396 is the rotational inertia of link `link4` about its
+        // frame's origin, izz.
         let t99 = T::from_f64(0.0775861490525396) * t85;
         let t100 = t98 + t99;
+        // From the URDF: 3.587895 is the mass of link `link4`.
         let t101 = T::from_f64(3.587895) * t79;
         let t102 = T::from_f64(3.587895) * t83;
         let t103 = T::from_f64(-3.587895) * t69;
+        // From the URDF: 0.374644408005 is the mass of link `link4` times its centre of mass's y
+        // offset.
         let t104 = T::from_f64(0.374644408005) * t85;
         let t105 = T::from_f64(-0.09850206933) * t75;
         let t106 = t104 + t105;
@@ -6669,6 +7235,7 @@ mod generated {
         let t113 = t101 - t106;
         let t114 = t102 - t109;
         let t115 = t103 - t112;
+        // Newton–Euler forward pass (controller.md §3), link `link5`: v, vr, ar and the body force
         let t116 = T::from_f64(-0.0825) * t85;
         let t117 = T::from_f64(-0.0825) * t75;
         let t118 = T::from_f64(-0.384) * t72;
@@ -6677,24 +7244,26 @@ mod generated {
         let t121 = t79 + t120;
         let t122 = t83 + t116;
         let t123 = t84 - t119;
-        let t124 = t6 * t72;
-        let t125 = t7 * t85;
+        let t124 = t7 * t72;
+        let t125 = t6 * t85;
         let t126 = t124 - t125;
-        let t127 = t7 * t72;
+        let t127 = t6 * t72;
         let t128 = -t127;
-        let t129 = t6 * t85;
+        let t129 = t7 * t85;
         let t130 = t128 - t129;
-        let t131 = t6 * t121;
-        let t132 = t7 * t123;
+        let t131 = t7 * t121;
+        let t132 = t6 * t123;
         let t133 = t131 - t132;
-        let t134 = t7 * t121;
+        let t134 = t6 * t121;
         let t135 = -t134;
-        let t136 = t6 * t123;
+        let t136 = t7 * t123;
         let t137 = t135 - t136;
         let t138 = qd[4] + t75;
         let t139 = T::from_f64(0.03942757095803552) * t126;
         let t140 = T::from_f64(-0.0015152444733270301) * t130;
         let t141 = t139 + t140;
+        // From the URDF: -0.004600245517563105 is the rotational inertia of link `link5` about its
+        // frame's origin, ixz.
         let t142 = T::from_f64(-0.004600245517563105) * t138;
         let t143 = t141 + t142;
         let t144 = T::from_f64(-0.0015152444733270301) * t126;
@@ -6705,11 +7274,16 @@ mod generated {
         let t149 = T::from_f64(-0.004600245517563105) * t126;
         let t150 = T::from_f64(0.0021640520520981297) * t130;
         let t151 = t149 + t150;
+        // From the URDF: 0.010869510762828563 is the rotational inertia of link `link5` about its
+        // frame's origin, izz.
         let t152 = T::from_f64(0.010869510762828563) * t138;
         let t153 = t151 + t152;
+        // From the URDF: 1.225946 is the mass of link `link5`.
         let t154 = T::from_f64(1.225946) * t133;
         let t155 = T::from_f64(1.225946) * t137;
         let t156 = T::from_f64(1.225946) * t122;
+        // From the URDF: 0.05034347249 is the mass of link `link5` times its centre of mass's y
+        // offset.
         let t157 = T::from_f64(0.05034347249) * t138;
         let t158 = T::from_f64(0.047121686402) * t130;
         let t159 = t157 + t158;
@@ -6722,37 +7296,51 @@ mod generated {
         let t166 = t154 - t159;
         let t167 = t155 - t162;
         let t168 = t156 - t165;
-        let t169 = t8 * t126;
-        let t170 = t9 * t138;
+        // Newton–Euler forward pass (controller.md §3), link `link6`: v, vr, ar and the body force
+        let t169 = t9 * t126;
+        let t170 = t8 * t138;
         let t171 = t169 + t170;
-        let t172 = t9 * t126;
-        let t173 = t8 * t138;
+        let t172 = t8 * t126;
+        let t173 = t9 * t138;
         let t174 = t173 - t172;
-        let t175 = t8 * t133;
-        let t176 = t9 * t122;
+        let t175 = t9 * t133;
+        let t176 = t8 * t122;
         let t177 = t175 + t176;
-        let t178 = t9 * t133;
-        let t179 = t8 * t122;
+        let t178 = t8 * t133;
+        let t179 = t9 * t122;
         let t180 = t179 - t178;
         let t181 = qd[5] - t130;
         let t182 = T::from_f64(0.0024804603581707893) * t171;
+        // From the URDF: 0.001524110902883315 is the rotational inertia of link `link6` about its
+        // frame's origin, ixy.
         let t183 = T::from_f64(0.001524110902883315) * t174;
         let t184 = t182 + t183;
+        // From the URDF: -0.0001037589172186847 is the rotational inertia of link `link6` about its
+        // frame's origin, ixz.
         let t185 = T::from_f64(-0.0001037589172186847) * t181;
         let t186 = t184 + t185;
         let t187 = T::from_f64(0.001524110902883315) * t171;
+        // From the URDF: 0.01056776613310695 is the rotational inertia of link `link6` about its
+        // frame's origin, iyy.
         let t188 = T::from_f64(0.01056776613310695) * t174;
         let t189 = t187 + t188;
+        // From the URDF: 9.3569097314605e-5 is the rotational inertia of link `link6` about its
+        // frame's origin, iyz.
         let t190 = T::from_f64(0.000093569097314605) * t181;
         let t191 = t189 + t190;
         let t192 = T::from_f64(-0.0001037589172186847) * t171;
         let t193 = T::from_f64(0.000093569097314605) * t174;
         let t194 = t192 + t193;
+        // From the URDF: 0.011794560230238949 is the rotational inertia of link `link6` about its
+        // frame's origin, izz.
         let t195 = T::from_f64(0.011794560230238949) * t181;
         let t196 = t194 + t195;
+        // From the URDF: 1.666555 is the mass of link `link6`.
         let t197 = T::from_f64(1.666555) * t177;
         let t198 = T::from_f64(1.666555) * t180;
         let t199 = T::from_f64(-1.666555) * t137;
+        // From the URDF: -0.023526756935 is the mass of link `link6` times its centre of mass's y
+        // offset.
         let t200 = T::from_f64(-0.023526756935) * t181;
         let t201 = T::from_f64(0.017527158935000002) * t174;
         let t202 = t200 + t201;
@@ -6765,29 +7353,34 @@ mod generated {
         let t209 = t197 - t202;
         let t210 = t198 - t205;
         let t211 = t199 - t208;
+        // Newton–Euler forward pass (controller.md §3), link `link7`: v, vr, ar and the body force
         let t212 = T::from_f64(0.088) * t181;
         let t213 = t180 + t212;
         let t214 = T::from_f64(-0.088) * t174;
         let t215 = t214 - t137;
-        let t216 = t10 * t171;
-        let t217 = t11 * t181;
+        let t216 = t11 * t171;
+        let t217 = t10 * t181;
         let t218 = t216 + t217;
-        let t219 = t11 * t171;
-        let t220 = t10 * t181;
+        let t219 = t10 * t171;
+        let t220 = t11 * t181;
         let t221 = t220 - t219;
-        let t222 = t10 * t177;
-        let t223 = t11 * t215;
+        let t222 = t11 * t177;
+        let t223 = t10 * t215;
         let t224 = t222 + t223;
-        let t225 = t11 * t177;
-        let t226 = t10 * t215;
+        let t225 = t10 * t177;
+        let t226 = t11 * t215;
         let t227 = t226 - t225;
         let t228 = qd[6] - t174;
         let t229 = T::from_f64(0.03080787839094959) * t218;
+        // From the URDF: 0.0003913912816842481 is the rotational inertia of link `link7` about its
+        // frame's origin, ixy.
         let t230 = T::from_f64(0.0003913912816842481) * t221;
         let t231 = t229 + t230;
         let t232 = T::from_f64(-0.0009653051699191116) * t228;
         let t233 = t231 + t232;
         let t234 = T::from_f64(0.0003913912816842481) * t218;
+        // From the URDF: 0.028386934612428354 is the rotational inertia of link `link7` about its
+        // frame's origin, iyy.
         let t235 = T::from_f64(0.028386934612428354) * t221;
         let t236 = t234 + t235;
         let t237 = T::from_f64(-0.001255536598272898) * t228;
@@ -6812,8 +7405,12 @@ mod generated {
         let t256 = t244 - t249;
         let t257 = t245 - t252;
         let t258 = t246 - t255;
-        let t259 = t11 * t257;
-        let t260 = t10 * t256;
+        // Column `joint6` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link7`: v, vr, ar and the body force
+        let t259 = t10 * t257;
+        let t260 = t11 * t256;
+        // â = M⁻¹(τ − τ̂d − C q̇ − G) (controller.md eq. (3)), articulated-body algorithm, pass 1,
+        // link `link3`: v, c and p^A
         let t261 = T::from_f64(0.214708623208) * t41;
         let t262 = T::from_f64(-0.214708623208) * t38;
         let t263 = T::from_f64(0.088844724872) * t41;
@@ -6822,6 +7419,8 @@ mod generated {
         let t266 = t47 + t261;
         let t267 = t52 + t262;
         let t268 = t57 + t265;
+        // â = M⁻¹(τ − τ̂d − C q̇ − G) (controller.md eq. (3)), articulated-body algorithm, pass 1,
+        // link `link4`: v, c and p^A
         let t269 = T::from_f64(-0.374644408005) * t69;
         let t270 = T::from_f64(-0.09850206933) * t83;
         let t271 = t269 + t270;
@@ -6834,6 +7433,8 @@ mod generated {
         let t278 = t90 + t271;
         let t279 = t95 + t274;
         let t280 = t100 + t277;
+        // â = M⁻¹(τ − τ̂d − C q̇ − G) (controller.md eq. (3)), articulated-body algorithm, pass 1,
+        // link `link5`: v, c and p^A
         let t281 = T::from_f64(0.05034347249) * t122;
         let t282 = T::from_f64(0.047121686402) * t137;
         let t283 = t281 + t282;
@@ -6846,6 +7447,8 @@ mod generated {
         let t290 = t143 + t283;
         let t291 = t148 + t286;
         let t292 = t153 + t289;
+        // â = M⁻¹(τ − τ̂d − C q̇ − G) (controller.md eq. (3)), articulated-body algorithm, pass 1,
+        // link `link6`: v, c and p^A
         let t293 = T::from_f64(0.023526756935) * t137;
         let t294 = T::from_f64(0.017527158935000002) * t180;
         let t295 = t293 + t294;
@@ -6858,6 +7461,8 @@ mod generated {
         let t302 = t186 + t295;
         let t303 = t191 + t298;
         let t304 = t196 + t301;
+        // â = M⁻¹(τ − τ̂d − C q̇ − G) (controller.md eq. (3)), articulated-body algorithm, pass 1,
+        // link `link7`: v, c and p^A
         let t305 = T::from_f64(-0.0020344399586617965) * t213;
         let t306 = T::from_f64(-0.145315948634) * t227;
         let t307 = t305 + t306;
@@ -6870,15 +7475,17 @@ mod generated {
         let t314 = t233 + t307;
         let t315 = t238 + t310;
         let t316 = t243 + t313;
+        // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)), momentum pass, joint `joint7`: p_i,
+        // (Cᵀq̇)_i and the subtree's momentum
         let t317 = t260 - t259;
-        let t318 = t11 * t256;
-        let t319 = t10 * t257;
+        let t318 = t10 * t256;
+        let t319 = t11 * t257;
         let t320 = t318 + t319;
-        let t321 = t10 * t314;
-        let t322 = t11 * t315;
+        let t321 = t11 * t314;
+        let t322 = t10 * t315;
         let t323 = t321 - t322;
-        let t324 = t11 * t314;
-        let t325 = t10 * t315;
+        let t324 = t10 * t314;
+        let t325 = t11 * t315;
         let t326 = t324 + t325;
         let t327 = T::from_f64(-0.088) * t320;
         let t328 = T::from_f64(-0.088) * t258;
@@ -6890,17 +7497,19 @@ mod generated {
         let t334 = t209 + t317;
         let t335 = t210 - t258;
         let t336 = t211 + t320;
-        let t337 = t8 * t334;
-        let t338 = t9 * t335;
+        // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)), momentum pass, joint `joint6`: p_i,
+        // (Cᵀq̇)_i and the subtree's momentum
+        let t337 = t9 * t334;
+        let t338 = t8 * t335;
         let t339 = t337 - t338;
-        let t340 = t9 * t334;
-        let t341 = t8 * t335;
+        let t340 = t8 * t334;
+        let t341 = t9 * t335;
         let t342 = t340 + t341;
-        let t343 = t8 * t331;
-        let t344 = t9 * t332;
+        let t343 = t9 * t331;
+        let t344 = t8 * t332;
         let t345 = t343 - t344;
-        let t346 = t9 * t331;
-        let t347 = t8 * t332;
+        let t346 = t8 * t331;
+        let t347 = t9 * t332;
         let t348 = t346 + t347;
         let t349 = t290 + t345;
         let t350 = t291 - t333;
@@ -6908,19 +7517,21 @@ mod generated {
         let t352 = t166 + t339;
         let t353 = t167 - t336;
         let t354 = t168 + t342;
-        let t355 = t6 * t352;
-        let t356 = t7 * t353;
+        // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)), momentum pass, joint `joint5`: p_i,
+        // (Cᵀq̇)_i and the subtree's momentum
+        let t355 = t7 * t352;
+        let t356 = t6 * t353;
         let t357 = t355 - t356;
-        let t358 = t7 * t352;
+        let t358 = t6 * t352;
         let t359 = -t358;
-        let t360 = t6 * t353;
+        let t360 = t7 * t353;
         let t361 = t359 - t360;
-        let t362 = t6 * t349;
-        let t363 = t7 * t350;
+        let t362 = t7 * t349;
+        let t363 = t6 * t350;
         let t364 = t362 - t363;
-        let t365 = t7 * t349;
+        let t365 = t6 * t349;
         let t366 = -t365;
-        let t367 = t6 * t350;
+        let t367 = t7 * t350;
         let t368 = t366 - t367;
         let t369 = T::from_f64(0.384) * t361;
         let t370 = T::from_f64(0.0825) * t361;
@@ -6936,17 +7547,19 @@ mod generated {
         let t380 = t113 + t357;
         let t381 = t114 + t354;
         let t382 = t115 + t361;
-        let t383 = t4 * t380;
-        let t384 = t5 * t381;
+        // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)), momentum pass, joint `joint4`: p_i,
+        // (Cᵀq̇)_i and the subtree's momentum
+        let t383 = t5 * t380;
+        let t384 = t4 * t381;
         let t385 = t383 - t384;
-        let t386 = t5 * t380;
-        let t387 = t4 * t381;
+        let t386 = t4 * t380;
+        let t387 = t5 * t381;
         let t388 = t386 + t387;
-        let t389 = t4 * t377;
-        let t390 = t5 * t378;
+        let t389 = t5 * t377;
+        let t390 = t4 * t378;
         let t391 = t389 - t390;
-        let t392 = t5 * t377;
-        let t393 = t4 * t378;
+        let t392 = t4 * t377;
+        let t393 = t5 * t378;
         let t394 = t392 + t393;
         let t395 = T::from_f64(-0.0825) * t388;
         let t396 = T::from_f64(-0.0825) * t382;
@@ -6957,17 +7570,19 @@ mod generated {
         let t401 = t268 + t398;
         let t402 = t66 + t385;
         let t403 = t67 - t382;
-        let t404 = t2 * t402;
-        let t405 = t3 * t403;
+        // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)), momentum pass, joint `joint3`: p_i,
+        // (Cᵀq̇)_i and the subtree's momentum
+        let t404 = t3 * t402;
+        let t405 = t2 * t403;
         let t406 = t404 - t405;
-        let t407 = t3 * t402;
-        let t408 = t2 * t403;
+        let t407 = t2 * t402;
+        let t408 = t3 * t403;
         let t409 = t407 + t408;
-        let t410 = t2 * t399;
-        let t411 = t3 * t400;
+        let t410 = t3 * t399;
+        let t411 = t2 * t400;
         let t412 = t410 - t411;
-        let t413 = t3 * t399;
-        let t414 = t2 * t400;
+        let t413 = t2 * t399;
+        let t414 = t3 * t400;
         let t415 = t413 + t414;
         let t416 = T::from_f64(-0.316) * t409;
         let t417 = T::from_f64(0.316) * t406;
@@ -6976,26 +7591,38 @@ mod generated {
         let t420 = t19 + t418;
         let t421 = t24 - t401;
         let t422 = t29 + t419;
-        let t423 = t1 * t420;
+        // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)), momentum pass, joint `joint2`: p_i,
+        // (Cᵀq̇)_i and the subtree's momentum
+        let t423 = t0 * t420;
         let t424 = -t423;
-        let t425 = t0 * t421;
+        let t425 = t1 * t421;
         let t426 = t424 - t425;
         let t427 = t12 + t426;
+        // p.
         [t427, t422, t401, t379, t351, t333, t316]
     }
     /// Cᵀ(q, q̇) q̇ = ∂T/∂q (T = ½ q̇ᵀ M q̇), of the momentum rate ṗ = τ + Cᵀq̇ − G − τd (controller.md eq. (7)).
     pub fn coriolis_transpose<T: Real>(q: &[T; DOF], qd: &[T; DOF]) -> [T; DOF] {
-        let (t1, t0) = q[1].sin_cos();
-        let (t3, t2) = q[2].sin_cos();
-        let (t5, t4) = q[3].sin_cos();
-        let (t7, t6) = q[4].sin_cos();
-        let (t9, t8) = q[5].sin_cos();
-        let (t11, t10) = q[6].sin_cos();
-        let t12 = t1 * qd[0];
-        let t13 = t0 * qd[0];
+        // Joint `joint2`: the transform from link `link2`'s parent
+        let (t0, t1) = q[1].sin_cos();
+        // Joint `joint3`: the transform from link `link3`'s parent
+        let (t2, t3) = q[2].sin_cos();
+        // Joint `joint4`: the transform from link `link4`'s parent
+        let (t4, t5) = q[3].sin_cos();
+        // Joint `joint5`: the transform from link `link5`'s parent
+        let (t6, t7) = q[4].sin_cos();
+        // Joint `joint6`: the transform from link `link6`'s parent
+        let (t8, t9) = q[5].sin_cos();
+        // Joint `joint7`: the transform from link `link7`'s parent
+        let (t10, t11) = q[6].sin_cos();
+        // Newton–Euler forward pass (controller.md §3), link `link2`: v, vr, ar and the body force
+        let t12 = t0 * qd[0];
+        let t13 = t1 * qd[0];
         let t14 = T::from_f64(-0.00850351162402155) * t12;
         let t15 = T::from_f64(0.00398335888393552) * t13;
         let t16 = t14 + t15;
+        // From the URDF: 0.01026110182100817 is the rotational inertia of link `link2` about its
+        // frame's origin, ixz.
         let t17 = T::from_f64(0.01026110182100817) * qd[1];
         let t18 = t16 + t17;
         let t19 = T::from_f64(0.00398335888393552) * t12;
@@ -7003,11 +7630,12 @@ mod generated {
         let t21 = t19 + t20;
         let t22 = T::from_f64(0.0007689361029463999) * qd[1];
         let t23 = t21 + t22;
-        let t24 = t2 * t12;
-        let t25 = t3 * qd[1];
+        // Newton–Euler forward pass (controller.md §3), link `link3`: v, vr, ar and the body force
+        let t24 = t3 * t12;
+        let t25 = t2 * qd[1];
         let t26 = t25 - t24;
-        let t27 = t3 * t12;
-        let t28 = t2 * qd[1];
+        let t27 = t2 * t12;
+        let t28 = t3 * qd[1];
         let t29 = t27 + t28;
         let t30 = T::from_f64(0.316) * t28;
         let t31 = T::from_f64(0.316) * t27;
@@ -7017,20 +7645,31 @@ mod generated {
         let t35 = t33 + t34;
         let t36 = qd[2] + t13;
         let t37 = T::from_f64(0.05649492601407083) * t26;
+        // From the URDF: -0.008248333140675744 is the rotational inertia of link `link3` about its
+        // frame's origin, ixy.
         let t38 = T::from_f64(-0.008248333140675744) * t29;
         let t39 = t37 + t38;
+        // From the URDF: -0.005487648106562256 is the rotational inertia of link `link3` about its
+        // frame's origin, ixz.
         let t40 = T::from_f64(-0.005487648106562256) * t36;
         let t41 = t39 + t40;
         let t42 = T::from_f64(-0.008248333140675744) * t26;
+        // From the URDF: 0.05287838199960611 is the rotational inertia of link `link3` about its
+        // frame's origin, iyy.
         let t43 = T::from_f64(0.05287838199960611) * t29;
         let t44 = t42 + t43;
+        // From the URDF: -0.004377257121839581 is the rotational inertia of link `link3` about its
+        // frame's origin, iyz.
         let t45 = T::from_f64(-0.004377257121839581) * t36;
         let t46 = t44 + t45;
         let t47 = T::from_f64(-0.005487648106562256) * t26;
         let t48 = T::from_f64(-0.004377257121839581) * t29;
         let t49 = t47 + t48;
+        // From the URDF: 0.01824920229252011 is the rotational inertia of link `link3` about its
+        // frame's origin, izz.
         let t50 = T::from_f64(0.01824920229252011) * t36;
         let t51 = t49 + t50;
+        // From the URDF: 3.228604 is the mass of link `link3`.
         let t52 = T::from_f64(3.228604) * t32;
         let t53 = T::from_f64(3.228604) * t35;
         let t54 = T::from_f64(0.126729164208) * t36;
@@ -7041,42 +7680,56 @@ mod generated {
         let t59 = t57 + t58;
         let t60 = t52 - t56;
         let t61 = t53 - t59;
+        // Newton–Euler forward pass (controller.md §3), link `link4`: v, vr, ar and the body force
         let t62 = T::from_f64(0.0825) * t36;
         let t63 = t35 + t62;
-        let t64 = t4 * t26;
-        let t65 = t5 * t36;
+        let t64 = t5 * t26;
+        let t65 = t4 * t36;
         let t66 = t64 + t65;
-        let t67 = t5 * t26;
-        let t68 = t4 * t36;
+        let t67 = t4 * t26;
+        let t68 = t5 * t36;
         let t69 = t68 - t67;
-        let t70 = t4 * t32;
-        let t71 = t5 * t29;
+        let t70 = t5 * t32;
+        let t71 = t4 * t29;
         let t72 = T::from_f64(-0.0825) * t71;
         let t73 = t70 + t72;
-        let t74 = t5 * t32;
-        let t75 = t4 * t29;
+        let t74 = t4 * t32;
+        let t75 = t5 * t29;
         let t76 = T::from_f64(-0.0825) * t75;
         let t77 = t76 - t74;
         let t78 = -t63;
         let t79 = qd[3] - t29;
         let t80 = T::from_f64(0.06767727025085991) * t66;
+        // From the URDF: 0.02771584317362585 is the rotational inertia of link `link4` about its
+        // frame's origin, ixy.
         let t81 = T::from_f64(0.02771584317362585) * t69;
         let t82 = t80 + t81;
+        // From the URDF: 0.0039053550262761003 is the rotational inertia of link `link4` about its
+        // frame's origin, ixz.
         let t83 = T::from_f64(0.0039053550262761003) * t79;
         let t84 = t82 + t83;
         let t85 = T::from_f64(0.02771584317362585) * t66;
+        // From the URDF: 0.03239943042445132 is the rotational inertia of link `link4` about its
+        // frame's origin, iyy.
         let t86 = T::from_f64(0.03239943042445132) * t69;
         let t87 = t85 + t86;
+        // From the URDF: -0.0016444875773692705 is the rotational inertia of link `link4` about its
+        // frame's origin, iyz.
         let t88 = T::from_f64(-0.0016444875773692705) * t79;
         let t89 = t87 + t88;
         let t90 = T::from_f64(0.0039053550262761003) * t66;
         let t91 = T::from_f64(-0.0016444875773692705) * t69;
         let t92 = t90 + t91;
+        // From the URDF: 0.0775861490525396 is the rotational inertia of link `link4` about its
+        // frame's origin, izz.
         let t93 = T::from_f64(0.0775861490525396) * t79;
         let t94 = t92 + t93;
+        // From the URDF: 3.587895 is the mass of link `link4`.
         let t95 = T::from_f64(3.587895) * t73;
         let t96 = T::from_f64(3.587895) * t77;
         let t97 = T::from_f64(-3.587895) * t63;
+        // From the URDF: 0.374644408005 is the mass of link `link4` times its centre of mass's y
+        // offset.
         let t98 = T::from_f64(0.374644408005) * t79;
         let t99 = T::from_f64(-0.09850206933) * t69;
         let t100 = t98 + t99;
@@ -7089,6 +7742,7 @@ mod generated {
         let t107 = t95 - t100;
         let t108 = t96 - t103;
         let t109 = t97 - t106;
+        // Newton–Euler forward pass (controller.md §3), link `link5`: v, vr, ar and the body force
         let t110 = T::from_f64(-0.0825) * t79;
         let t111 = T::from_f64(-0.0825) * t69;
         let t112 = T::from_f64(-0.384) * t66;
@@ -7097,24 +7751,26 @@ mod generated {
         let t115 = t73 + t114;
         let t116 = t77 + t110;
         let t117 = t78 - t113;
-        let t118 = t6 * t66;
-        let t119 = t7 * t79;
+        let t118 = t7 * t66;
+        let t119 = t6 * t79;
         let t120 = t118 - t119;
-        let t121 = t7 * t66;
+        let t121 = t6 * t66;
         let t122 = -t121;
-        let t123 = t6 * t79;
+        let t123 = t7 * t79;
         let t124 = t122 - t123;
-        let t125 = t6 * t115;
-        let t126 = t7 * t117;
+        let t125 = t7 * t115;
+        let t126 = t6 * t117;
         let t127 = t125 - t126;
-        let t128 = t7 * t115;
+        let t128 = t6 * t115;
         let t129 = -t128;
-        let t130 = t6 * t117;
+        let t130 = t7 * t117;
         let t131 = t129 - t130;
         let t132 = qd[4] + t69;
         let t133 = T::from_f64(0.03942757095803552) * t120;
         let t134 = T::from_f64(-0.0015152444733270301) * t124;
         let t135 = t133 + t134;
+        // From the URDF: -0.004600245517563105 is the rotational inertia of link `link5` about its
+        // frame's origin, ixz.
         let t136 = T::from_f64(-0.004600245517563105) * t132;
         let t137 = t135 + t136;
         let t138 = T::from_f64(-0.0015152444733270301) * t120;
@@ -7125,11 +7781,16 @@ mod generated {
         let t143 = T::from_f64(-0.004600245517563105) * t120;
         let t144 = T::from_f64(0.0021640520520981297) * t124;
         let t145 = t143 + t144;
+        // From the URDF: 0.010869510762828563 is the rotational inertia of link `link5` about its
+        // frame's origin, izz.
         let t146 = T::from_f64(0.010869510762828563) * t132;
         let t147 = t145 + t146;
+        // From the URDF: 1.225946 is the mass of link `link5`.
         let t148 = T::from_f64(1.225946) * t127;
         let t149 = T::from_f64(1.225946) * t131;
         let t150 = T::from_f64(1.225946) * t116;
+        // From the URDF: 0.05034347249 is the mass of link `link5` times its centre of mass's y
+        // offset.
         let t151 = T::from_f64(0.05034347249) * t132;
         let t152 = T::from_f64(0.047121686402) * t124;
         let t153 = t151 + t152;
@@ -7142,37 +7803,51 @@ mod generated {
         let t160 = t148 - t153;
         let t161 = t149 - t156;
         let t162 = t150 - t159;
-        let t163 = t8 * t120;
-        let t164 = t9 * t132;
+        // Newton–Euler forward pass (controller.md §3), link `link6`: v, vr, ar and the body force
+        let t163 = t9 * t120;
+        let t164 = t8 * t132;
         let t165 = t163 + t164;
-        let t166 = t9 * t120;
-        let t167 = t8 * t132;
+        let t166 = t8 * t120;
+        let t167 = t9 * t132;
         let t168 = t167 - t166;
-        let t169 = t8 * t127;
-        let t170 = t9 * t116;
+        let t169 = t9 * t127;
+        let t170 = t8 * t116;
         let t171 = t169 + t170;
-        let t172 = t9 * t127;
-        let t173 = t8 * t116;
+        let t172 = t8 * t127;
+        let t173 = t9 * t116;
         let t174 = t173 - t172;
         let t175 = qd[5] - t124;
         let t176 = T::from_f64(0.0024804603581707893) * t165;
+        // From the URDF: 0.001524110902883315 is the rotational inertia of link `link6` about its
+        // frame's origin, ixy.
         let t177 = T::from_f64(0.001524110902883315) * t168;
         let t178 = t176 + t177;
+        // From the URDF: -0.0001037589172186847 is the rotational inertia of link `link6` about its
+        // frame's origin, ixz.
         let t179 = T::from_f64(-0.0001037589172186847) * t175;
         let t180 = t178 + t179;
         let t181 = T::from_f64(0.001524110902883315) * t165;
+        // From the URDF: 0.01056776613310695 is the rotational inertia of link `link6` about its
+        // frame's origin, iyy.
         let t182 = T::from_f64(0.01056776613310695) * t168;
         let t183 = t181 + t182;
+        // From the URDF: 9.3569097314605e-5 is the rotational inertia of link `link6` about its
+        // frame's origin, iyz.
         let t184 = T::from_f64(0.000093569097314605) * t175;
         let t185 = t183 + t184;
         let t186 = T::from_f64(-0.0001037589172186847) * t165;
         let t187 = T::from_f64(0.000093569097314605) * t168;
         let t188 = t186 + t187;
+        // From the URDF: 0.011794560230238949 is the rotational inertia of link `link6` about its
+        // frame's origin, izz.
         let t189 = T::from_f64(0.011794560230238949) * t175;
         let t190 = t188 + t189;
+        // From the URDF: 1.666555 is the mass of link `link6`.
         let t191 = T::from_f64(1.666555) * t171;
         let t192 = T::from_f64(1.666555) * t174;
         let t193 = T::from_f64(-1.666555) * t131;
+        // From the URDF: -0.023526756935 is the mass of link `link6` times its centre of mass's y
+        // offset.
         let t194 = T::from_f64(-0.023526756935) * t175;
         let t195 = T::from_f64(0.017527158935000002) * t168;
         let t196 = t194 + t195;
@@ -7185,29 +7860,34 @@ mod generated {
         let t203 = t191 - t196;
         let t204 = t192 - t199;
         let t205 = t193 - t202;
+        // Newton–Euler forward pass (controller.md §3), link `link7`: v, vr, ar and the body force
         let t206 = T::from_f64(0.088) * t175;
         let t207 = t174 + t206;
         let t208 = T::from_f64(-0.088) * t168;
         let t209 = t208 - t131;
-        let t210 = t10 * t165;
-        let t211 = t11 * t175;
+        let t210 = t11 * t165;
+        let t211 = t10 * t175;
         let t212 = t210 + t211;
-        let t213 = t11 * t165;
-        let t214 = t10 * t175;
+        let t213 = t10 * t165;
+        let t214 = t11 * t175;
         let t215 = t214 - t213;
-        let t216 = t10 * t171;
-        let t217 = t11 * t209;
+        let t216 = t11 * t171;
+        let t217 = t10 * t209;
         let t218 = t216 + t217;
-        let t219 = t11 * t171;
-        let t220 = t10 * t209;
+        let t219 = t10 * t171;
+        let t220 = t11 * t209;
         let t221 = t220 - t219;
         let t222 = qd[6] - t168;
         let t223 = T::from_f64(0.03080787839094959) * t212;
+        // From the URDF: 0.0003913912816842481 is the rotational inertia of link `link7` about its
+        // frame's origin, ixy.
         let t224 = T::from_f64(0.0003913912816842481) * t215;
         let t225 = t223 + t224;
         let t226 = T::from_f64(-0.0009653051699191116) * t222;
         let t227 = t225 + t226;
         let t228 = T::from_f64(0.0003913912816842481) * t212;
+        // From the URDF: 0.028386934612428354 is the rotational inertia of link `link7` about its
+        // frame's origin, iyy.
         let t229 = T::from_f64(0.028386934612428354) * t215;
         let t230 = t228 + t229;
         let t231 = T::from_f64(-0.001255536598272898) * t222;
@@ -7232,8 +7912,12 @@ mod generated {
         let t250 = t238 - t243;
         let t251 = t239 - t246;
         let t252 = t240 - t249;
-        let t253 = t11 * t251;
-        let t254 = t10 * t250;
+        // Column `joint6` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link7`: v, vr, ar and the body force
+        let t253 = t10 * t251;
+        let t254 = t11 * t250;
+        // â = M⁻¹(τ − τ̂d − C q̇ − G) (controller.md eq. (3)), articulated-body algorithm, pass 1,
+        // link `link3`: v, c and p^A
         let t255 = T::from_f64(0.214708623208) * t35;
         let t256 = T::from_f64(-0.214708623208) * t32;
         let t257 = T::from_f64(0.088844724872) * t35;
@@ -7242,6 +7926,8 @@ mod generated {
         let t260 = t41 + t255;
         let t261 = t46 + t256;
         let t262 = t51 + t259;
+        // â = M⁻¹(τ − τ̂d − C q̇ − G) (controller.md eq. (3)), articulated-body algorithm, pass 1,
+        // link `link4`: v, c and p^A
         let t263 = T::from_f64(-0.374644408005) * t63;
         let t264 = T::from_f64(-0.09850206933) * t77;
         let t265 = t263 + t264;
@@ -7254,6 +7940,8 @@ mod generated {
         let t272 = t84 + t265;
         let t273 = t89 + t268;
         let t274 = t94 + t271;
+        // â = M⁻¹(τ − τ̂d − C q̇ − G) (controller.md eq. (3)), articulated-body algorithm, pass 1,
+        // link `link5`: v, c and p^A
         let t275 = T::from_f64(0.05034347249) * t116;
         let t276 = T::from_f64(0.047121686402) * t131;
         let t277 = t275 + t276;
@@ -7266,6 +7954,8 @@ mod generated {
         let t284 = t137 + t277;
         let t285 = t142 + t280;
         let t286 = t147 + t283;
+        // â = M⁻¹(τ − τ̂d − C q̇ − G) (controller.md eq. (3)), articulated-body algorithm, pass 1,
+        // link `link6`: v, c and p^A
         let t287 = T::from_f64(0.023526756935) * t131;
         let t288 = T::from_f64(0.017527158935000002) * t174;
         let t289 = t287 + t288;
@@ -7278,6 +7968,8 @@ mod generated {
         let t296 = t180 + t289;
         let t297 = t185 + t292;
         let t298 = t190 + t295;
+        // â = M⁻¹(τ − τ̂d − C q̇ − G) (controller.md eq. (3)), articulated-body algorithm, pass 1,
+        // link `link7`: v, c and p^A
         let t299 = T::from_f64(-0.0020344399586617965) * t207;
         let t300 = T::from_f64(-0.145315948634) * t221;
         let t301 = t299 + t300;
@@ -7294,18 +7986,20 @@ mod generated {
         let t312 = t215 * t308;
         let t313 = t218 * t251;
         let t314 = t221 * t250;
+        // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)), momentum pass, joint `joint7`: p_i,
+        // (Cᵀq̇)_i and the subtree's momentum
         let t315 = t312 - t311;
         let t316 = t314 - t313;
         let t317 = t315 + t316;
         let t318 = t254 - t253;
-        let t319 = t11 * t250;
-        let t320 = t10 * t251;
+        let t319 = t10 * t250;
+        let t320 = t11 * t251;
         let t321 = t319 + t320;
-        let t322 = t10 * t308;
-        let t323 = t11 * t309;
+        let t322 = t11 * t308;
+        let t323 = t10 * t309;
         let t324 = t322 - t323;
-        let t325 = t11 * t308;
-        let t326 = t10 * t309;
+        let t325 = t10 * t308;
+        let t326 = t11 * t309;
         let t327 = t325 + t326;
         let t328 = T::from_f64(-0.088) * t321;
         let t329 = T::from_f64(-0.088) * t252;
@@ -7317,6 +8011,8 @@ mod generated {
         let t335 = t203 + t318;
         let t336 = t204 - t252;
         let t337 = t205 + t321;
+        // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)), momentum pass, joint `joint6`: p_i,
+        // (Cᵀq̇)_i and the subtree's momentum
         let t338 = t168 * t332;
         let t339 = t165 * t333;
         let t340 = t338 - t339;
@@ -7324,17 +8020,17 @@ mod generated {
         let t342 = t171 * t336;
         let t343 = t341 - t342;
         let t344 = t340 + t343;
-        let t345 = t8 * t335;
-        let t346 = t9 * t336;
+        let t345 = t9 * t335;
+        let t346 = t8 * t336;
         let t347 = t345 - t346;
-        let t348 = t9 * t335;
-        let t349 = t8 * t336;
+        let t348 = t8 * t335;
+        let t349 = t9 * t336;
         let t350 = t348 + t349;
-        let t351 = t8 * t332;
-        let t352 = t9 * t333;
+        let t351 = t9 * t332;
+        let t352 = t8 * t333;
         let t353 = t351 - t352;
-        let t354 = t9 * t332;
-        let t355 = t8 * t333;
+        let t354 = t8 * t332;
+        let t355 = t9 * t333;
         let t356 = t354 + t355;
         let t357 = t284 + t353;
         let t358 = t285 - t334;
@@ -7342,6 +8038,8 @@ mod generated {
         let t360 = t160 + t347;
         let t361 = t161 - t337;
         let t362 = t162 + t350;
+        // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)), momentum pass, joint `joint5`: p_i,
+        // (Cᵀq̇)_i and the subtree's momentum
         let t363 = t124 * t357;
         let t364 = t120 * t358;
         let t365 = t363 - t364;
@@ -7349,19 +8047,19 @@ mod generated {
         let t367 = t127 * t361;
         let t368 = t366 - t367;
         let t369 = t365 + t368;
-        let t370 = t6 * t360;
-        let t371 = t7 * t361;
+        let t370 = t7 * t360;
+        let t371 = t6 * t361;
         let t372 = t370 - t371;
-        let t373 = t7 * t360;
+        let t373 = t6 * t360;
         let t374 = -t373;
-        let t375 = t6 * t361;
+        let t375 = t7 * t361;
         let t376 = t374 - t375;
-        let t377 = t6 * t357;
-        let t378 = t7 * t358;
+        let t377 = t7 * t357;
+        let t378 = t6 * t358;
         let t379 = t377 - t378;
-        let t380 = t7 * t357;
+        let t380 = t6 * t357;
         let t381 = -t380;
-        let t382 = t6 * t358;
+        let t382 = t7 * t358;
         let t383 = t381 - t382;
         let t384 = T::from_f64(0.384) * t376;
         let t385 = T::from_f64(0.0825) * t376;
@@ -7377,6 +8075,8 @@ mod generated {
         let t395 = t107 + t372;
         let t396 = t108 + t362;
         let t397 = t109 + t376;
+        // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)), momentum pass, joint `joint4`: p_i,
+        // (Cᵀq̇)_i and the subtree's momentum
         let t398 = t69 * t392;
         let t399 = t66 * t393;
         let t400 = t398 - t399;
@@ -7384,17 +8084,17 @@ mod generated {
         let t402 = t73 * t396;
         let t403 = t401 - t402;
         let t404 = t400 + t403;
-        let t405 = t4 * t395;
-        let t406 = t5 * t396;
+        let t405 = t5 * t395;
+        let t406 = t4 * t396;
         let t407 = t405 - t406;
-        let t408 = t5 * t395;
-        let t409 = t4 * t396;
+        let t408 = t4 * t395;
+        let t409 = t5 * t396;
         let t410 = t408 + t409;
-        let t411 = t4 * t392;
-        let t412 = t5 * t393;
+        let t411 = t5 * t392;
+        let t412 = t4 * t393;
         let t413 = t411 - t412;
-        let t414 = t5 * t392;
-        let t415 = t4 * t393;
+        let t414 = t4 * t392;
+        let t415 = t5 * t393;
         let t416 = t414 + t415;
         let t417 = T::from_f64(-0.0825) * t410;
         let t418 = T::from_f64(-0.0825) * t397;
@@ -7405,6 +8105,8 @@ mod generated {
         let t423 = t262 + t420;
         let t424 = t60 + t407;
         let t425 = t61 - t397;
+        // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)), momentum pass, joint `joint3`: p_i,
+        // (Cᵀq̇)_i and the subtree's momentum
         let t426 = t29 * t421;
         let t427 = t26 * t422;
         let t428 = t426 - t427;
@@ -7412,19 +8114,22 @@ mod generated {
         let t430 = t32 * t425;
         let t431 = t429 - t430;
         let t432 = t428 + t431;
-        let t433 = t3 * t424;
-        let t434 = t2 * t425;
+        let t433 = t2 * t424;
+        let t434 = t3 * t425;
         let t435 = t433 + t434;
-        let t436 = t2 * t421;
-        let t437 = t3 * t422;
+        let t436 = t3 * t421;
+        let t437 = t2 * t422;
         let t438 = t436 - t437;
         let t439 = T::from_f64(-0.316) * t435;
         let t440 = t438 + t439;
         let t441 = t18 + t440;
         let t442 = t23 - t423;
+        // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)), momentum pass, joint `joint2`: p_i,
+        // (Cᵀq̇)_i and the subtree's momentum
         let t443 = t13 * t441;
         let t444 = t12 * t442;
         let t445 = t444 - t443;
+        // Cᵀq̇.
         [T::from_f64(0.0), t445, t432, t404, t369, t344, t317]
     }
     /// The reference trajectory at one instant: q_d, q̇_d, q̈_d.
@@ -7566,6 +8271,8 @@ mod generated {
                 return self.fault();
             }
             let g = &self.gains;
+            // 1. The errors z1, z2 and the reference signals q̇r, q̈r (controller.md §2), Λ =
+            // diag(λ).
             let z1 = zip_with(q, &reference.q, |a, b| a - b);
             let velocity_error = zip_with(qd, &reference.qd, |a, b| a - b);
             let lambda_z1 = scale(&g.lambda, &z1);
@@ -7576,26 +8283,42 @@ mod generated {
                 &scale(&g.lambda, &velocity_error),
                 |a, b| a - b,
             );
+            // 2. The acceleration the law (2m) asks for: q̈r − k1 z2 (controller.md §6c).
             let k1 = g.k1;
             let acceleration = zip_with(&qdd_r, &z2, |a, z| a - k1 * z);
-            let (t1, t0) = q[1].sin_cos();
-            let (t3, t2) = q[2].sin_cos();
-            let (t5, t4) = q[3].sin_cos();
-            let (t7, t6) = q[4].sin_cos();
-            let (t9, t8) = q[5].sin_cos();
-            let (t11, t10) = q[6].sin_cos();
+            // 3. One pass of the closed forms, sharing their subexpressions: τ_ref = M(q̈r − k1 z2)
+            // + C q̇r + G (the Slotine–Li pass of controller.md §3 at that acceleration, law (2m)),
+            // p = M q̇ (§6c), Cᵀq̇ (eq. (7)) and G.
+            // Joint `joint2`: the transform from link `link2`'s parent
+            let (t0, t1) = q[1].sin_cos();
+            // Joint `joint3`: the transform from link `link3`'s parent
+            let (t2, t3) = q[2].sin_cos();
+            // Joint `joint4`: the transform from link `link4`'s parent
+            let (t4, t5) = q[3].sin_cos();
+            // Joint `joint5`: the transform from link `link5`'s parent
+            let (t6, t7) = q[4].sin_cos();
+            // Joint `joint6`: the transform from link `link6`'s parent
+            let (t8, t9) = q[5].sin_cos();
+            // Joint `joint7`: the transform from link `link7`'s parent
+            let (t10, t11) = q[6].sin_cos();
+            // Newton–Euler forward pass (controller.md §3), link `link1`: v, vr, ar and the body
+            // force
+            // From the URDF: 0.009213163777211224 is the rotational inertia of link `link1` about
+            // its frame's origin, izz.
             let t12 = T::from_f64(0.009213163777211224) * acceleration[0];
             let t13 = T::from_f64(0.009213163777211224) * qd[0];
-            let t14 = t1 * qd[0];
-            let t15 = t0 * qd[0];
-            let t16 = t1 * qd_r[0];
-            let t17 = t0 * qd_r[0];
+            // Newton–Euler forward pass (controller.md §3), link `link2`: v, vr, ar and the body
+            // force
+            let t14 = t0 * qd[0];
+            let t15 = t1 * qd[0];
+            let t16 = t0 * qd_r[0];
+            let t17 = t1 * qd_r[0];
             let t18 = qd_r[1] * t15;
             let t19 = -t18;
             let t20 = qd_r[1] * t14;
-            let t21 = t1 * acceleration[0];
-            let t22 = t0 * acceleration[0];
-            let t23 = T::from_f64(-9.81) * t1;
+            let t21 = t0 * acceleration[0];
+            let t22 = t1 * acceleration[0];
+            let t23 = T::from_f64(-9.81) * t0;
             let t24 = t19 - t21;
             let t25 = t20 - t22;
             let t26 = qd[1] * t17;
@@ -7611,6 +8334,8 @@ mod generated {
             let t36 = T::from_f64(0.00850351162402155) * t33;
             let t37 = T::from_f64(-0.00398335888393552) * t34;
             let t38 = t36 + t37;
+            // From the URDF: 0.01026110182100817 is the rotational inertia of link `link2` about
+            // its frame's origin, ixz.
             let t39 = T::from_f64(0.01026110182100817) * t35;
             let t40 = t38 + t39;
             let t41 = T::from_f64(-0.00398335888393552) * t33;
@@ -7621,6 +8346,8 @@ mod generated {
             let t46 = T::from_f64(0.01026110182100817) * t33;
             let t47 = T::from_f64(0.0007689361029463999) * t34;
             let t48 = t46 + t47;
+            // From the URDF: 0.026534991901690206 is the rotational inertia of link `link2` about
+            // its frame's origin, izz.
             let t49 = T::from_f64(0.026534991901690206) * t35;
             let t50 = t48 + t49;
             let t51 = T::from_f64(0.03158139411895335) * t27;
@@ -7651,10 +8378,10 @@ mod generated {
             let t76 = t16 * t63;
             let t77 = t17 * t58;
             let t78 = t77 - t76;
-            let t79 = T::from_f64(0.0221804724897) * t0;
-            let t80 = T::from_f64(-0.0221804724897) * t1;
-            let t81 = T::from_f64(0.01993386669246) * t0;
-            let t82 = T::from_f64(-0.18226700140319999) * t1;
+            let t79 = T::from_f64(0.0221804724897) * t1;
+            let t80 = T::from_f64(-0.0221804724897) * t0;
+            let t81 = T::from_f64(0.01993386669246) * t1;
+            let t82 = T::from_f64(-0.18226700140319999) * t0;
             let t83 = t81 + t82;
             let t84 = t40 + t51;
             let t85 = t72 + t84;
@@ -7665,11 +8392,13 @@ mod generated {
             let t90 = t50 + t53;
             let t91 = t78 + t90;
             let t92 = t83 + t91;
-            let t93 = t2 * t14;
-            let t94 = t3 * qd[1];
+            // Newton–Euler forward pass (controller.md §3), link `link3`: v, vr, ar and the body
+            // force
+            let t93 = t3 * t14;
+            let t94 = t2 * qd[1];
             let t95 = t94 - t93;
-            let t96 = t3 * t14;
-            let t97 = t2 * qd[1];
+            let t96 = t2 * t14;
+            let t97 = t3 * qd[1];
             let t98 = t96 + t97;
             let t99 = T::from_f64(0.316) * t97;
             let t100 = T::from_f64(0.316) * t96;
@@ -7678,11 +8407,11 @@ mod generated {
             let t103 = T::from_f64(0.316) * t93;
             let t104 = t102 + t103;
             let t105 = qd[2] + t15;
-            let t106 = t2 * t16;
-            let t107 = t3 * qd_r[1];
+            let t106 = t3 * t16;
+            let t107 = t2 * qd_r[1];
             let t108 = t107 - t106;
-            let t109 = t3 * t16;
-            let t110 = t2 * qd_r[1];
+            let t109 = t2 * t16;
+            let t110 = t3 * qd_r[1];
             let t111 = t109 + t110;
             let t112 = qd_r[2] + t17;
             let t113 = qd_r[2] * t98;
@@ -7691,19 +8420,19 @@ mod generated {
             let t116 = qd_r[2] * t101;
             let t117 = T::from_f64(0.316) * acceleration[1];
             let t118 = t23 + t117;
-            let t119 = t2 * t24;
-            let t120 = t3 * acceleration[1];
+            let t119 = t3 * t24;
+            let t120 = t2 * acceleration[1];
             let t121 = t119 + t120;
-            let t122 = t3 * t24;
-            let t123 = t2 * acceleration[1];
+            let t122 = t2 * t24;
+            let t123 = t3 * acceleration[1];
             let t124 = t123 - t122;
-            let t125 = t2 * t118;
+            let t125 = t3 * t118;
             let t126 = T::from_f64(-0.316) * t122;
             let t127 = t125 + t126;
-            let t128 = t3 * t118;
+            let t128 = t2 * t118;
             let t129 = T::from_f64(-0.316) * t119;
             let t130 = t129 - t128;
-            let t131 = T::from_f64(9.81) * t0;
+            let t131 = T::from_f64(9.81) * t1;
             let t132 = acceleration[2] - t25;
             let t133 = t113 + t121;
             let t134 = t124 - t114;
@@ -7722,18 +8451,28 @@ mod generated {
             let t147 = t134 - t142;
             let t148 = t132 - t145;
             let t149 = T::from_f64(0.05649492601407083) * t146;
+            // From the URDF: -0.008248333140675744 is the rotational inertia of link `link3` about
+            // its frame's origin, ixy.
             let t150 = T::from_f64(-0.008248333140675744) * t147;
             let t151 = t149 + t150;
+            // From the URDF: -0.005487648106562256 is the rotational inertia of link `link3` about
+            // its frame's origin, ixz.
             let t152 = T::from_f64(-0.005487648106562256) * t148;
             let t153 = t151 + t152;
             let t154 = T::from_f64(-0.008248333140675744) * t146;
+            // From the URDF: 0.05287838199960611 is the rotational inertia of link `link3` about
+            // its frame's origin, iyy.
             let t155 = T::from_f64(0.05287838199960611) * t147;
             let t156 = t154 + t155;
+            // From the URDF: -0.004377257121839581 is the rotational inertia of link `link3` about
+            // its frame's origin, iyz.
             let t157 = T::from_f64(-0.004377257121839581) * t148;
             let t158 = t156 + t157;
             let t159 = T::from_f64(-0.005487648106562256) * t146;
             let t160 = T::from_f64(-0.004377257121839581) * t147;
             let t161 = t159 + t160;
+            // From the URDF: 0.01824920229252011 is the rotational inertia of link `link3` about
+            // its frame's origin, izz.
             let t162 = T::from_f64(0.01824920229252011) * t148;
             let t163 = t161 + t162;
             let t164 = T::from_f64(0.06381125515309852) * t139;
@@ -7789,6 +8528,7 @@ mod generated {
             let t214 = t163 + t166;
             let t215 = t190 + t214;
             let t216 = t207 + t215;
+            // From the URDF: 3.228604 is the mass of link `link3`.
             let t217 = T::from_f64(3.228604) * t135;
             let t218 = T::from_f64(3.228604) * t136;
             let t219 = T::from_f64(0.126729164208) * t132;
@@ -7821,29 +8561,31 @@ mod generated {
             let t246 = t245 - t221;
             let t247 = t218 + t244;
             let t248 = t247 - t224;
+            // Newton–Euler forward pass (controller.md §3), link `link4`: v, vr, ar and the body
+            // force
             let t249 = T::from_f64(0.0825) * t105;
             let t250 = t104 + t249;
-            let t251 = t4 * t95;
-            let t252 = t5 * t105;
+            let t251 = t5 * t95;
+            let t252 = t4 * t105;
             let t253 = t251 + t252;
-            let t254 = t5 * t95;
-            let t255 = t4 * t105;
+            let t254 = t4 * t95;
+            let t255 = t5 * t105;
             let t256 = t255 - t254;
-            let t257 = t4 * t101;
-            let t258 = t5 * t98;
+            let t257 = t5 * t101;
+            let t258 = t4 * t98;
             let t259 = T::from_f64(-0.0825) * t258;
             let t260 = t257 + t259;
-            let t261 = t5 * t101;
-            let t262 = t4 * t98;
+            let t261 = t4 * t101;
+            let t262 = t5 * t98;
             let t263 = T::from_f64(-0.0825) * t262;
             let t264 = t263 - t261;
             let t265 = -t250;
             let t266 = qd[3] - t98;
-            let t267 = t4 * t108;
-            let t268 = t5 * t112;
+            let t267 = t5 * t108;
+            let t268 = t4 * t112;
             let t269 = t267 + t268;
-            let t270 = t5 * t108;
-            let t271 = t4 * t112;
+            let t270 = t4 * t108;
+            let t271 = t5 * t112;
             let t272 = t271 - t270;
             let t273 = qd_r[3] - t111;
             let t274 = qd_r[3] * t256;
@@ -7854,17 +8596,17 @@ mod generated {
             let t279 = t136 + t278;
             let t280 = T::from_f64(-0.0825) * t134;
             let t281 = t131 + t280;
-            let t282 = t4 * t133;
-            let t283 = t5 * t132;
+            let t282 = t5 * t133;
+            let t283 = t4 * t132;
             let t284 = t282 + t283;
-            let t285 = t5 * t133;
-            let t286 = t4 * t132;
+            let t285 = t4 * t133;
+            let t286 = t5 * t132;
             let t287 = t286 - t285;
-            let t288 = t4 * t135;
-            let t289 = t5 * t281;
+            let t288 = t5 * t135;
+            let t289 = t4 * t281;
             let t290 = t288 + t289;
-            let t291 = t5 * t135;
-            let t292 = t4 * t281;
+            let t291 = t4 * t135;
+            let t292 = t5 * t281;
             let t293 = t292 - t291;
             let t294 = -t279;
             let t295 = acceleration[3] - t134;
@@ -7885,18 +8627,28 @@ mod generated {
             let t310 = t297 - t305;
             let t311 = t295 - t308;
             let t312 = T::from_f64(0.06767727025085991) * t309;
+            // From the URDF: 0.02771584317362585 is the rotational inertia of link `link4` about
+            // its frame's origin, ixy.
             let t313 = T::from_f64(0.02771584317362585) * t310;
             let t314 = t312 + t313;
+            // From the URDF: 0.0039053550262761003 is the rotational inertia of link `link4` about
+            // its frame's origin, ixz.
             let t315 = T::from_f64(0.0039053550262761003) * t311;
             let t316 = t314 + t315;
             let t317 = T::from_f64(0.02771584317362585) * t309;
+            // From the URDF: 0.03239943042445132 is the rotational inertia of link `link4` about
+            // its frame's origin, iyy.
             let t318 = T::from_f64(0.03239943042445132) * t310;
             let t319 = t317 + t318;
+            // From the URDF: -0.0016444875773692705 is the rotational inertia of link `link4` about
+            // its frame's origin, iyz.
             let t320 = T::from_f64(-0.0016444875773692705) * t311;
             let t321 = t319 + t320;
             let t322 = T::from_f64(0.0039053550262761003) * t309;
             let t323 = T::from_f64(-0.0016444875773692705) * t310;
             let t324 = t322 + t323;
+            // From the URDF: 0.0775861490525396 is the rotational inertia of link `link4` about its
+            // frame's origin, izz.
             let t325 = T::from_f64(0.0775861490525396) * t311;
             let t326 = t324 + t325;
             let t327 = T::from_f64(0.08883142486392542) * t302;
@@ -7939,6 +8691,8 @@ mod generated {
             let t364 = t298 + t357;
             let t365 = t299 + t360;
             let t366 = t363 - t279;
+            // From the URDF: 0.374644408005 is the mass of link `link4` times its centre of mass's
+            // y offset.
             let t367 = T::from_f64(0.374644408005) * t366;
             let t368 = T::from_f64(-0.09850206933) * t365;
             let t369 = t367 + t368;
@@ -7957,6 +8711,7 @@ mod generated {
             let t382 = t326 + t329;
             let t383 = t353 + t382;
             let t384 = t375 + t383;
+            // From the URDF: 3.587895 is the mass of link `link4`.
             let t385 = T::from_f64(3.587895) * t298;
             let t386 = T::from_f64(3.587895) * t299;
             let t387 = T::from_f64(-3.587895) * t279;
@@ -7999,6 +8754,8 @@ mod generated {
             let t424 = t423 - t393;
             let t425 = t387 + t420;
             let t426 = t425 - t396;
+            // Newton–Euler forward pass (controller.md §3), link `link5`: v, vr, ar and the body
+            // force
             let t427 = T::from_f64(-0.0825) * t266;
             let t428 = T::from_f64(-0.0825) * t256;
             let t429 = T::from_f64(-0.384) * t253;
@@ -8007,27 +8764,27 @@ mod generated {
             let t432 = t260 + t431;
             let t433 = t264 + t427;
             let t434 = t265 - t430;
-            let t435 = t6 * t253;
-            let t436 = t7 * t266;
+            let t435 = t7 * t253;
+            let t436 = t6 * t266;
             let t437 = t435 - t436;
-            let t438 = t7 * t253;
+            let t438 = t6 * t253;
             let t439 = -t438;
-            let t440 = t6 * t266;
+            let t440 = t7 * t266;
             let t441 = t439 - t440;
-            let t442 = t6 * t432;
-            let t443 = t7 * t434;
+            let t442 = t7 * t432;
+            let t443 = t6 * t434;
             let t444 = t442 - t443;
-            let t445 = t7 * t432;
+            let t445 = t6 * t432;
             let t446 = -t445;
-            let t447 = t6 * t434;
+            let t447 = t7 * t434;
             let t448 = t446 - t447;
             let t449 = qd[4] + t256;
-            let t450 = t6 * t269;
-            let t451 = t7 * t273;
+            let t450 = t7 * t269;
+            let t451 = t6 * t273;
             let t452 = t450 - t451;
-            let t453 = t7 * t269;
+            let t453 = t6 * t269;
             let t454 = -t453;
-            let t455 = t6 * t273;
+            let t455 = t7 * t273;
             let t456 = t454 - t455;
             let t457 = qd_r[4] + t272;
             let t458 = qd_r[4] * t441;
@@ -8042,19 +8799,19 @@ mod generated {
             let t467 = t298 + t466;
             let t468 = t299 + t462;
             let t469 = t294 - t465;
-            let t470 = t6 * t296;
-            let t471 = t7 * t295;
+            let t470 = t7 * t296;
+            let t471 = t6 * t295;
             let t472 = t470 - t471;
-            let t473 = t7 * t296;
+            let t473 = t6 * t296;
             let t474 = -t473;
-            let t475 = t6 * t295;
+            let t475 = t7 * t295;
             let t476 = t474 - t475;
-            let t477 = t6 * t467;
-            let t478 = t7 * t469;
+            let t477 = t7 * t467;
+            let t478 = t6 * t469;
             let t479 = t477 - t478;
-            let t480 = t7 * t467;
+            let t480 = t6 * t467;
             let t481 = -t480;
-            let t482 = t6 * t469;
+            let t482 = t7 * t469;
             let t483 = t481 - t482;
             let t484 = acceleration[4] + t297;
             let t485 = t458 + t472;
@@ -8076,6 +8833,8 @@ mod generated {
             let t501 = T::from_f64(0.03942757095803552) * t498;
             let t502 = T::from_f64(-0.0015152444733270301) * t499;
             let t503 = t501 + t502;
+            // From the URDF: -0.004600245517563105 is the rotational inertia of link `link5` about
+            // its frame's origin, ixz.
             let t504 = T::from_f64(-0.004600245517563105) * t500;
             let t505 = t503 + t504;
             let t506 = T::from_f64(-0.0015152444733270301) * t498;
@@ -8086,6 +8845,8 @@ mod generated {
             let t511 = T::from_f64(-0.004600245517563105) * t498;
             let t512 = T::from_f64(0.0021640520520981297) * t499;
             let t513 = t511 + t512;
+            // From the URDF: 0.010869510762828563 is the rotational inertia of link `link5` about
+            // its frame's origin, izz.
             let t514 = T::from_f64(0.010869510762828563) * t500;
             let t515 = t513 + t514;
             let t516 = T::from_f64(0.040878727023062236) * t491;
@@ -8127,6 +8888,8 @@ mod generated {
             let t552 = t487 + t545;
             let t553 = t488 + t548;
             let t554 = t468 + t551;
+            // From the URDF: 0.05034347249 is the mass of link `link5` times its centre of mass's y
+            // offset.
             let t555 = T::from_f64(0.05034347249) * t554;
             let t556 = T::from_f64(0.047121686402) * t553;
             let t557 = t555 + t556;
@@ -8145,6 +8908,7 @@ mod generated {
             let t570 = t515 + t518;
             let t571 = t542 + t570;
             let t572 = t563 + t571;
+            // From the URDF: 1.225946 is the mass of link `link5`.
             let t573 = T::from_f64(1.225946) * t487;
             let t574 = T::from_f64(1.225946) * t488;
             let t575 = T::from_f64(1.225946) * t468;
@@ -8187,41 +8951,43 @@ mod generated {
             let t612 = t611 - t581;
             let t613 = t575 + t608;
             let t614 = t613 - t584;
-            let t615 = t8 * t437;
-            let t616 = t9 * t449;
+            // Newton–Euler forward pass (controller.md §3), link `link6`: v, vr, ar and the body
+            // force
+            let t615 = t9 * t437;
+            let t616 = t8 * t449;
             let t617 = t615 + t616;
-            let t618 = t9 * t437;
-            let t619 = t8 * t449;
+            let t618 = t8 * t437;
+            let t619 = t9 * t449;
             let t620 = t619 - t618;
-            let t621 = t8 * t444;
-            let t622 = t9 * t433;
+            let t621 = t9 * t444;
+            let t622 = t8 * t433;
             let t623 = t621 + t622;
-            let t624 = t9 * t444;
-            let t625 = t8 * t433;
+            let t624 = t8 * t444;
+            let t625 = t9 * t433;
             let t626 = t625 - t624;
             let t627 = qd[5] - t441;
-            let t628 = t8 * t452;
-            let t629 = t9 * t457;
+            let t628 = t9 * t452;
+            let t629 = t8 * t457;
             let t630 = t628 + t629;
-            let t631 = t9 * t452;
-            let t632 = t8 * t457;
+            let t631 = t8 * t452;
+            let t632 = t9 * t457;
             let t633 = t632 - t631;
             let t634 = qd_r[5] - t456;
             let t635 = qd_r[5] * t620;
             let t636 = qd_r[5] * t617;
             let t637 = qd_r[5] * t626;
             let t638 = qd_r[5] * t623;
-            let t639 = t8 * t485;
-            let t640 = t9 * t484;
+            let t639 = t9 * t485;
+            let t640 = t8 * t484;
             let t641 = t639 + t640;
-            let t642 = t9 * t485;
-            let t643 = t8 * t484;
+            let t642 = t8 * t485;
+            let t643 = t9 * t484;
             let t644 = t643 - t642;
-            let t645 = t8 * t487;
-            let t646 = t9 * t468;
+            let t645 = t9 * t487;
+            let t646 = t8 * t468;
             let t647 = t645 + t646;
-            let t648 = t9 * t487;
-            let t649 = t8 * t468;
+            let t648 = t8 * t487;
+            let t649 = t9 * t468;
             let t650 = t649 - t648;
             let t651 = acceleration[5] - t486;
             let t652 = t635 + t641;
@@ -8241,18 +9007,28 @@ mod generated {
             let t666 = t653 - t661;
             let t667 = t651 - t664;
             let t668 = T::from_f64(0.0024804603581707893) * t665;
+            // From the URDF: 0.001524110902883315 is the rotational inertia of link `link6` about
+            // its frame's origin, ixy.
             let t669 = T::from_f64(0.001524110902883315) * t666;
             let t670 = t668 + t669;
+            // From the URDF: -0.0001037589172186847 is the rotational inertia of link `link6` about
+            // its frame's origin, ixz.
             let t671 = T::from_f64(-0.0001037589172186847) * t667;
             let t672 = t670 + t671;
             let t673 = T::from_f64(0.001524110902883315) * t665;
+            // From the URDF: 0.01056776613310695 is the rotational inertia of link `link6` about
+            // its frame's origin, iyy.
             let t674 = T::from_f64(0.01056776613310695) * t666;
             let t675 = t673 + t674;
+            // From the URDF: 9.3569097314605e-5 is the rotational inertia of link `link6` about its
+            // frame's origin, iyz.
             let t676 = T::from_f64(0.000093569097314605) * t667;
             let t677 = t675 + t676;
             let t678 = T::from_f64(-0.0001037589172186847) * t665;
             let t679 = T::from_f64(0.000093569097314605) * t666;
             let t680 = t678 + t679;
+            // From the URDF: 0.011794560230238949 is the rotational inertia of link `link6` about
+            // its frame's origin, izz.
             let t681 = T::from_f64(0.011794560230238949) * t667;
             let t682 = t680 + t681;
             let t683 = T::from_f64(0.012421393360758344) * t658;
@@ -8295,6 +9071,8 @@ mod generated {
             let t720 = t654 + t713;
             let t721 = t655 + t716;
             let t722 = t719 - t488;
+            // From the URDF: -0.023526756935 is the mass of link `link6` times its centre of mass's
+            // y offset.
             let t723 = T::from_f64(-0.023526756935) * t722;
             let t724 = T::from_f64(0.017527158935000002) * t721;
             let t725 = t723 + t724;
@@ -8313,6 +9091,7 @@ mod generated {
             let t738 = t682 + t685;
             let t739 = t709 + t738;
             let t740 = t731 + t739;
+            // From the URDF: 1.666555 is the mass of link `link6`.
             let t741 = T::from_f64(1.666555) * t654;
             let t742 = T::from_f64(1.666555) * t655;
             let t743 = T::from_f64(-1.666555) * t488;
@@ -8355,28 +9134,30 @@ mod generated {
             let t780 = t779 - t749;
             let t781 = t743 + t776;
             let t782 = t781 - t752;
+            // Newton–Euler forward pass (controller.md §3), link `link7`: v, vr, ar and the body
+            // force
             let t783 = T::from_f64(0.088) * t627;
             let t784 = t626 + t783;
             let t785 = T::from_f64(-0.088) * t620;
             let t786 = t785 - t448;
-            let t787 = t10 * t617;
-            let t788 = t11 * t627;
+            let t787 = t11 * t617;
+            let t788 = t10 * t627;
             let t789 = t787 + t788;
-            let t790 = t11 * t617;
-            let t791 = t10 * t627;
+            let t790 = t10 * t617;
+            let t791 = t11 * t627;
             let t792 = t791 - t790;
-            let t793 = t10 * t623;
-            let t794 = t11 * t786;
+            let t793 = t11 * t623;
+            let t794 = t10 * t786;
             let t795 = t793 + t794;
-            let t796 = t11 * t623;
-            let t797 = t10 * t786;
+            let t796 = t10 * t623;
+            let t797 = t11 * t786;
             let t798 = t797 - t796;
             let t799 = qd[6] - t620;
-            let t800 = t10 * t630;
-            let t801 = t11 * t634;
+            let t800 = t11 * t630;
+            let t801 = t10 * t634;
             let t802 = t800 + t801;
-            let t803 = t11 * t630;
-            let t804 = t10 * t634;
+            let t803 = t10 * t630;
+            let t804 = t11 * t634;
             let t805 = t804 - t803;
             let t806 = qd_r[6] - t633;
             let t807 = qd_r[6] * t792;
@@ -8387,17 +9168,17 @@ mod generated {
             let t812 = t655 + t811;
             let t813 = T::from_f64(-0.088) * t653;
             let t814 = t813 - t488;
-            let t815 = t10 * t652;
-            let t816 = t11 * t651;
+            let t815 = t11 * t652;
+            let t816 = t10 * t651;
             let t817 = t815 + t816;
-            let t818 = t11 * t652;
-            let t819 = t10 * t651;
+            let t818 = t10 * t652;
+            let t819 = t11 * t651;
             let t820 = t819 - t818;
-            let t821 = t10 * t654;
-            let t822 = t11 * t814;
+            let t821 = t11 * t654;
+            let t822 = t10 * t814;
             let t823 = t821 + t822;
-            let t824 = t11 * t654;
-            let t825 = t10 * t814;
+            let t824 = t10 * t654;
+            let t825 = t11 * t814;
             let t826 = t825 - t824;
             let t827 = acceleration[6] - t653;
             let t828 = t807 + t817;
@@ -8417,11 +9198,15 @@ mod generated {
             let t842 = t829 - t837;
             let t843 = t827 - t840;
             let t844 = T::from_f64(0.03080787839094959) * t841;
+            // From the URDF: 0.0003913912816842481 is the rotational inertia of link `link7` about
+            // its frame's origin, ixy.
             let t845 = T::from_f64(0.0003913912816842481) * t842;
             let t846 = t844 + t845;
             let t847 = T::from_f64(-0.0009653051699191116) * t843;
             let t848 = t846 + t847;
             let t849 = T::from_f64(0.0003913912816842481) * t841;
+            // From the URDF: 0.028386934612428354 is the rotational inertia of link `link7` about
+            // its frame's origin, iyy.
             let t850 = T::from_f64(0.028386934612428354) * t842;
             let t851 = t849 + t850;
             let t852 = T::from_f64(-0.001255536598272898) * t843;
@@ -8531,17 +9316,18 @@ mod generated {
             let t956 = t955 - t925;
             let t957 = t919 + t952;
             let t958 = t957 - t928;
-            let t959 = t10 * t954;
-            let t960 = t11 * t956;
+            // Newton–Euler backward pass, joint `joint7`: its torque and the force on its parent
+            let t959 = t11 * t954;
+            let t960 = t10 * t956;
             let t961 = t959 - t960;
-            let t962 = t11 * t954;
-            let t963 = t10 * t956;
+            let t962 = t10 * t954;
+            let t963 = t11 * t956;
             let t964 = t962 + t963;
-            let t965 = t10 * t910;
-            let t966 = t11 * t913;
+            let t965 = t11 * t910;
+            let t966 = t10 * t913;
             let t967 = t965 - t966;
-            let t968 = t11 * t910;
-            let t969 = t10 * t913;
+            let t968 = t10 * t910;
+            let t969 = t11 * t913;
             let t970 = t968 + t969;
             let t971 = T::from_f64(-0.088) * t964;
             let t972 = T::from_f64(-0.088) * t958;
@@ -8553,17 +9339,18 @@ mod generated {
             let t978 = t778 + t961;
             let t979 = t780 - t958;
             let t980 = t782 + t964;
-            let t981 = t8 * t978;
-            let t982 = t9 * t979;
+            // Newton–Euler backward pass, joint `joint6`: its torque and the force on its parent
+            let t981 = t9 * t978;
+            let t982 = t8 * t979;
             let t983 = t981 - t982;
-            let t984 = t9 * t978;
-            let t985 = t8 * t979;
+            let t984 = t8 * t978;
+            let t985 = t9 * t979;
             let t986 = t984 + t985;
-            let t987 = t8 * t975;
-            let t988 = t9 * t976;
+            let t987 = t9 * t975;
+            let t988 = t8 * t976;
             let t989 = t987 - t988;
-            let t990 = t9 * t975;
-            let t991 = t8 * t976;
+            let t990 = t8 * t975;
+            let t991 = t9 * t976;
             let t992 = t990 + t991;
             let t993 = t566 + t989;
             let t994 = t569 - t977;
@@ -8571,19 +9358,20 @@ mod generated {
             let t996 = t610 + t983;
             let t997 = t612 - t980;
             let t998 = t614 + t986;
-            let t999 = t6 * t996;
-            let t1000 = t7 * t997;
+            // Newton–Euler backward pass, joint `joint5`: its torque and the force on its parent
+            let t999 = t7 * t996;
+            let t1000 = t6 * t997;
             let t1001 = t999 - t1000;
-            let t1002 = t7 * t996;
+            let t1002 = t6 * t996;
             let t1003 = -t1002;
-            let t1004 = t6 * t997;
+            let t1004 = t7 * t997;
             let t1005 = t1003 - t1004;
-            let t1006 = t6 * t993;
-            let t1007 = t7 * t994;
+            let t1006 = t7 * t993;
+            let t1007 = t6 * t994;
             let t1008 = t1006 - t1007;
-            let t1009 = t7 * t993;
+            let t1009 = t6 * t993;
             let t1010 = -t1009;
-            let t1011 = t6 * t994;
+            let t1011 = t7 * t994;
             let t1012 = t1010 - t1011;
             let t1013 = T::from_f64(0.384) * t1005;
             let t1014 = T::from_f64(0.0825) * t1005;
@@ -8599,17 +9387,18 @@ mod generated {
             let t1024 = t422 + t1001;
             let t1025 = t424 + t998;
             let t1026 = t426 + t1005;
-            let t1027 = t4 * t1024;
-            let t1028 = t5 * t1025;
+            // Newton–Euler backward pass, joint `joint4`: its torque and the force on its parent
+            let t1027 = t5 * t1024;
+            let t1028 = t4 * t1025;
             let t1029 = t1027 - t1028;
-            let t1030 = t5 * t1024;
-            let t1031 = t4 * t1025;
+            let t1030 = t4 * t1024;
+            let t1031 = t5 * t1025;
             let t1032 = t1030 + t1031;
-            let t1033 = t4 * t1021;
-            let t1034 = t5 * t1022;
+            let t1033 = t5 * t1021;
+            let t1034 = t4 * t1022;
             let t1035 = t1033 - t1034;
-            let t1036 = t5 * t1021;
-            let t1037 = t4 * t1022;
+            let t1036 = t4 * t1021;
+            let t1037 = t5 * t1022;
             let t1038 = t1036 + t1037;
             let t1039 = T::from_f64(-0.0825) * t1032;
             let t1040 = T::from_f64(-0.0825) * t1026;
@@ -8620,17 +9409,18 @@ mod generated {
             let t1045 = t216 + t1042;
             let t1046 = t246 + t1029;
             let t1047 = t248 - t1026;
-            let t1048 = t2 * t1046;
-            let t1049 = t3 * t1047;
+            // Newton–Euler backward pass, joint `joint3`: its torque and the force on its parent
+            let t1048 = t3 * t1046;
+            let t1049 = t2 * t1047;
             let t1050 = t1048 - t1049;
-            let t1051 = t3 * t1046;
-            let t1052 = t2 * t1047;
+            let t1051 = t2 * t1046;
+            let t1052 = t3 * t1047;
             let t1053 = t1051 + t1052;
-            let t1054 = t2 * t1043;
-            let t1055 = t3 * t1044;
+            let t1054 = t3 * t1043;
+            let t1055 = t2 * t1044;
             let t1056 = t1054 - t1055;
-            let t1057 = t3 * t1043;
-            let t1058 = t2 * t1044;
+            let t1057 = t2 * t1043;
+            let t1058 = t3 * t1044;
             let t1059 = t1057 + t1058;
             let t1060 = T::from_f64(-0.316) * t1053;
             let t1061 = T::from_f64(0.316) * t1050;
@@ -8639,32 +9429,37 @@ mod generated {
             let t1064 = t86 + t1062;
             let t1065 = t89 - t1045;
             let t1066 = t92 + t1063;
-            let t1067 = t1 * t1064;
+            // Newton–Euler backward pass, joint `joint2`: its torque and the force on its parent
+            let t1067 = t0 * t1064;
             let t1068 = -t1067;
-            let t1069 = t0 * t1065;
+            let t1069 = t1 * t1065;
             let t1070 = t1068 - t1069;
             let t1071 = t12 + t1070;
-            let t1072 = t1 * t2;
-            let t1073 = t1 * t3;
-            let t1074 = T::from_f64(1.24321310088048) * t0;
+            // G(q), the pass at rest (controller.md §1), Newton–Euler forward pass (controller.md
+            // §3), link `link3`: v, vr, ar and the body force
+            let t1072 = t0 * t3;
+            let t1073 = t0 * t2;
+            let t1074 = T::from_f64(1.24321310088048) * t1;
             let t1075 = T::from_f64(2.10629159367048) * t1073;
             let t1076 = t1074 + t1075;
             let t1077 = T::from_f64(2.10629159367048) * t1072;
-            let t1078 = T::from_f64(-0.87156675099432) * t0;
+            let t1078 = T::from_f64(-0.87156675099432) * t1;
             let t1079 = t1077 + t1078;
             let t1080 = T::from_f64(0.87156675099432) * t1073;
             let t1081 = T::from_f64(1.24321310088048) * t1072;
             let t1082 = t1080 + t1081;
             let t1083 = T::from_f64(-31.67260524) * t1072;
             let t1084 = T::from_f64(31.67260524) * t1073;
-            let t1085 = t4 * t1072;
+            // G(q), the pass at rest (controller.md §1), Newton–Euler forward pass (controller.md
+            // §3), link `link4`: v, vr, ar and the body force
+            let t1085 = t5 * t1072;
             let t1086 = T::from_f64(-9.81) * t1085;
-            let t1087 = t0 * t5;
+            let t1087 = t1 * t4;
             let t1088 = T::from_f64(9.81) * t1087;
             let t1089 = t1086 + t1088;
-            let t1090 = t5 * t1072;
+            let t1090 = t4 * t1072;
             let t1091 = T::from_f64(9.81) * t1090;
-            let t1092 = t0 * t4;
+            let t1092 = t1 * t5;
             let t1093 = T::from_f64(9.81) * t1092;
             let t1094 = t1091 + t1093;
             let t1095 = T::from_f64(-3.67526164252905) * t1073;
@@ -8678,12 +9473,14 @@ mod generated {
             let t1103 = t1101 + t1102;
             let t1104 = T::from_f64(3.587895) * t1089;
             let t1105 = T::from_f64(-35.19724995) * t1073;
-            let t1106 = t6 * t1089;
-            let t1107 = t7 * t1073;
+            // G(q), the pass at rest (controller.md §1), Newton–Euler forward pass (controller.md
+            // §3), link `link5`: v, vr, ar and the body force
+            let t1106 = t7 * t1089;
+            let t1107 = t6 * t1073;
             let t1108 = T::from_f64(9.81) * t1107;
             let t1109 = t1106 + t1108;
-            let t1110 = t7 * t1089;
-            let t1111 = t6 * t1073;
+            let t1110 = t6 * t1089;
+            let t1111 = t7 * t1073;
             let t1112 = T::from_f64(9.81) * t1111;
             let t1113 = t1112 - t1110;
             let t1114 = T::from_f64(0.05034347249) * t1094;
@@ -8698,11 +9495,13 @@ mod generated {
             let t1123 = T::from_f64(1.225946) * t1109;
             let t1124 = T::from_f64(1.225946) * t1113;
             let t1125 = T::from_f64(1.225946) * t1094;
-            let t1126 = t8 * t1109;
-            let t1127 = t9 * t1094;
+            // G(q), the pass at rest (controller.md §1), Newton–Euler forward pass (controller.md
+            // §3), link `link6`: v, vr, ar and the body force
+            let t1126 = t9 * t1109;
+            let t1127 = t8 * t1094;
             let t1128 = t1126 + t1127;
-            let t1129 = t9 * t1109;
-            let t1130 = t8 * t1094;
+            let t1129 = t8 * t1109;
+            let t1130 = t9 * t1094;
             let t1131 = t1130 - t1129;
             let t1132 = T::from_f64(0.023526756935) * t1113;
             let t1133 = T::from_f64(0.017527158935000002) * t1131;
@@ -8715,12 +9514,14 @@ mod generated {
             let t1140 = t1138 + t1139;
             let t1141 = T::from_f64(1.666555) * t1128;
             let t1142 = T::from_f64(-1.666555) * t1113;
-            let t1143 = t10 * t1128;
-            let t1144 = t11 * t1113;
+            // G(q), the pass at rest (controller.md §1), Newton–Euler forward pass (controller.md
+            // §3), link `link7`: v, vr, ar and the body force
+            let t1143 = t11 * t1128;
+            let t1144 = t10 * t1113;
             let t1145 = t1143 - t1144;
-            let t1146 = t11 * t1128;
+            let t1146 = t10 * t1128;
             let t1147 = -t1146;
-            let t1148 = t10 * t1113;
+            let t1148 = t11 * t1113;
             let t1149 = t1147 - t1148;
             let t1150 = T::from_f64(-0.0020344399586617965) * t1131;
             let t1151 = T::from_f64(-0.145315948634) * t1149;
@@ -8731,21 +9532,23 @@ mod generated {
             let t1156 = T::from_f64(0.002573605371338202) * t1149;
             let t1157 = T::from_f64(-0.0020344399586617965) * t1145;
             let t1158 = t1156 + t1157;
-            let t1159 = t10 * t1145;
+            // G(q), the pass at rest (controller.md §1), Newton–Euler backward pass, joint
+            // `joint7`: its torque and the force on its parent
+            let t1159 = t11 * t1145;
             let t1160 = T::from_f64(1.465522) * t1159;
-            let t1161 = t11 * t1149;
+            let t1161 = t10 * t1149;
             let t1162 = T::from_f64(-1.465522) * t1161;
             let t1163 = t1160 + t1162;
-            let t1164 = t11 * t1145;
+            let t1164 = t10 * t1145;
             let t1165 = T::from_f64(1.465522) * t1164;
-            let t1166 = t10 * t1149;
+            let t1166 = t11 * t1149;
             let t1167 = T::from_f64(1.465522) * t1166;
             let t1168 = t1165 + t1167;
-            let t1169 = t10 * t1152;
-            let t1170 = t11 * t1155;
+            let t1169 = t11 * t1152;
+            let t1170 = t10 * t1155;
             let t1171 = t1169 - t1170;
-            let t1172 = t11 * t1152;
-            let t1173 = t10 * t1155;
+            let t1172 = t10 * t1152;
+            let t1173 = t11 * t1155;
             let t1174 = t1172 + t1173;
             let t1175 = T::from_f64(-0.088) * t1168;
             let t1176 = T::from_f64(0.128965936) * t1131;
@@ -8756,19 +9559,21 @@ mod generated {
             let t1181 = t1140 + t1178;
             let t1182 = t1141 + t1163;
             let t1183 = t1142 + t1168;
-            let t1184 = t8 * t1182;
-            let t1185 = t9 * t1131;
+            // G(q), the pass at rest (controller.md §1), Newton–Euler backward pass, joint
+            // `joint6`: its torque and the force on its parent
+            let t1184 = t9 * t1182;
+            let t1185 = t8 * t1131;
             let t1186 = T::from_f64(-3.1320769999999998) * t1185;
             let t1187 = t1184 + t1186;
-            let t1188 = t9 * t1182;
-            let t1189 = t8 * t1131;
+            let t1188 = t8 * t1182;
+            let t1189 = t9 * t1131;
             let t1190 = T::from_f64(3.1320769999999998) * t1189;
             let t1191 = t1188 + t1190;
-            let t1192 = t8 * t1179;
-            let t1193 = t9 * t1180;
+            let t1192 = t9 * t1179;
+            let t1193 = t8 * t1180;
             let t1194 = t1192 - t1193;
-            let t1195 = t9 * t1179;
-            let t1196 = t8 * t1180;
+            let t1195 = t8 * t1179;
+            let t1196 = t9 * t1180;
             let t1197 = t1195 + t1196;
             let t1198 = t1116 + t1194;
             let t1199 = t1119 - t1181;
@@ -8776,19 +9581,21 @@ mod generated {
             let t1201 = t1123 + t1187;
             let t1202 = t1124 - t1183;
             let t1203 = t1125 + t1191;
-            let t1204 = t6 * t1201;
-            let t1205 = t7 * t1202;
+            // G(q), the pass at rest (controller.md §1), Newton–Euler backward pass, joint
+            // `joint5`: its torque and the force on its parent
+            let t1204 = t7 * t1201;
+            let t1205 = t6 * t1202;
             let t1206 = t1204 - t1205;
-            let t1207 = t7 * t1201;
+            let t1207 = t6 * t1201;
             let t1208 = -t1207;
-            let t1209 = t6 * t1202;
+            let t1209 = t7 * t1202;
             let t1210 = t1208 - t1209;
-            let t1211 = t6 * t1198;
-            let t1212 = t7 * t1199;
+            let t1211 = t7 * t1198;
+            let t1212 = t6 * t1199;
             let t1213 = t1211 - t1212;
-            let t1214 = t7 * t1198;
+            let t1214 = t6 * t1198;
             let t1215 = -t1214;
-            let t1216 = t6 * t1199;
+            let t1216 = t7 * t1199;
             let t1217 = t1215 - t1216;
             let t1218 = T::from_f64(0.384) * t1210;
             let t1219 = T::from_f64(0.0825) * t1210;
@@ -8805,17 +9612,19 @@ mod generated {
             let t1230 = T::from_f64(4.813841) * t1094;
             let t1231 = t1191 + t1230;
             let t1232 = t1105 + t1210;
-            let t1233 = t4 * t1229;
-            let t1234 = t5 * t1231;
+            // G(q), the pass at rest (controller.md §1), Newton–Euler backward pass, joint
+            // `joint4`: its torque and the force on its parent
+            let t1233 = t5 * t1229;
+            let t1234 = t4 * t1231;
             let t1235 = t1233 - t1234;
-            let t1236 = t5 * t1229;
-            let t1237 = t4 * t1231;
+            let t1236 = t4 * t1229;
+            let t1237 = t5 * t1231;
             let t1238 = t1236 + t1237;
-            let t1239 = t4 * t1226;
-            let t1240 = t5 * t1227;
+            let t1239 = t5 * t1226;
+            let t1240 = t4 * t1227;
             let t1241 = t1239 - t1240;
-            let t1242 = t5 * t1226;
-            let t1243 = t4 * t1227;
+            let t1242 = t4 * t1226;
+            let t1243 = t5 * t1227;
             let t1244 = t1242 + t1243;
             let t1245 = T::from_f64(-0.0825) * t1238;
             let t1246 = T::from_f64(-0.0825) * t1232;
@@ -8826,17 +9635,19 @@ mod generated {
             let t1251 = t1082 + t1248;
             let t1252 = t1083 + t1235;
             let t1253 = t1084 - t1232;
-            let t1254 = t2 * t1252;
-            let t1255 = t3 * t1253;
+            // G(q), the pass at rest (controller.md §1), Newton–Euler backward pass, joint
+            // `joint3`: its torque and the force on its parent
+            let t1254 = t3 * t1252;
+            let t1255 = t2 * t1253;
             let t1256 = t1254 - t1255;
-            let t1257 = t3 * t1252;
-            let t1258 = t2 * t1253;
+            let t1257 = t2 * t1252;
+            let t1258 = t3 * t1253;
             let t1259 = t1257 + t1258;
-            let t1260 = t2 * t1249;
-            let t1261 = t3 * t1250;
+            let t1260 = t3 * t1249;
+            let t1261 = t2 * t1250;
             let t1262 = t1260 - t1261;
-            let t1263 = t3 * t1249;
-            let t1264 = t2 * t1250;
+            let t1263 = t2 * t1249;
+            let t1264 = t3 * t1250;
             let t1265 = t1263 + t1264;
             let t1266 = T::from_f64(-0.316) * t1259;
             let t1267 = T::from_f64(0.316) * t1256;
@@ -8845,12 +9656,18 @@ mod generated {
             let t1270 = t79 + t1268;
             let t1271 = t80 - t1251;
             let t1272 = t83 + t1269;
-            let t1273 = t1 * t1270;
+            // G(q), the pass at rest (controller.md §1), Newton–Euler backward pass, joint
+            // `joint2`: its torque and the force on its parent
+            let t1273 = t0 * t1270;
             let t1274 = -t1273;
-            let t1275 = t0 * t1271;
+            let t1275 = t1 * t1271;
             let t1276 = t1274 - t1275;
-            let t1277 = t11 * t942;
-            let t1278 = t10 * t941;
+            // Column `joint6` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+            // forward pass (controller.md §3), link `link7`: v, vr, ar and the body force
+            let t1277 = t10 * t942;
+            let t1278 = t11 * t941;
+            // â = M⁻¹(τ − τ̂d − C q̇ − G) (controller.md eq. (3)), articulated-body algorithm, pass
+            // 1, link `link3`: v, c and p^A
             let t1279 = T::from_f64(0.214708623208) * t104;
             let t1280 = T::from_f64(-0.214708623208) * t101;
             let t1281 = T::from_f64(0.088844724872) * t104;
@@ -8859,6 +9676,8 @@ mod generated {
             let t1284 = t171 + t1279;
             let t1285 = t176 + t1280;
             let t1286 = t181 + t1283;
+            // â = M⁻¹(τ − τ̂d − C q̇ − G) (controller.md eq. (3)), articulated-body algorithm, pass
+            // 1, link `link4`: v, c and p^A
             let t1287 = T::from_f64(-0.374644408005) * t250;
             let t1288 = T::from_f64(-0.09850206933) * t264;
             let t1289 = t1287 + t1288;
@@ -8871,6 +9690,8 @@ mod generated {
             let t1296 = t334 + t1289;
             let t1297 = t339 + t1292;
             let t1298 = t344 + t1295;
+            // â = M⁻¹(τ − τ̂d − C q̇ − G) (controller.md eq. (3)), articulated-body algorithm, pass
+            // 1, link `link5`: v, c and p^A
             let t1299 = T::from_f64(0.05034347249) * t433;
             let t1300 = T::from_f64(0.047121686402) * t448;
             let t1301 = t1299 + t1300;
@@ -8883,6 +9704,8 @@ mod generated {
             let t1308 = t523 + t1301;
             let t1309 = t528 + t1304;
             let t1310 = t533 + t1307;
+            // â = M⁻¹(τ − τ̂d − C q̇ − G) (controller.md eq. (3)), articulated-body algorithm, pass
+            // 1, link `link6`: v, c and p^A
             let t1311 = T::from_f64(0.023526756935) * t448;
             let t1312 = T::from_f64(0.017527158935000002) * t626;
             let t1313 = t1311 + t1312;
@@ -8895,6 +9718,8 @@ mod generated {
             let t1320 = t690 + t1313;
             let t1321 = t695 + t1316;
             let t1322 = t700 + t1319;
+            // â = M⁻¹(τ − τ̂d − C q̇ − G) (controller.md eq. (3)), articulated-body algorithm, pass
+            // 1, link `link7`: v, c and p^A
             let t1323 = T::from_f64(-0.0020344399586617965) * t784;
             let t1324 = T::from_f64(-0.145315948634) * t798;
             let t1325 = t1323 + t1324;
@@ -8911,18 +9736,20 @@ mod generated {
             let t1336 = t792 * t1332;
             let t1337 = t795 * t942;
             let t1338 = t798 * t941;
+            // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)), momentum pass, joint `joint7`:
+            // p_i, (Cᵀq̇)_i and the subtree's momentum
             let t1339 = t1336 - t1335;
             let t1340 = t1338 - t1337;
             let t1341 = t1339 + t1340;
             let t1342 = t1278 - t1277;
-            let t1343 = t11 * t941;
-            let t1344 = t10 * t942;
+            let t1343 = t10 * t941;
+            let t1344 = t11 * t942;
             let t1345 = t1343 + t1344;
-            let t1346 = t10 * t1332;
-            let t1347 = t11 * t1333;
+            let t1346 = t11 * t1332;
+            let t1347 = t10 * t1333;
             let t1348 = t1346 - t1347;
-            let t1349 = t11 * t1332;
-            let t1350 = t10 * t1333;
+            let t1349 = t10 * t1332;
+            let t1350 = t11 * t1333;
             let t1351 = t1349 + t1350;
             let t1352 = T::from_f64(-0.088) * t1345;
             let t1353 = T::from_f64(-0.088) * t943;
@@ -8934,6 +9761,8 @@ mod generated {
             let t1359 = t765 + t1342;
             let t1360 = t766 - t943;
             let t1361 = t767 + t1345;
+            // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)), momentum pass, joint `joint6`:
+            // p_i, (Cᵀq̇)_i and the subtree's momentum
             let t1362 = t620 * t1356;
             let t1363 = t617 * t1357;
             let t1364 = t1362 - t1363;
@@ -8941,17 +9770,17 @@ mod generated {
             let t1366 = t623 * t1360;
             let t1367 = t1365 - t1366;
             let t1368 = t1364 + t1367;
-            let t1369 = t8 * t1359;
-            let t1370 = t9 * t1360;
+            let t1369 = t9 * t1359;
+            let t1370 = t8 * t1360;
             let t1371 = t1369 - t1370;
-            let t1372 = t9 * t1359;
-            let t1373 = t8 * t1360;
+            let t1372 = t8 * t1359;
+            let t1373 = t9 * t1360;
             let t1374 = t1372 + t1373;
-            let t1375 = t8 * t1356;
-            let t1376 = t9 * t1357;
+            let t1375 = t9 * t1356;
+            let t1376 = t8 * t1357;
             let t1377 = t1375 - t1376;
-            let t1378 = t9 * t1356;
-            let t1379 = t8 * t1357;
+            let t1378 = t8 * t1356;
+            let t1379 = t9 * t1357;
             let t1380 = t1378 + t1379;
             let t1381 = t1308 + t1377;
             let t1382 = t1309 - t1358;
@@ -8959,6 +9788,8 @@ mod generated {
             let t1384 = t597 + t1371;
             let t1385 = t598 - t1361;
             let t1386 = t599 + t1374;
+            // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)), momentum pass, joint `joint5`:
+            // p_i, (Cᵀq̇)_i and the subtree's momentum
             let t1387 = t441 * t1381;
             let t1388 = t437 * t1382;
             let t1389 = t1387 - t1388;
@@ -8966,19 +9797,19 @@ mod generated {
             let t1391 = t444 * t1385;
             let t1392 = t1390 - t1391;
             let t1393 = t1389 + t1392;
-            let t1394 = t6 * t1384;
-            let t1395 = t7 * t1385;
+            let t1394 = t7 * t1384;
+            let t1395 = t6 * t1385;
             let t1396 = t1394 - t1395;
-            let t1397 = t7 * t1384;
+            let t1397 = t6 * t1384;
             let t1398 = -t1397;
-            let t1399 = t6 * t1385;
+            let t1399 = t7 * t1385;
             let t1400 = t1398 - t1399;
-            let t1401 = t6 * t1381;
-            let t1402 = t7 * t1382;
+            let t1401 = t7 * t1381;
+            let t1402 = t6 * t1382;
             let t1403 = t1401 - t1402;
-            let t1404 = t7 * t1381;
+            let t1404 = t6 * t1381;
             let t1405 = -t1404;
-            let t1406 = t6 * t1382;
+            let t1406 = t7 * t1382;
             let t1407 = t1405 - t1406;
             let t1408 = T::from_f64(0.384) * t1400;
             let t1409 = T::from_f64(0.0825) * t1400;
@@ -8994,6 +9825,8 @@ mod generated {
             let t1419 = t409 + t1396;
             let t1420 = t410 + t1386;
             let t1421 = t411 + t1400;
+            // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)), momentum pass, joint `joint4`:
+            // p_i, (Cᵀq̇)_i and the subtree's momentum
             let t1422 = t256 * t1416;
             let t1423 = t253 * t1417;
             let t1424 = t1422 - t1423;
@@ -9001,17 +9834,17 @@ mod generated {
             let t1426 = t260 * t1420;
             let t1427 = t1425 - t1426;
             let t1428 = t1424 + t1427;
-            let t1429 = t4 * t1419;
-            let t1430 = t5 * t1420;
+            let t1429 = t5 * t1419;
+            let t1430 = t4 * t1420;
             let t1431 = t1429 - t1430;
-            let t1432 = t5 * t1419;
-            let t1433 = t4 * t1420;
+            let t1432 = t4 * t1419;
+            let t1433 = t5 * t1420;
             let t1434 = t1432 + t1433;
-            let t1435 = t4 * t1416;
-            let t1436 = t5 * t1417;
+            let t1435 = t5 * t1416;
+            let t1436 = t4 * t1417;
             let t1437 = t1435 - t1436;
-            let t1438 = t5 * t1416;
-            let t1439 = t4 * t1417;
+            let t1438 = t4 * t1416;
+            let t1439 = t5 * t1417;
             let t1440 = t1438 + t1439;
             let t1441 = T::from_f64(-0.0825) * t1434;
             let t1442 = T::from_f64(-0.0825) * t1421;
@@ -9022,6 +9855,8 @@ mod generated {
             let t1447 = t1286 + t1444;
             let t1448 = t236 + t1431;
             let t1449 = t237 - t1421;
+            // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)), momentum pass, joint `joint3`:
+            // p_i, (Cᵀq̇)_i and the subtree's momentum
             let t1450 = t98 * t1445;
             let t1451 = t95 * t1446;
             let t1452 = t1450 - t1451;
@@ -9029,17 +9864,17 @@ mod generated {
             let t1454 = t101 * t1449;
             let t1455 = t1453 - t1454;
             let t1456 = t1452 + t1455;
-            let t1457 = t2 * t1448;
-            let t1458 = t3 * t1449;
+            let t1457 = t3 * t1448;
+            let t1458 = t2 * t1449;
             let t1459 = t1457 - t1458;
-            let t1460 = t3 * t1448;
-            let t1461 = t2 * t1449;
+            let t1460 = t2 * t1448;
+            let t1461 = t3 * t1449;
             let t1462 = t1460 + t1461;
-            let t1463 = t2 * t1445;
-            let t1464 = t3 * t1446;
+            let t1463 = t3 * t1445;
+            let t1464 = t2 * t1446;
             let t1465 = t1463 - t1464;
-            let t1466 = t3 * t1445;
-            let t1467 = t2 * t1446;
+            let t1466 = t2 * t1445;
+            let t1467 = t3 * t1446;
             let t1468 = t1466 + t1467;
             let t1469 = T::from_f64(-0.316) * t1462;
             let t1470 = T::from_f64(0.316) * t1459;
@@ -9048,14 +9883,17 @@ mod generated {
             let t1473 = t58 + t1471;
             let t1474 = t63 - t1447;
             let t1475 = t68 + t1472;
+            // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)), momentum pass, joint `joint2`:
+            // p_i, (Cᵀq̇)_i and the subtree's momentum
             let t1476 = t15 * t1473;
             let t1477 = t14 * t1474;
             let t1478 = t1477 - t1476;
-            let t1479 = t1 * t1473;
+            let t1479 = t0 * t1473;
             let t1480 = -t1479;
-            let t1481 = t0 * t1474;
+            let t1481 = t1 * t1474;
             let t1482 = t1480 - t1481;
             let t1483 = t13 + t1482;
+            // τ_ref, p, Cᵀq̇ and G.
             let tau_ref: [T; DOF] = [t1071, t1066, t1045, t1023, t995, t977, t916];
             let p: [T; DOF] = [t1483, t1475, t1447, t1418, t1383, t1358, t1334];
             let coriolis_t: [T; DOF] = [
@@ -9068,6 +9906,8 @@ mod generated {
                 t1341,
             ];
             let gravity_q: [T; DOF] = [t1276, t1272, t1251, t1228, t1200, t1181, t1158];
+            // 4. The estimates of (4m): τ̂d = ζ − A p, η̂ = χ − B p, with A p and B p formed once;
+            // the start ζ = A p, χ = B p makes them exactly zero.
             let a_p = scale(&g.a, &p);
             let b_p = scale(&g.b, &p);
             let (zeta, chi) = if self.started {
@@ -9077,18 +9917,22 @@ mod generated {
             };
             let tau_hat = zip_with(&zeta, &a_p, |z, x| z - x);
             let eta_hat = zip_with(&chi, &b_p, |c, x| c - x);
+            // 5. The law (2m), τ = τ_ref + τ̂d, then the saturation to the effort limits.
             let commanded = zip_with(&tau_ref, &tau_hat, |a, b| a + b);
             let tau = zip_with(
                 &commanded,
                 &g.effort,
                 |t, e| { if t > e { e } else if t < -e { -e } else { t } },
             );
+            // 6. The momentum rate r = τ + Cᵀq̇ − G − τ̂d of eq. (7) for the torque actually
+            // applied, and one forward-Euler period of the observer (4m) (controller.md §7).
             let bias = zip_with(&coriolis_t, &gravity_q, |c, gr| c - gr);
             let unforced = zip_with(&bias, &tau_hat, |b, d| b - d);
             let rate = zip_with(&unforced, &tau, |u, t| u + t);
             let coupling = self.coupling;
             let drift = zip_with(&eta_hat, &z2, |e, z| e - z * coupling);
             let (next_zeta, next_chi) = self.advance(&zeta, &chi, &drift, &rate);
+            // r needs no check of its own: χ⁺ = χ + h B r is finite only where r is.
             if !(finite(&commanded) && finite(&next_zeta) && finite(&next_chi)) {
                 return self.fault();
             }

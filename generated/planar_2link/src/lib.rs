@@ -5,7 +5,32 @@
 //! `dob generate DESIGN.json -o DIR` (the design is in `DESIGN.json`, its report in
 //! `REPORT.md`).
 //!
-//! The certificate holds on the region R of `DESIGN.json` at 1000 Hz.
+//! # The certificate
+//!
+//! The certificate (momentum structure) holds on the region R below, for the controller
+//! run at 1000 Hz (period 0.001 s; its sampled-data checks hold for that period only). Its
+//! conditions, their values and their evidence are in `REPORT.md`.
+//!
+//! | joint | q min | q max | q̇ max | effort |
+//! |---|---|---|---|---|
+//! | joint1 | -3.1416e0 | 3.1416e0 | 3.0000e0 | 5.0000e1 |
+//! | joint2 | -3.1416e0 | 3.1416e0 | 3.0000e0 | 2.5000e1 |
+//!
+//! (rad or m, rad/s or m/s, N·m or N.) References: ‖q̇d‖ ≤ 1.5000e0, ‖q̈d‖ ≤ 3.0000e0,
+//! 10 % of each limited range kept from its limits.
+//!
+//! Every start with a tracking error ‖z1(0)‖ ≤ 1.250e-2 (rad or m), or a velocity error ‖z2(0)‖
+//! ≤ 1.879e-1 (rad/s or m/s), or an initial disturbance ‖τd(0)‖ ≤ 2.071e0 (N·m or N), or an
+//! initial disturbance rate ‖τ̇d(0)‖ ≤ 2.589e2 (N·m/s or N/s), each alone (all four at once:
+//! half of each), keeps the state in R, for every reference with ‖q̇d‖ ≤ 1.5 and ‖q̈d‖ ≤ 3 that
+//! keeps 10% of each limited joint's range from its limits, for every disturbance with τ̈d = 0
+//! (constant or ramp), which the two-stage observer then estimates exactly, and as long as no
+//! joint saturates (the torque the loop asks for stays within the effort limits); V₀ decays at
+//! least as e^(−2·9.601e0·t). Faster disturbances leave errors bounded by τ̈d but are not
+//! covered by these numbers. The conditions hold at every state: (6m) from the certified Mm,
+//! and the constant one-step maps of the observer and of the tracking loop (controller.md §7)
+//! exactly; the coupled sampled loop is checked at 48 sampled states, an estimate, and the
+//! sampling remainders of §7 are not bounded here.
 //!
 //! # The discretisation (the semantics of `dob_design::controller`)
 //!
@@ -106,50 +131,75 @@ mod generated {
     }
     /// M(q), symmetric positive definite (controller.md §1).
     pub fn mass_matrix<T: Real>(q: &[T; DOF]) -> [[T; DOF]; DOF] {
+        // Joint `joint2`: the transform from link `link2`'s parent
         let t0 = q[1].cos();
+        // M(q) by the composite-rigid-body algorithm, the composite inertia of link `link2` in its
+        // parent's frame
         let t1 = T::from_f64(0.5) * t0;
         let t2 = T::from_f64(1.6666666666666665) + t0;
+        // M(q) by the composite-rigid-body algorithm, the column of joint `joint2`
         let t3 = T::from_f64(0.3333333333333333) + t1;
+        // M(q).
         [[t2, t3], [t3, T::from_f64(0.3333333333333333)]]
     }
     /// C(q, q̇), the Christoffel factorisation: Ṁ − 2C is skew-symmetric (controller.md §1).
     pub fn coriolis_matrix<T: Real>(q: &[T; DOF], qd: &[T; DOF]) -> [[T; DOF]; DOF] {
-        let (t1, t0) = q[1].sin_cos();
-        let t2 = t1 * qd[0];
-        let t3 = t0 * qd[0];
+        // Joint `joint2`: the transform from link `link2`'s parent
+        let (t0, t1) = q[1].sin_cos();
+        // Newton–Euler forward pass (controller.md §3), link `link2`: v, vr, ar and the body force
+        let t2 = t0 * qd[0];
+        let t3 = t1 * qd[0];
         let t4 = qd[0] + qd[1];
         let t5 = T::from_f64(0.5) * t4;
         let t6 = t3 + t5;
+        // Column `joint1` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link2`: v, vr, ar and the body force
         let t7 = T::from_f64(0.5) * t2;
-        let t8 = t1 * t6;
-        let t9 = t0 * t2;
+        // Column `joint1` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint2`: its torque and the force on its parent
+        let t8 = t0 * t6;
+        let t9 = t1 * t2;
         let t10 = t9 - t8;
         let t11 = t7 + t10;
+        // Column `joint2` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link2`: v, vr, ar and the body force
         let t12 = t3 - t6;
-        let t13 = t1 * t12;
+        // Column `joint2` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint2`: its torque and the force on its parent
+        let t13 = t0 * t12;
+        // C(q, q̇).
         [[t11, t13], [t7, T::from_f64(0.0)]]
     }
-    /// G(q).
+    /// G(q), the gravity torques (controller.md §1).
     pub fn gravity<T: Real>(q: &[T; DOF]) -> [T; DOF] {
-        let (t1, t0) = q[0].sin_cos();
-        let (t3, t2) = q[1].sin_cos();
-        let t4 = T::from_f64(4.905) * t0;
-        let t5 = t1 * t2;
+        // Joint `joint1`: the transform from link `link1`'s parent
+        let (t0, t1) = q[0].sin_cos();
+        // Joint `joint2`: the transform from link `link2`'s parent
+        let (t2, t3) = q[1].sin_cos();
+        // Newton–Euler forward pass (controller.md §3), link `link1`: v, vr, ar and the body force
+        let t4 = T::from_f64(4.905) * t1;
+        // Newton–Euler forward pass (controller.md §3), link `link2`: v, vr, ar and the body force
+        let t5 = t0 * t3;
         let t6 = T::from_f64(9.81) * t5;
-        let t7 = t1 * t3;
+        let t7 = t0 * t2;
         let t8 = T::from_f64(-9.81) * t7;
-        let t9 = t0 * t3;
+        // G(q), the pass at rest (controller.md §1), Newton–Euler forward pass (controller.md §3),
+        // link `link2`: v, vr, ar and the body force
+        let t9 = t1 * t2;
         let t10 = T::from_f64(9.81) * t9;
         let t11 = t6 + t10;
-        let t12 = t0 * t2;
+        let t12 = t1 * t3;
         let t13 = T::from_f64(9.81) * t12;
         let t14 = t8 + t13;
         let t15 = T::from_f64(0.5) * t14;
-        let t16 = t3 * t11;
-        let t17 = t2 * t14;
+        // G(q), the pass at rest (controller.md §1), Newton–Euler backward pass, joint `joint2`:
+        // its torque and the force on its parent
+        let t16 = t2 * t11;
+        let t17 = t3 * t14;
         let t18 = t16 + t17;
         let t19 = t15 + t18;
         let t20 = t4 + t19;
+        // G(q).
         [t20, t15]
     }
     /// M(q) q̈r + C(q, q̇) q̇r + G(q), the Slotine–Li reference torque (controller.md §3).
@@ -159,26 +209,30 @@ mod generated {
         qd_r: &[T; DOF],
         qdd_r: &[T; DOF],
     ) -> [T; DOF] {
-        let (t1, t0) = q[0].sin_cos();
-        let (t3, t2) = q[1].sin_cos();
-        let t4 = T::from_f64(9.81) * t0;
+        // Joint `joint1`: the transform from link `link1`'s parent
+        let (t0, t1) = q[0].sin_cos();
+        // Joint `joint2`: the transform from link `link2`'s parent
+        let (t2, t3) = q[1].sin_cos();
+        // Newton–Euler forward pass (controller.md §3), link `link1`: v, vr, ar and the body force
+        let t4 = T::from_f64(9.81) * t1;
         let t5 = T::from_f64(0.3333333333333333) * qdd_r[0];
-        let t6 = T::from_f64(4.905) * t0;
+        let t6 = T::from_f64(4.905) * t1;
         let t7 = t5 + t6;
-        let t8 = t3 * qd[0];
-        let t9 = t2 * qd[0];
+        // Newton–Euler forward pass (controller.md §3), link `link2`: v, vr, ar and the body force
+        let t8 = t2 * qd[0];
+        let t9 = t3 * qd[0];
         let t10 = qd[0] + qd[1];
         let t11 = qd_r[0] + qd_r[1];
         let t12 = qd_r[1] * t9;
         let t13 = qd_r[1] * t8;
         let t14 = qdd_r[0] + t4;
-        let t15 = t1 * t2;
+        let t15 = t0 * t3;
         let t16 = T::from_f64(9.81) * t15;
-        let t17 = t3 * t14;
+        let t17 = t2 * t14;
         let t18 = t16 + t17;
-        let t19 = t1 * t3;
+        let t19 = t0 * t2;
         let t20 = T::from_f64(-9.81) * t19;
-        let t21 = t2 * t14;
+        let t21 = t3 * t14;
         let t22 = t20 + t21;
         let t23 = qdd_r[0] + qdd_r[1];
         let t24 = t12 + t18;
@@ -194,41 +248,54 @@ mod generated {
         let t34 = t11 * t33;
         let t35 = t24 - t34;
         let t36 = t28 + t31;
-        let t37 = t3 * t35;
-        let t38 = t2 * t36;
+        // Newton–Euler backward pass, joint `joint2`: its torque and the force on its parent
+        let t37 = t2 * t35;
+        let t38 = t3 * t36;
         let t39 = t37 + t38;
         let t40 = t30 + t39;
         let t41 = t7 + t40;
+        // τ_ref.
         [t41, t30]
     }
-    /// q̈ = M(q)⁻¹(τ − C(q, q̇) q̇ − G(q)).
+    /// q̈ = M(q)⁻¹(τ − C(q, q̇) q̇ − G(q)), the forward dynamics (â of controller.md eq. (3) at τ − τ̂d).
     pub fn forward_dynamics<T: Real>(
         q: &[T; DOF],
         qd: &[T; DOF],
         tau: &[T; DOF],
     ) -> [T; DOF] {
         let tau_hat = [T::from_f64(0.0); DOF];
-        let (t1, t0) = q[0].sin_cos();
-        let (t3, t2) = q[1].sin_cos();
-        let t4 = T::from_f64(0.5) * t2;
-        let t5 = T::from_f64(1.6666666666666665) + t2;
+        // Joint `joint1`: the transform from link `link1`'s parent
+        let (t0, t1) = q[0].sin_cos();
+        // Joint `joint2`: the transform from link `link2`'s parent
+        let (t2, t3) = q[1].sin_cos();
+        // M(q) by the composite-rigid-body algorithm, the composite inertia of link `link2` in its
+        // parent's frame
+        let t4 = T::from_f64(0.5) * t3;
+        let t5 = T::from_f64(1.6666666666666665) + t3;
+        // M(q) by the composite-rigid-body algorithm, the column of joint `joint2`
         let t6 = T::from_f64(0.3333333333333333) + t4;
-        let t7 = T::from_f64(4.905) * t0;
-        let t8 = t3 * qd[0];
-        let t9 = t2 * qd[0];
+        // Newton–Euler forward pass (controller.md §3), link `link1`: v, vr, ar and the body force
+        let t7 = T::from_f64(4.905) * t1;
+        // Newton–Euler forward pass (controller.md §3), link `link2`: v, vr, ar and the body force
+        let t8 = t2 * qd[0];
+        let t9 = t3 * qd[0];
         let t10 = qd[0] + qd[1];
-        let t11 = t1 * t2;
+        let t11 = t0 * t3;
         let t12 = T::from_f64(9.81) * t11;
-        let t13 = t1 * t3;
+        let t13 = t0 * t2;
         let t14 = T::from_f64(-9.81) * t13;
         let t15 = T::from_f64(0.5) * t10;
         let t16 = t9 + t15;
-        let t17 = t0 * t3;
+        // G(q), the pass at rest (controller.md §1), Newton–Euler forward pass (controller.md §3),
+        // link `link2`: v, vr, ar and the body force
+        let t17 = t1 * t2;
         let t18 = T::from_f64(9.81) * t17;
         let t19 = t12 + t18;
-        let t20 = t0 * t2;
+        let t20 = t1 * t3;
         let t21 = T::from_f64(9.81) * t20;
         let t22 = t14 + t21;
+        // C q̇ + G, the pass at q̇r = q̇, Newton–Euler forward pass (controller.md §3), link
+        // `link2`: v, vr, ar and the body force
         let t23 = qd[1] * t9;
         let t24 = qd[1] * t8;
         let t25 = t19 + t23;
@@ -238,13 +305,17 @@ mod generated {
         let t29 = T::from_f64(0.5) * t28;
         let t30 = t10 * t16;
         let t31 = t25 - t30;
-        let t32 = t3 * t31;
-        let t33 = t2 * t28;
+        // C q̇ + G, the pass at q̇r = q̇, Newton–Euler backward pass, joint `joint2`: its torque
+        // and the force on its parent
+        let t32 = t2 * t31;
+        let t33 = t3 * t28;
         let t34 = t32 + t33;
         let t35 = t29 + t34;
         let t36 = t7 + t35;
+        // â = M⁻¹(τ − τ̂d − C q̇ − G) (controller.md eq. (3))
         let t37 = tau[0] - tau_hat[0];
         let t38 = tau[1] - tau_hat[1];
+        // â = M⁻¹(τ − τ̂d − C q̇ − G) (controller.md eq. (3)), LᵀDL of M
         let t39 = t37 - t36;
         let t40 = T::from_f64(-0.5) * t28;
         let t41 = t38 + t40;
@@ -260,31 +331,45 @@ mod generated {
         let t51 = t6 * t49;
         let t52 = T::from_f64(-3.0) * t51;
         let t53 = t50 + t52;
+        // q̈.
         [t49, t53]
     }
     /// p = M(q) q̇, the generalised momentum (controller.md §6c).
     pub fn momentum<T: Real>(q: &[T; DOF], qd: &[T; DOF]) -> [T; DOF] {
+        // Joint `joint2`: the transform from link `link2`'s parent
         let t0 = q[1].cos();
+        // M(q) by the composite-rigid-body algorithm, the composite inertia of link `link2` in its
+        // parent's frame
         let t1 = T::from_f64(0.5) * t0;
         let t2 = T::from_f64(1.6666666666666665) + t0;
+        // M(q) by the composite-rigid-body algorithm, the column of joint `joint2`
         let t3 = T::from_f64(0.3333333333333333) + t1;
+        // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)) from M, p = M q̇
         let t4 = qd[0] * t2;
         let t5 = qd[1] * t3;
         let t6 = t4 + t5;
         let t7 = qd[0] * t3;
         let t8 = T::from_f64(0.3333333333333333) * qd[1];
         let t9 = t7 + t8;
+        // p.
         [t6, t9]
     }
     /// Cᵀ(q, q̇) q̇ = ∂T/∂q (T = ½ q̇ᵀ M q̇), of the momentum rate ṗ = τ + Cᵀq̇ − G − τd (controller.md eq. (7)).
     pub fn coriolis_transpose<T: Real>(q: &[T; DOF], qd: &[T; DOF]) -> [T; DOF] {
+        // Joint `joint2`: the transform from link `link2`'s parent
         let t0 = q[1].sin();
+        // Newton–Euler forward pass (controller.md §3), link `link2`: v, vr, ar and the body force
         let t1 = t0 * qd[0];
+        // C q̇ + G, the pass at q̇r = q̇, Newton–Euler forward pass (controller.md §3), link
+        // `link2`: v, vr, ar and the body force
         let t2 = qd[1] * t1;
+        // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)) from M, T = ½ q̇ᵀ M q̇ and Cᵀq̇ =
+        // ∂T/∂q
         let t3 = qd[0] * t1;
         let t4 = T::from_f64(-0.5) * t3;
         let t5 = T::from_f64(-0.5) * t2;
         let t6 = t4 + t5;
+        // Cᵀq̇.
         [T::from_f64(0.0), t6]
     }
     /// The reference trajectory at one instant: q_d, q̇_d, q̈_d.
@@ -426,6 +511,8 @@ mod generated {
                 return self.fault();
             }
             let g = &self.gains;
+            // 1. The errors z1, z2 and the reference signals q̇r, q̈r (controller.md §2), Λ =
+            // diag(λ).
             let z1 = zip_with(q, &reference.q, |a, b| a - b);
             let velocity_error = zip_with(qd, &reference.qd, |a, b| a - b);
             let lambda_z1 = scale(&g.lambda, &z1);
@@ -436,31 +523,44 @@ mod generated {
                 &scale(&g.lambda, &velocity_error),
                 |a, b| a - b,
             );
+            // 2. The acceleration the law (2m) asks for: q̈r − k1 z2 (controller.md §6c).
             let k1 = g.k1;
             let acceleration = zip_with(&qdd_r, &z2, |a, z| a - k1 * z);
-            let (t1, t0) = q[0].sin_cos();
-            let (t3, t2) = q[1].sin_cos();
-            let t4 = T::from_f64(0.5) * t2;
-            let t5 = T::from_f64(1.6666666666666665) + t2;
+            // 3. One pass of the closed forms, sharing their subexpressions: τ_ref = M(q̈r − k1 z2)
+            // + C q̇r + G (the Slotine–Li pass of controller.md §3 at that acceleration, law (2m)),
+            // p = M q̇ (§6c), Cᵀq̇ (eq. (7)) and G.
+            // Joint `joint1`: the transform from link `link1`'s parent
+            let (t0, t1) = q[0].sin_cos();
+            // Joint `joint2`: the transform from link `link2`'s parent
+            let (t2, t3) = q[1].sin_cos();
+            // M(q) by the composite-rigid-body algorithm, the composite inertia of link `link2` in
+            // its parent's frame
+            let t4 = T::from_f64(0.5) * t3;
+            let t5 = T::from_f64(1.6666666666666665) + t3;
+            // M(q) by the composite-rigid-body algorithm, the column of joint `joint2`
             let t6 = T::from_f64(0.3333333333333333) + t4;
-            let t7 = T::from_f64(9.81) * t0;
+            // Newton–Euler forward pass (controller.md §3), link `link1`: v, vr, ar and the body
+            // force
+            let t7 = T::from_f64(9.81) * t1;
             let t8 = T::from_f64(0.3333333333333333) * acceleration[0];
-            let t9 = T::from_f64(4.905) * t0;
+            let t9 = T::from_f64(4.905) * t1;
             let t10 = t8 + t9;
-            let t11 = t3 * qd[0];
-            let t12 = t2 * qd[0];
+            // Newton–Euler forward pass (controller.md §3), link `link2`: v, vr, ar and the body
+            // force
+            let t11 = t2 * qd[0];
+            let t12 = t3 * qd[0];
             let t13 = qd[0] + qd[1];
             let t14 = qd_r[0] + qd_r[1];
             let t15 = qd_r[1] * t12;
             let t16 = qd_r[1] * t11;
             let t17 = acceleration[0] + t7;
-            let t18 = t1 * t2;
+            let t18 = t0 * t3;
             let t19 = T::from_f64(9.81) * t18;
-            let t20 = t3 * t17;
+            let t20 = t2 * t17;
             let t21 = t19 + t20;
-            let t22 = t1 * t3;
+            let t22 = t0 * t2;
             let t23 = T::from_f64(-9.81) * t22;
-            let t24 = t2 * t17;
+            let t24 = t3 * t17;
             let t25 = t23 + t24;
             let t26 = acceleration[0] + acceleration[1];
             let t27 = t15 + t21;
@@ -476,38 +576,51 @@ mod generated {
             let t37 = t14 * t36;
             let t38 = t27 - t37;
             let t39 = t31 + t34;
-            let t40 = t3 * t38;
-            let t41 = t2 * t39;
+            // Newton–Euler backward pass, joint `joint2`: its torque and the force on its parent
+            let t40 = t2 * t38;
+            let t41 = t3 * t39;
             let t42 = t40 + t41;
             let t43 = t33 + t42;
             let t44 = t10 + t43;
-            let t45 = t0 * t3;
+            // G(q), the pass at rest (controller.md §1), Newton–Euler forward pass (controller.md
+            // §3), link `link2`: v, vr, ar and the body force
+            let t45 = t1 * t2;
             let t46 = T::from_f64(9.81) * t45;
             let t47 = t19 + t46;
-            let t48 = t0 * t2;
+            let t48 = t1 * t3;
             let t49 = T::from_f64(9.81) * t48;
             let t50 = t23 + t49;
             let t51 = T::from_f64(0.5) * t50;
-            let t52 = t3 * t47;
-            let t53 = t2 * t50;
+            // G(q), the pass at rest (controller.md §1), Newton–Euler backward pass, joint
+            // `joint2`: its torque and the force on its parent
+            let t52 = t2 * t47;
+            let t53 = t3 * t50;
             let t54 = t52 + t53;
             let t55 = t51 + t54;
             let t56 = t9 + t55;
+            // C q̇ + G, the pass at q̇r = q̇, Newton–Euler forward pass (controller.md §3), link
+            // `link2`: v, vr, ar and the body force
             let t57 = qd[1] * t11;
+            // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)) from M, p = M q̇
             let t58 = qd[0] * t5;
             let t59 = qd[1] * t6;
             let t60 = t58 + t59;
             let t61 = qd[0] * t6;
             let t62 = T::from_f64(0.3333333333333333) * qd[1];
             let t63 = t61 + t62;
+            // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)) from M, T = ½ q̇ᵀ M q̇ and Cᵀq̇
+            // = ∂T/∂q
             let t64 = qd[0] * t11;
             let t65 = T::from_f64(-0.5) * t64;
             let t66 = T::from_f64(-0.5) * t57;
             let t67 = t65 + t66;
+            // τ_ref, p, Cᵀq̇ and G.
             let tau_ref: [T; DOF] = [t44, t33];
             let p: [T; DOF] = [t60, t63];
             let coriolis_t: [T; DOF] = [T::from_f64(0.0), t67];
             let gravity_q: [T; DOF] = [t56, t51];
+            // 4. The estimates of (4m): τ̂d = ζ − A p, η̂ = χ − B p, with A p and B p formed once;
+            // the start ζ = A p, χ = B p makes them exactly zero.
             let a_p = scale(&g.a, &p);
             let b_p = scale(&g.b, &p);
             let (zeta, chi) = if self.started {
@@ -517,18 +630,22 @@ mod generated {
             };
             let tau_hat = zip_with(&zeta, &a_p, |z, x| z - x);
             let eta_hat = zip_with(&chi, &b_p, |c, x| c - x);
+            // 5. The law (2m), τ = τ_ref + τ̂d, then the saturation to the effort limits.
             let commanded = zip_with(&tau_ref, &tau_hat, |a, b| a + b);
             let tau = zip_with(
                 &commanded,
                 &g.effort,
                 |t, e| { if t > e { e } else if t < -e { -e } else { t } },
             );
+            // 6. The momentum rate r = τ + Cᵀq̇ − G − τ̂d of eq. (7) for the torque actually
+            // applied, and one forward-Euler period of the observer (4m) (controller.md §7).
             let bias = zip_with(&coriolis_t, &gravity_q, |c, gr| c - gr);
             let unforced = zip_with(&bias, &tau_hat, |b, d| b - d);
             let rate = zip_with(&unforced, &tau, |u, t| u + t);
             let coupling = self.coupling;
             let drift = zip_with(&eta_hat, &z2, |e, z| e - z * coupling);
             let (next_zeta, next_chi) = self.advance(&zeta, &chi, &drift, &rate);
+            // r needs no check of its own: χ⁺ = χ + h B r is finite only where r is.
             if !(finite(&commanded) && finite(&next_zeta) && finite(&next_chi)) {
                 return self.fault();
             }

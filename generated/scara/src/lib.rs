@@ -5,7 +5,34 @@
 //! `dob generate DESIGN.json -o DIR` (the design is in `DESIGN.json`, its report in
 //! `REPORT.md`).
 //!
-//! The certificate holds on the region R of `DESIGN.json` at 1000 Hz.
+//! # The certificate
+//!
+//! The certificate (momentum structure) holds on the region R below, for the controller
+//! run at 1000 Hz (period 0.001 s; its sampled-data checks hold for that period only). Its
+//! conditions, their values and their evidence are in `REPORT.md`.
+//!
+//! | joint | q min | q max | q̇ max | effort |
+//! |---|---|---|---|---|
+//! | joint1 | -2.6000e0 | 2.6000e0 | 2.0000e0 | 1.5000e2 |
+//! | joint2 | -2.5000e0 | 2.5000e0 | 2.0000e0 | 6.0000e1 |
+//! | joint3 | 0.0000e0 | 2.0000e-1 | 2.0000e0 | 2.0000e2 |
+//! | joint4 | -3.1416e0 | 3.1416e0 | 2.0000e0 | 1.0000e1 |
+//!
+//! (rad or m, rad/s or m/s, N·m or N.) References: ‖q̇d‖ ≤ 1.0000e0, ‖q̈d‖ ≤ 2.0000e0,
+//! 10 % of each limited range kept from its limits.
+//!
+//! Every start with a tracking error ‖z1(0)‖ ≤ 8.333e-3 (rad or m), or a velocity error ‖z2(0)‖
+//! ≤ 5.155e-2 (rad/s or m/s), or an initial disturbance ‖τd(0)‖ ≤ 1.195e0 (N·m or N), or an
+//! initial disturbance rate ‖τ̇d(0)‖ ≤ 1.494e2 (N·m/s or N/s), each alone (all four at once:
+//! half of each), keeps the state in R, for every reference with ‖q̇d‖ ≤ 1 and ‖q̈d‖ ≤ 2 that
+//! keeps 10% of each limited joint's range from its limits, for every disturbance with τ̈d = 0
+//! (constant or ramp), which the two-stage observer then estimates exactly, and as long as no
+//! joint saturates (the torque the loop asks for stays within the effort limits); V₀ decays at
+//! least as e^(−2·9.601e0·t). Faster disturbances leave errors bounded by τ̈d but are not
+//! covered by these numbers. The conditions hold at every state: (6m) from the certified Mm,
+//! and the constant one-step maps of the observer and of the tracking loop (controller.md §7)
+//! exactly; the coupled sampled loop is checked at 48 sampled states, an estimate, and the
+//! sampling remainders of §7 are not bounded here.
 //!
 //! # The discretisation (the semantics of `dob_design::controller`)
 //!
@@ -106,11 +133,16 @@ mod generated {
     }
     /// M(q), symmetric positive definite (controller.md §1).
     pub fn mass_matrix<T: Real>(q: &[T; DOF]) -> [[T; DOF]; DOF] {
+        // Joint `joint2`: the transform from link `link2`'s parent
         let t0 = q[1].cos();
+        // M(q) by the composite-rigid-body algorithm, the composite inertia of link `link2` in its
+        // parent's frame
         let t1 = T::from_f64(4.800000000000001) * t0;
         let t2 = T::from_f64(2.4000000000000004) * t0;
         let t3 = T::from_f64(8.26055) + t1;
+        // M(q) by the composite-rigid-body algorithm, the column of joint `joint2`
         let t4 = T::from_f64(2.5100000000000007) + t2;
+        // M(q).
         [
             [t3, t4, T::from_f64(0.0), T::from_f64(-0.06)],
             [t4, T::from_f64(2.5100000000000007), T::from_f64(0.0), T::from_f64(-0.06)],
@@ -120,59 +152,82 @@ mod generated {
     }
     /// C(q, q̇), the Christoffel factorisation: Ṁ − 2C is skew-symmetric (controller.md §1).
     pub fn coriolis_matrix<T: Real>(q: &[T; DOF], qd: &[T; DOF]) -> [[T; DOF]; DOF] {
-        let (t1, t0) = q[1].sin_cos();
-        let (t3, t2) = q[3].sin_cos();
-        let t4 = t1 * qd[0];
-        let t5 = t0 * qd[0];
+        // Joint `joint2`: the transform from link `link2`'s parent
+        let (t0, t1) = q[1].sin_cos();
+        // Joint `joint4`: the transform from link `link4`'s parent
+        let (t2, t3) = q[3].sin_cos();
+        // Newton–Euler forward pass (controller.md §3), link `link2`: v, vr, ar and the body force
+        let t4 = t0 * qd[0];
+        let t5 = t1 * qd[0];
         let t6 = T::from_f64(0.5) * t5;
         let t7 = qd[0] + qd[1];
         let t8 = T::from_f64(6.0) * t5;
         let t9 = T::from_f64(2.4000000000000004) * t7;
         let t10 = t8 + t9;
+        // Newton–Euler forward pass (controller.md §3), link `link3`: v, vr, ar and the body force
         let t11 = T::from_f64(0.4) * t7;
         let t12 = t6 + t11;
         let t13 = T::from_f64(1.5) * t4;
-        let t14 = t2 * t4;
+        // Newton–Euler forward pass (controller.md §3), link `link4`: v, vr, ar and the body force
+        let t14 = t3 * t4;
         let t15 = T::from_f64(0.5) * t14;
-        let t16 = t3 * t12;
+        let t16 = t2 * t12;
         let t17 = t15 - t16;
-        let t18 = t3 * t4;
+        let t18 = t2 * t4;
         let t19 = T::from_f64(0.5) * t18;
-        let t20 = t2 * t12;
+        let t20 = t3 * t12;
         let t21 = t19 + t20;
         let t22 = T::from_f64(3.0) * t17;
+        // Column `joint1` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link2`: v, vr, ar and the body force
         let t23 = T::from_f64(1.2000000000000002) * t4;
+        // Column `joint1` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link3`: v, vr, ar and the body force
         let t24 = T::from_f64(-3.0) * t12;
+        // Column `joint1` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link4`: v, vr, ar and the body force
         let t25 = T::from_f64(-3.0) * t21;
-        let t26 = t2 * t21;
+        // Column `joint1` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint4`: its torque and the force on its parent
+        let t26 = t3 * t21;
         let t27 = T::from_f64(-3.0) * t26;
-        let t28 = t3 * t17;
+        let t28 = t2 * t17;
         let t29 = T::from_f64(3.0) * t28;
         let t30 = t27 + t29;
-        let t31 = t3 * t21;
+        let t31 = t2 * t21;
         let t32 = T::from_f64(3.0) * t31;
-        let t33 = t2 * t17;
+        let t33 = t3 * t17;
         let t34 = T::from_f64(3.0) * t33;
         let t35 = t32 + t34;
         let t36 = t24 + t30;
         let t37 = t13 + t35;
+        // Column `joint1` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint3`: its torque and the force on its parent
         let t38 = T::from_f64(0.4) * t37;
         let t39 = t23 + t38;
         let t40 = t36 - t10;
         let t41 = T::from_f64(7.5) * t4;
         let t42 = t35 + t41;
-        let t43 = t1 * t40;
-        let t44 = t0 * t42;
+        // Column `joint1` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint2`: its torque and the force on its parent
+        let t43 = t0 * t40;
+        let t44 = t1 * t42;
         let t45 = t43 + t44;
         let t46 = T::from_f64(0.5) * t45;
         let t47 = t39 + t46;
+        // Column `joint2` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link2`: v, vr, ar and the body force
         let t48 = t8 - t10;
+        // Column `joint2` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link3`: v, vr, ar and the body force
         let t49 = T::from_f64(1.5) * t5;
         let t50 = t24 + t49;
-        let t51 = t2 * t5;
+        // Column `joint2` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // forward pass (controller.md §3), link `link4`: v, vr, ar and the body force
+        let t51 = t3 * t5;
         let t52 = T::from_f64(0.5) * t51;
         let t53 = t19 + t52;
-        let t54 = t3 * t5;
+        let t54 = t2 * t5;
         let t55 = T::from_f64(0.5) * t54;
         let t56 = T::from_f64(-0.5) * t14;
         let t57 = t55 + t56;
@@ -180,20 +235,27 @@ mod generated {
         let t59 = T::from_f64(3.0) * t57;
         let t60 = t25 + t58;
         let t61 = t22 + t59;
-        let t62 = t2 * t60;
-        let t63 = t3 * t61;
+        // Column `joint2` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint4`: its torque and the force on its parent
+        let t62 = t3 * t60;
+        let t63 = t2 * t61;
         let t64 = t62 + t63;
-        let t65 = t3 * t60;
-        let t66 = t2 * t61;
+        let t65 = t2 * t60;
+        let t66 = t3 * t61;
         let t67 = t66 - t65;
         let t68 = t50 + t64;
+        // Column `joint2` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint3`: its torque and the force on its parent
         let t69 = T::from_f64(0.4) * t67;
         let t70 = t48 + t68;
-        let t71 = t1 * t70;
-        let t72 = t0 * t67;
+        // Column `joint2` of C(q, q̇), the pass at q̇r = e_j (controller.md §1), Newton–Euler
+        // backward pass, joint `joint2`: its torque and the force on its parent
+        let t71 = t0 * t70;
+        let t72 = t1 * t67;
         let t73 = t71 + t72;
         let t74 = T::from_f64(0.5) * t73;
         let t75 = t69 + t74;
+        // C(q, q̇).
         [
             [t47, t75, T::from_f64(0.0), T::from_f64(0.0)],
             [t39, t69, T::from_f64(0.0), T::from_f64(0.0)],
@@ -201,8 +263,9 @@ mod generated {
             [T::from_f64(0.0), T::from_f64(0.0), T::from_f64(0.0), T::from_f64(0.0)],
         ]
     }
-    /// G(q).
+    /// G(q), the gravity torques (controller.md §1).
     pub fn gravity<T: Real>(_q: &[T; DOF]) -> [T; DOF] {
+        // G(q).
         [T::from_f64(0.0), T::from_f64(0.0), T::from_f64(-58.86), T::from_f64(0.0)]
     }
     /// M(q) q̈r + C(q, q̇) q̇r + G(q), the Slotine–Li reference torque (controller.md §3).
@@ -212,11 +275,17 @@ mod generated {
         qd_r: &[T; DOF],
         qdd_r: &[T; DOF],
     ) -> [T; DOF] {
-        let (t1, t0) = q[1].sin_cos();
-        let (t3, t2) = q[3].sin_cos();
+        // Joint `joint2`: the transform from link `link2`'s parent
+        let (t0, t1) = q[1].sin_cos();
+        // Joint `joint4`: the transform from link `link4`'s parent
+        let (t2, t3) = q[3].sin_cos();
+        // Newton–Euler forward pass (controller.md §3), link `link1`: v, vr, ar and the body force
+        // From the URDF: 1.25055 is the rotational inertia of link `link1` about its frame's
+        // origin, iyy; the rotational inertia of link `link1` about its frame's origin, izz.
         let t4 = T::from_f64(1.25055) * qdd_r[0];
-        let t5 = t1 * qd[0];
-        let t6 = t0 * qd[0];
+        // Newton–Euler forward pass (controller.md §3), link `link2`: v, vr, ar and the body force
+        let t5 = t0 * qd[0];
+        let t6 = t1 * qd[0];
         let t7 = T::from_f64(0.5) * t6;
         let t8 = qd[0] + qd[1];
         let t9 = qd_r[0] + qd_r[1];
@@ -224,13 +293,16 @@ mod generated {
         let t11 = T::from_f64(0.5) * t10;
         let t12 = qd_r[1] * t5;
         let t13 = T::from_f64(-0.5) * t12;
-        let t14 = t1 * qdd_r[0];
+        let t14 = t0 * qdd_r[0];
         let t15 = T::from_f64(0.5) * t14;
-        let t16 = t0 * qdd_r[0];
+        let t16 = t1 * qdd_r[0];
         let t17 = T::from_f64(0.5) * t16;
         let t18 = qdd_r[0] + qdd_r[1];
         let t19 = t11 + t15;
         let t20 = t13 + t17;
+        // From the URDF: 1.4400000000000002 is the rotational inertia of link `link2` about its
+        // frame's origin, iyy; the rotational inertia of link `link2` about its frame's origin,
+        // izz.
         let t21 = T::from_f64(1.4400000000000002) * t18;
         let t22 = t5 * t9;
         let t23 = T::from_f64(0.5) * t22;
@@ -248,6 +320,7 @@ mod generated {
         let t35 = t27 - t33;
         let t36 = t28 + t34;
         let t37 = t29 + t36;
+        // Newton–Euler forward pass (controller.md §3), link `link3`: v, vr, ar and the body force
         let t38 = T::from_f64(0.4) * t8;
         let t39 = t7 + t38;
         let t40 = T::from_f64(0.4) * t18;
@@ -261,22 +334,23 @@ mod generated {
         let t48 = T::from_f64(1.5) * t22;
         let t49 = t45 + t47;
         let t50 = t46 + t48;
-        let t51 = t2 * t5;
+        // Newton–Euler forward pass (controller.md §3), link `link4`: v, vr, ar and the body force
+        let t51 = t3 * t5;
         let t52 = T::from_f64(0.5) * t51;
-        let t53 = t3 * t39;
+        let t53 = t2 * t39;
         let t54 = t52 - t53;
-        let t55 = t3 * t5;
+        let t55 = t2 * t5;
         let t56 = T::from_f64(0.5) * t55;
-        let t57 = t2 * t39;
+        let t57 = t3 * t39;
         let t58 = t56 + t57;
         let t59 = t9 - qd_r[3];
         let t60 = qd_r[3] * t58;
         let t61 = qd_r[3] * t54;
-        let t62 = t2 * t19;
-        let t63 = t3 * t41;
+        let t62 = t3 * t19;
+        let t63 = t2 * t41;
         let t64 = t62 - t63;
-        let t65 = t3 * t19;
-        let t66 = t2 * t41;
+        let t65 = t2 * t19;
+        let t66 = t3 * t41;
         let t67 = t65 + t66;
         let t68 = t18 - qdd_r[3];
         let t69 = t64 - t60;
@@ -290,59 +364,72 @@ mod generated {
         let t77 = T::from_f64(3.0) * t73;
         let t78 = t74 + t76;
         let t79 = t75 + t77;
+        // Newton–Euler backward pass, joint `joint4`: its torque and the force on its parent
         let t80 = T::from_f64(-0.06) * t68;
-        let t81 = t2 * t78;
-        let t82 = t3 * t79;
+        let t81 = t3 * t78;
+        let t82 = t2 * t79;
         let t83 = t81 + t82;
-        let t84 = t3 * t78;
-        let t85 = t2 * t79;
+        let t84 = t2 * t78;
+        let t85 = t3 * t79;
         let t86 = t85 - t84;
         let t87 = t43 + t71;
         let t88 = t49 + t83;
         let t89 = t50 + t86;
+        // Newton–Euler backward pass, joint `joint3`: its torque and the force on its parent
         let t90 = T::from_f64(-6.0) * t42;
         let t91 = T::from_f64(0.4) * t89;
         let t92 = t87 + t91;
         let t93 = t26 + t92;
         let t94 = t35 + t88;
         let t95 = t37 + t89;
-        let t96 = t1 * t94;
-        let t97 = t0 * t95;
+        // Newton–Euler backward pass, joint `joint2`: its torque and the force on its parent
+        let t96 = t0 * t94;
+        let t97 = t1 * t95;
         let t98 = t96 + t97;
         let t99 = T::from_f64(0.5) * t98;
         let t100 = t93 + t99;
         let t101 = t4 + t100;
+        // τ_ref.
         [t101, t93, t90, t80]
     }
-    /// q̈ = M(q)⁻¹(τ − C(q, q̇) q̇ − G(q)).
+    /// q̈ = M(q)⁻¹(τ − C(q, q̇) q̇ − G(q)), the forward dynamics (â of controller.md eq. (3) at τ − τ̂d).
     pub fn forward_dynamics<T: Real>(
         q: &[T; DOF],
         qd: &[T; DOF],
         tau: &[T; DOF],
     ) -> [T; DOF] {
         let tau_hat = [T::from_f64(0.0); DOF];
-        let (t1, t0) = q[1].sin_cos();
-        let (t3, t2) = q[3].sin_cos();
-        let t4 = T::from_f64(4.800000000000001) * t0;
-        let t5 = T::from_f64(2.4000000000000004) * t0;
-        let t6 = t1 * qd[0];
-        let t7 = t0 * qd[0];
+        // Joint `joint2`: the transform from link `link2`'s parent
+        let (t0, t1) = q[1].sin_cos();
+        // Joint `joint4`: the transform from link `link4`'s parent
+        let (t2, t3) = q[3].sin_cos();
+        // M(q) by the composite-rigid-body algorithm, the composite inertia of link `link2` in its
+        // parent's frame
+        let t4 = T::from_f64(4.800000000000001) * t1;
+        let t5 = T::from_f64(2.4000000000000004) * t1;
+        // Newton–Euler forward pass (controller.md §3), link `link2`: v, vr, ar and the body force
+        let t6 = t0 * qd[0];
+        let t7 = t1 * qd[0];
         let t8 = T::from_f64(0.5) * t7;
         let t9 = qd[0] + qd[1];
         let t10 = T::from_f64(6.0) * t7;
         let t11 = T::from_f64(2.4000000000000004) * t9;
         let t12 = t10 + t11;
+        // Newton–Euler forward pass (controller.md §3), link `link3`: v, vr, ar and the body force
         let t13 = T::from_f64(0.4) * t9;
         let t14 = t8 + t13;
-        let t15 = t2 * t6;
+        // Newton–Euler forward pass (controller.md §3), link `link4`: v, vr, ar and the body force
+        let t15 = t3 * t6;
         let t16 = T::from_f64(0.5) * t15;
-        let t17 = t3 * t14;
+        let t17 = t2 * t14;
         let t18 = t16 - t17;
-        let t19 = t3 * t6;
+        let t19 = t2 * t6;
         let t20 = T::from_f64(0.5) * t19;
-        let t21 = t2 * t14;
+        let t21 = t3 * t14;
         let t22 = t20 + t21;
         let t23 = t9 - qd[3];
+        // C q̇ + G, the pass at q̇r = q̇, Newton–Euler forward pass (controller.md §3), link
+        // `link2`: v, vr, ar and the body force
         let t24 = qd[1] * t7;
         let t25 = qd[1] * t6;
         let t26 = T::from_f64(-0.5) * t25;
@@ -356,6 +443,8 @@ mod generated {
         let t34 = T::from_f64(6.0) * t27;
         let t35 = t31 - t33;
         let t36 = t32 + t34;
+        // C q̇ + G, the pass at q̇r = q̇, Newton–Euler forward pass (controller.md §3), link
+        // `link3`: v, vr, ar and the body force
         let t37 = t9 * t14;
         let t38 = T::from_f64(1.5) * t24;
         let t39 = T::from_f64(-1.5) * t25;
@@ -363,16 +452,18 @@ mod generated {
         let t41 = T::from_f64(1.5) * t27;
         let t42 = t38 + t40;
         let t43 = t39 + t41;
+        // C q̇ + G, the pass at q̇r = q̇, Newton–Euler forward pass (controller.md §3), link
+        // `link4`: v, vr, ar and the body force
         let t44 = qd[3] * t22;
         let t45 = qd[3] * t18;
-        let t46 = t2 * t24;
+        let t46 = t3 * t24;
         let t47 = T::from_f64(0.5) * t46;
-        let t48 = t3 * t25;
+        let t48 = t2 * t25;
         let t49 = T::from_f64(0.5) * t48;
         let t50 = t47 + t49;
-        let t51 = t3 * t24;
+        let t51 = t2 * t24;
         let t52 = T::from_f64(0.5) * t51;
-        let t53 = t2 * t25;
+        let t53 = t3 * t25;
         let t54 = T::from_f64(-0.5) * t53;
         let t55 = t52 + t54;
         let t56 = t50 - t44;
@@ -385,27 +476,35 @@ mod generated {
         let t63 = T::from_f64(3.0) * t59;
         let t64 = t60 + t62;
         let t65 = t61 + t63;
-        let t66 = t2 * t64;
-        let t67 = t3 * t65;
+        // C q̇ + G, the pass at q̇r = q̇, Newton–Euler backward pass, joint `joint4`: its torque
+        // and the force on its parent
+        let t66 = t3 * t64;
+        let t67 = t2 * t65;
         let t68 = t66 + t67;
-        let t69 = t3 * t64;
-        let t70 = t2 * t65;
+        let t69 = t2 * t64;
+        let t70 = t3 * t65;
         let t71 = t70 - t69;
         let t72 = t42 + t68;
         let t73 = t43 + t71;
+        // C q̇ + G, the pass at q̇r = q̇, Newton–Euler backward pass, joint `joint3`: its torque
+        // and the force on its parent
         let t74 = T::from_f64(0.4) * t73;
         let t75 = t30 + t74;
         let t76 = t35 + t72;
         let t77 = t36 + t73;
-        let t78 = t1 * t76;
-        let t79 = t0 * t77;
+        // C q̇ + G, the pass at q̇r = q̇, Newton–Euler backward pass, joint `joint2`: its torque
+        // and the force on its parent
+        let t78 = t0 * t76;
+        let t79 = t1 * t77;
         let t80 = t78 + t79;
         let t81 = T::from_f64(0.5) * t80;
         let t82 = t75 + t81;
+        // â = M⁻¹(τ − τ̂d − C q̇ − G) (controller.md eq. (3))
         let t83 = tau[0] - tau_hat[0];
         let t84 = tau[1] - tau_hat[1];
         let t85 = tau[2] - tau_hat[2];
         let t86 = tau[3] - tau_hat[3];
+        // â = M⁻¹(τ − τ̂d − C q̇ − G) (controller.md eq. (3)), LᵀDL of M
         let t87 = t83 - t82;
         let t88 = t84 - t75;
         let t89 = T::from_f64(58.86) + t85;
@@ -429,15 +528,21 @@ mod generated {
         let t107 = t102 + t106;
         let t108 = t101 + t104;
         let t109 = t107 + t108;
+        // q̈.
         [t101, t107, t103, t109]
     }
     /// p = M(q) q̇, the generalised momentum (controller.md §6c).
     pub fn momentum<T: Real>(q: &[T; DOF], qd: &[T; DOF]) -> [T; DOF] {
+        // Joint `joint2`: the transform from link `link2`'s parent
         let t0 = q[1].cos();
+        // M(q) by the composite-rigid-body algorithm, the composite inertia of link `link2` in its
+        // parent's frame
         let t1 = T::from_f64(4.800000000000001) * t0;
         let t2 = T::from_f64(2.4000000000000004) * t0;
         let t3 = T::from_f64(8.26055) + t1;
+        // M(q) by the composite-rigid-body algorithm, the column of joint `joint2`
         let t4 = T::from_f64(2.5100000000000007) + t2;
+        // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)) from M, p = M q̇
         let t5 = qd[0] * t3;
         let t6 = qd[1] * t4;
         let t7 = t5 + t6;
@@ -453,17 +558,25 @@ mod generated {
         let t17 = t15 + t16;
         let t18 = T::from_f64(0.06) * qd[3];
         let t19 = t17 + t18;
+        // p.
         [t9, t13, t14, t19]
     }
     /// Cᵀ(q, q̇) q̇ = ∂T/∂q (T = ½ q̇ᵀ M q̇), of the momentum rate ṗ = τ + Cᵀq̇ − G − τd (controller.md eq. (7)).
     pub fn coriolis_transpose<T: Real>(q: &[T; DOF], qd: &[T; DOF]) -> [T; DOF] {
+        // Joint `joint2`: the transform from link `link2`'s parent
         let t0 = q[1].sin();
+        // Newton–Euler forward pass (controller.md §3), link `link2`: v, vr, ar and the body force
         let t1 = t0 * qd[0];
+        // C q̇ + G, the pass at q̇r = q̇, Newton–Euler forward pass (controller.md §3), link
+        // `link2`: v, vr, ar and the body force
         let t2 = qd[1] * t1;
+        // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)) from M, T = ½ q̇ᵀ M q̇ and Cᵀq̇ =
+        // ∂T/∂q
         let t3 = qd[0] * t1;
         let t4 = T::from_f64(-2.4000000000000004) * t3;
         let t5 = T::from_f64(-2.4000000000000004) * t2;
         let t6 = t4 + t5;
+        // Cᵀq̇.
         [T::from_f64(0.0), t6, T::from_f64(0.0), T::from_f64(0.0)]
     }
     /// The reference trajectory at one instant: q_d, q̇_d, q̈_d.
@@ -605,6 +718,8 @@ mod generated {
                 return self.fault();
             }
             let g = &self.gains;
+            // 1. The errors z1, z2 and the reference signals q̇r, q̈r (controller.md §2), Λ =
+            // diag(λ).
             let z1 = zip_with(q, &reference.q, |a, b| a - b);
             let velocity_error = zip_with(qd, &reference.qd, |a, b| a - b);
             let lambda_z1 = scale(&g.lambda, &z1);
@@ -615,17 +730,32 @@ mod generated {
                 &scale(&g.lambda, &velocity_error),
                 |a, b| a - b,
             );
+            // 2. The acceleration the law (2m) asks for: q̈r − k1 z2 (controller.md §6c).
             let k1 = g.k1;
             let acceleration = zip_with(&qdd_r, &z2, |a, z| a - k1 * z);
-            let (t1, t0) = q[1].sin_cos();
-            let (t3, t2) = q[3].sin_cos();
-            let t4 = T::from_f64(4.800000000000001) * t0;
-            let t5 = T::from_f64(2.4000000000000004) * t0;
+            // 3. One pass of the closed forms, sharing their subexpressions: τ_ref = M(q̈r − k1 z2)
+            // + C q̇r + G (the Slotine–Li pass of controller.md §3 at that acceleration, law (2m)),
+            // p = M q̇ (§6c), Cᵀq̇ (eq. (7)) and G.
+            // Joint `joint2`: the transform from link `link2`'s parent
+            let (t0, t1) = q[1].sin_cos();
+            // Joint `joint4`: the transform from link `link4`'s parent
+            let (t2, t3) = q[3].sin_cos();
+            // M(q) by the composite-rigid-body algorithm, the composite inertia of link `link2` in
+            // its parent's frame
+            let t4 = T::from_f64(4.800000000000001) * t1;
+            let t5 = T::from_f64(2.4000000000000004) * t1;
             let t6 = T::from_f64(8.26055) + t4;
+            // M(q) by the composite-rigid-body algorithm, the column of joint `joint2`
             let t7 = T::from_f64(2.5100000000000007) + t5;
+            // Newton–Euler forward pass (controller.md §3), link `link1`: v, vr, ar and the body
+            // force
+            // From the URDF: 1.25055 is the rotational inertia of link `link1` about its frame's
+            // origin, iyy; the rotational inertia of link `link1` about its frame's origin, izz.
             let t8 = T::from_f64(1.25055) * acceleration[0];
-            let t9 = t1 * qd[0];
-            let t10 = t0 * qd[0];
+            // Newton–Euler forward pass (controller.md §3), link `link2`: v, vr, ar and the body
+            // force
+            let t9 = t0 * qd[0];
+            let t10 = t1 * qd[0];
             let t11 = T::from_f64(0.5) * t10;
             let t12 = qd[0] + qd[1];
             let t13 = qd_r[0] + qd_r[1];
@@ -633,13 +763,16 @@ mod generated {
             let t15 = T::from_f64(0.5) * t14;
             let t16 = qd_r[1] * t9;
             let t17 = T::from_f64(-0.5) * t16;
-            let t18 = t1 * acceleration[0];
+            let t18 = t0 * acceleration[0];
             let t19 = T::from_f64(0.5) * t18;
-            let t20 = t0 * acceleration[0];
+            let t20 = t1 * acceleration[0];
             let t21 = T::from_f64(0.5) * t20;
             let t22 = acceleration[0] + acceleration[1];
             let t23 = t15 + t19;
             let t24 = t17 + t21;
+            // From the URDF: 1.4400000000000002 is the rotational inertia of link `link2` about its
+            // frame's origin, iyy; the rotational inertia of link `link2` about its frame's origin,
+            // izz.
             let t25 = T::from_f64(1.4400000000000002) * t22;
             let t26 = t9 * t13;
             let t27 = T::from_f64(0.5) * t26;
@@ -657,6 +790,8 @@ mod generated {
             let t39 = t31 - t37;
             let t40 = t32 + t38;
             let t41 = t33 + t40;
+            // Newton–Euler forward pass (controller.md §3), link `link3`: v, vr, ar and the body
+            // force
             let t42 = T::from_f64(0.4) * t12;
             let t43 = t11 + t42;
             let t44 = T::from_f64(0.4) * t22;
@@ -670,22 +805,24 @@ mod generated {
             let t52 = T::from_f64(1.5) * t26;
             let t53 = t49 + t51;
             let t54 = t50 + t52;
-            let t55 = t2 * t9;
+            // Newton–Euler forward pass (controller.md §3), link `link4`: v, vr, ar and the body
+            // force
+            let t55 = t3 * t9;
             let t56 = T::from_f64(0.5) * t55;
-            let t57 = t3 * t43;
+            let t57 = t2 * t43;
             let t58 = t56 - t57;
-            let t59 = t3 * t9;
+            let t59 = t2 * t9;
             let t60 = T::from_f64(0.5) * t59;
-            let t61 = t2 * t43;
+            let t61 = t3 * t43;
             let t62 = t60 + t61;
             let t63 = t13 - qd_r[3];
             let t64 = qd_r[3] * t62;
             let t65 = qd_r[3] * t58;
-            let t66 = t2 * t23;
-            let t67 = t3 * t45;
+            let t66 = t3 * t23;
+            let t67 = t2 * t45;
             let t68 = t66 - t67;
-            let t69 = t3 * t23;
-            let t70 = t2 * t45;
+            let t69 = t2 * t23;
+            let t70 = t3 * t45;
             let t71 = t69 + t70;
             let t72 = t22 - acceleration[3];
             let t73 = t68 - t64;
@@ -699,29 +836,35 @@ mod generated {
             let t81 = T::from_f64(3.0) * t77;
             let t82 = t78 + t80;
             let t83 = t79 + t81;
+            // Newton–Euler backward pass, joint `joint4`: its torque and the force on its parent
             let t84 = T::from_f64(-0.06) * t72;
-            let t85 = t2 * t82;
-            let t86 = t3 * t83;
+            let t85 = t3 * t82;
+            let t86 = t2 * t83;
             let t87 = t85 + t86;
-            let t88 = t3 * t82;
-            let t89 = t2 * t83;
+            let t88 = t2 * t82;
+            let t89 = t3 * t83;
             let t90 = t89 - t88;
             let t91 = t47 + t75;
             let t92 = t53 + t87;
             let t93 = t54 + t90;
+            // Newton–Euler backward pass, joint `joint3`: its torque and the force on its parent
             let t94 = T::from_f64(-6.0) * t46;
             let t95 = T::from_f64(0.4) * t93;
             let t96 = t91 + t95;
             let t97 = t30 + t96;
             let t98 = t39 + t92;
             let t99 = t41 + t93;
-            let t100 = t1 * t98;
-            let t101 = t0 * t99;
+            // Newton–Euler backward pass, joint `joint2`: its torque and the force on its parent
+            let t100 = t0 * t98;
+            let t101 = t1 * t99;
             let t102 = t100 + t101;
             let t103 = T::from_f64(0.5) * t102;
             let t104 = t97 + t103;
             let t105 = t8 + t104;
+            // C q̇ + G, the pass at q̇r = q̇, Newton–Euler forward pass (controller.md §3), link
+            // `link2`: v, vr, ar and the body force
             let t106 = qd[1] * t9;
+            // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)) from M, p = M q̇
             let t107 = qd[0] * t6;
             let t108 = qd[1] * t7;
             let t109 = t107 + t108;
@@ -737,10 +880,13 @@ mod generated {
             let t119 = t117 + t118;
             let t120 = T::from_f64(0.06) * qd[3];
             let t121 = t119 + t120;
+            // The momentum p and Cᵀq̇ (controller.md §6c, eq. (7)) from M, T = ½ q̇ᵀ M q̇ and Cᵀq̇
+            // = ∂T/∂q
             let t122 = qd[0] * t9;
             let t123 = T::from_f64(-2.4000000000000004) * t122;
             let t124 = T::from_f64(-2.4000000000000004) * t106;
             let t125 = t123 + t124;
+            // τ_ref, p, Cᵀq̇ and G.
             let tau_ref: [T; DOF] = [t105, t97, t94, t84];
             let p: [T; DOF] = [t111, t115, t116, t121];
             let coriolis_t: [T; DOF] = [
@@ -755,6 +901,8 @@ mod generated {
                 T::from_f64(-58.86),
                 T::from_f64(0.0),
             ];
+            // 4. The estimates of (4m): τ̂d = ζ − A p, η̂ = χ − B p, with A p and B p formed once;
+            // the start ζ = A p, χ = B p makes them exactly zero.
             let a_p = scale(&g.a, &p);
             let b_p = scale(&g.b, &p);
             let (zeta, chi) = if self.started {
@@ -764,18 +912,22 @@ mod generated {
             };
             let tau_hat = zip_with(&zeta, &a_p, |z, x| z - x);
             let eta_hat = zip_with(&chi, &b_p, |c, x| c - x);
+            // 5. The law (2m), τ = τ_ref + τ̂d, then the saturation to the effort limits.
             let commanded = zip_with(&tau_ref, &tau_hat, |a, b| a + b);
             let tau = zip_with(
                 &commanded,
                 &g.effort,
                 |t, e| { if t > e { e } else if t < -e { -e } else { t } },
             );
+            // 6. The momentum rate r = τ + Cᵀq̇ − G − τ̂d of eq. (7) for the torque actually
+            // applied, and one forward-Euler period of the observer (4m) (controller.md §7).
             let bias = zip_with(&coriolis_t, &gravity_q, |c, gr| c - gr);
             let unforced = zip_with(&bias, &tau_hat, |b, d| b - d);
             let rate = zip_with(&unforced, &tau, |u, t| u + t);
             let coupling = self.coupling;
             let drift = zip_with(&eta_hat, &z2, |e, z| e - z * coupling);
             let (next_zeta, next_chi) = self.advance(&zeta, &chi, &drift, &rate);
+            // r needs no check of its own: χ⁺ = χ + h B r is finite only where r is.
             if !(finite(&commanded) && finite(&next_zeta) && finite(&next_chi)) {
                 return self.fault();
             }
