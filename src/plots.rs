@@ -220,6 +220,9 @@ fn figures(
 }
 
 /// The y range of a panel: its data with 5 % room, at most [`DECADES`] for a log plot.
+/// The largest |y| a plot's range reaches.
+const PLOTTABLE: f64 = 1e12;
+
 fn y_range(panel: &Panel, log: bool) -> (f64, f64) {
     let values = panel
         .lines
@@ -231,8 +234,19 @@ fn y_range(panel: &Panel, log: bool) -> (f64, f64) {
     if !(lo.is_finite() && hi.is_finite()) {
         return (-1.0, 1.0);
     }
+    // A run that diverged (a reference far outside R, say) is drawn at the edge of a range
+    // plotters can still map to pixels: its tick arithmetic overflows near f64::MAX.
+    let (lo, hi) = (
+        lo.clamp(-PLOTTABLE, PLOTTABLE),
+        hi.clamp(-PLOTTABLE, PLOTTABLE),
+    );
     let lo = if log { lo.max(hi - DECADES) } else { lo };
-    let pad = ((hi - lo) * 0.05).max(if log { 0.1 } else { 1e-9 });
+    // At least a few units in the last place of the values, or the range is empty in f64 (a
+    // constant line far from zero) and plotters' tick arithmetic overflows.
+    let floor = if log { 0.1 } else { 1e-9 };
+    let pad = ((hi - lo) * 0.05)
+        .max(floor)
+        .max(hi.abs().max(lo.abs()) * 1e-12);
     (lo - pad, hi + pad)
 }
 
@@ -316,10 +330,13 @@ pub fn draw_all(
     settle: f64,
 ) -> Result<(), CliError> {
     register_font();
+    // At least the settling time, whose line every panel draws: a run that diverged stops
+    // early, and a point far outside the x range overflows plotters' pixel arithmetic.
     let duration = outcomes
         .iter()
         .filter_map(|o| o.run.samples.last().map(|s| s.t))
         .fold(0.0, f64::max)
+        .max(settle)
         .max(f64::MIN_POSITIVE);
     for (name, figure) in figures(outcomes, robot, units, settle) {
         let height = PANEL_HEIGHT * figure.panels.len() as u32 + 50;

@@ -26,7 +26,7 @@ pub fn read_states(path: &Path, dof: usize) -> Result<Vec<State>, CliError> {
     let file = path.display();
     let text = std::fs::read_to_string(path)
         .map_err(|e| CliError::new(format!("{file}: cannot read the states file ({e})")))?;
-    let parsed: StatesFile = serde_json::from_str(&text)
+    let parsed: StatesFile = dob_design::design::json::from_str(&text)
         .map_err(|e| CliError::new(format!("{file}: not a valid states file ({e})")))?;
     for (k, state) in parsed.states.iter().enumerate() {
         let vectors = [

@@ -6,7 +6,7 @@
 
 use dob_codegen::{generate, CrateSpec};
 use dob_design::controller::{
-    Controller, ControllerError, EffortLimits, NumericDynamics, Observer, Reference, Structure,
+    Controller, ControllerError, EffortLimits, NumericDynamics, Observer, Reference,
 };
 use dob_design::design::DesignRecord;
 use dob_design::robot::{load_file, Robot, Selection};
@@ -130,11 +130,6 @@ emitted!(Scara32, dob_scara, f32);
 emitted!(Arm64, dob_arm_7dof, f64);
 emitted!(Arm32, dob_arm_7dof, f32);
 
-/// The structure a design record names.
-fn structure(record: &DesignRecord) -> Structure {
-    Structure::from_name(&record.structure).expect("a known structure")
-}
-
 /// The reference controller drives the loop; the emitted controllers are given the same
 /// measurements and references, and the largest differences of their torques are kept.
 struct Tee<A, B> {
@@ -179,7 +174,7 @@ fn compare<A: Emitted, B: Emitted>(dir: &str, steps: usize) -> (f64, f64) {
     let gravity = Vector3::from(record.gravity);
     let gains = record
         .gains
-        .gains(n, structure(&record))
+        .gains(n, record.structure)
         .expect("valid gains");
     let h = 1.0 / record.rate_hz;
     let effort = EffortLimits::new(robot.joints.iter().map(|j| j.limits.effort).collect())

@@ -29,16 +29,13 @@ pub enum GenerateError {
     Template(#[from] tera::Error),
     #[error("cannot encode the design record ({0})")]
     Json(#[from] serde_json::Error),
-    #[error("the record's structure '{0}' is none of 'momentum', 'weighted', 'paper'")]
-    UnknownStructure(String),
     #[error("the record's gains are not in the shape of its {0} structure")]
     Shape(dob_design::controller::Structure),
 }
 
 /// The files of the crate, by relative path.
 pub fn generate(spec: &CrateSpec) -> Result<BTreeMap<String, String>, GenerateError> {
-    let structure = Structure::from_name(&spec.record.structure)
-        .ok_or_else(|| GenerateError::UnknownStructure(spec.record.structure.clone()))?;
+    let structure = spec.record.structure;
     let forms = code::Forms::new(spec, structure);
     let mut files = BTreeMap::new();
     let library = match (structure, &spec.record.gains) {

@@ -64,7 +64,7 @@ pub fn readme(spec: &CrateSpec, forms: &Forms) -> Result<String, tera::Error> {
     c.insert("urdf", &spec.urdf_name);
     c.insert("sha", &r.robot.sha256);
     c.insert("structure", &r.structure);
-    let momentum = r.structure == dob_design::controller::Structure::Momentum.name();
+    let momentum = r.structure == dob_design::controller::Structure::Momentum;
     let law = if momentum {
         "the control law (2m) of dob's\ncontroller.md §6c with the generalised-momentum \
          disturbance observer (4m), driven by the\nmomentum rate (7) and sampled as in §7 \
@@ -97,10 +97,10 @@ pub fn readme(spec: &CrateSpec, forms: &Forms) -> Result<String, tera::Error> {
         .map(|k| ConditionRow {
             statement: k.statement.clone(),
             value: num(k.value),
-            relation: k.relation.clone(),
+            relation: k.relation.to_string(),
             threshold: num(k.threshold),
             margin: format!("{:.3}", k.margin),
-            evidence: k.evidence.clone(),
+            evidence: k.evidence.to_string(),
             result: if k.holds { "PASS" } else { "FAIL" },
         })
         .collect();

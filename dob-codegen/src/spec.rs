@@ -57,7 +57,7 @@ impl CrateSpec {
 /// The crate documentation at the top of `src/lib.rs`.
 pub fn crate_doc(spec: &CrateSpec) -> String {
     let r = &spec.record;
-    let discretisation = if r.structure == Structure::Momentum.name() {
+    let discretisation = if r.structure == Structure::Momentum {
         MOMENTUM_DISCRETISATION
     } else {
         OBSERVER_DISCRETISATION

@@ -16,7 +16,7 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use dob_design::controller::{
-    Controller, Dynamics, EffortLimits, NumericDynamics, Observer, Reference, Structure,
+    Controller, Dynamics, EffortLimits, NumericDynamics, Observer, Reference,
 };
 use dob_design::design::DesignRecord;
 use dob_design::dynamics::symbols::StateInputs;
@@ -166,10 +166,9 @@ fn reference_controller<D: Dynamics>(
     robot: &Robot,
     dynamics: D,
 ) -> Controller<D> {
-    let structure = Structure::from_name(&record.structure).expect("a known structure");
     let gains = record
         .gains
-        .gains(robot.dof(), structure)
+        .gains(robot.dof(), record.structure)
         .expect("valid gains");
     let effort = EffortLimits::new(robot.joints.iter().map(|j| j.limits.effort).collect())
         .expect("valid limits");

@@ -392,3 +392,26 @@ fn bad_inputs_are_errors() {
     assert_eq!(map(&m, &c, -H), Err(LinearisedError::Period { period: -H }));
     assert_eq!(map(&m, &c, H), Ok(()));
 }
+
+/// A matrix near f64::MAX or near underflow has the radius of its unit-scale twin times the
+/// scale (ρ(2ᵏA) = 2ᵏρ(A)), instead of sending nalgebra's balancing into an endless loop: the
+/// one-step map of gains such as k1 = 1e300 is such a matrix.
+#[test]
+fn spectral_radius_of_matrices_far_from_unit_scale() {
+    let triangular =
+        DMatrix::from_row_slice(3, 3, &[0.5, 4.0, -3.0, 0.0, -0.9, 2.0, 0.0, 0.0, 0.3]);
+    for exponent in [-700, 700, 1000] {
+        let scale = 2f64.powi(exponent);
+        let radius = spectral_radius(&(&triangular * scale)).expect("radius");
+        assert!(
+            (radius / scale - 0.9).abs() < 1e-14,
+            "2^{exponent}: {radius:e}"
+        );
+    }
+    let huge = DMatrix::from_row_slice(2, 2, &[1e300, 1e300, -1e300, 1e300]);
+    let radius = spectral_radius(&huge).expect("radius");
+    assert!(
+        (radius / (1e300 * 2f64.sqrt()) - 1.0).abs() < 1e-14,
+        "{radius:e}"
+    );
+}

@@ -30,20 +30,22 @@
 //! B = 15625.0
 //! ```
 
-use super::design::{failed, load};
+use super::design::{failed, load, read_record};
 use crate::args::{CertifyArgs, CertifyFormat};
 use crate::error::CliError;
 use crate::output::emit;
 use crate::parse::{budget, check_rate, parse_gravity, region_settings};
 use crate::progress::Display;
 use crate::Outcome;
-use dob_design::controller::{
-    GainValues, Gains, MomentumGains, MomentumValues, ObserverGains, Structure,
+use dob_design::controller::{Gains, GainsError, Structure};
+use dob_design::design::record::{
+    sha256_hex, CertificateRecord, DesignRecord, GainsRecord, MomentumGainsRecord,
+    ObserverGainsRecord,
 };
-use dob_design::design::record::{sha256_hex, CertificateRecord, DesignRecord};
 use dob_design::design::Analysis;
 use dob_design::region::{Region, RegionSettings, SpeedLimits};
-use nalgebra::DMatrix;
+use dob_design::robot::Robot;
+use nalgebra::Vector3;
 use serde::Deserialize;
 use std::fmt::Write;
 use std::path::Path;
@@ -61,26 +63,22 @@ pub fn run(args: &CertifyArgs) -> Result<Outcome, CliError> {
             );
         }
     }
-    let rate = check_rate(args.region.rate.unwrap_or(file.rate_hz))?;
+    let rate = match args.region.rate {
+        Some(rate) => check_rate(rate)?,
+        None => file_rate(&args.gains, file.rate_hz)?,
+    };
     let settings = region_settings(&args.region, file.region.clone())?;
-    let region = Region::new(&robot, &settings)
-        .map_err(|e| CliError::new(format!("{}: {e}", args.urdf.display())))?;
     let gravity = parse_gravity(&args.region.gravity)?;
     let budget = budget(args.region.budget)?;
-    let display = Display::new();
-    let analysis = Analysis::new(
+    let record = certificate(
         &robot,
-        region,
+        &args.urdf,
+        &file.gains,
+        rate,
+        &settings,
         &gravity,
-        file.gains.structure(),
         budget,
-        24,
-        &|p| display.show(p),
-    );
-    display.show(dob_design::design::Progress::Step("certificate"));
-    let certificate = analysis.certify(&robot, &file.gains, rate, budget);
-    display.finish();
-    let record = CertificateRecord::new(&certificate, &analysis.region, settings.position_margin);
+    )?;
     let text = match args.format {
         CertifyFormat::Json => {
             let mut t = serde_json::to_string_pretty(&record)
@@ -96,6 +94,40 @@ pub fn run(args: &CertifyArgs) -> Result<Outcome, CliError> {
     } else {
         Ok(Outcome::Failed(failed(&args.gains, &record)))
     }
+}
+
+/// The certificate of `gains` on the region of `settings` of `robot` (loaded from `urdf`), with
+/// a progress display: everything recomputed from the gains alone. This is the one check of
+/// gains that `dob certify` prints and that `dob generate` makes before a crate claims it.
+pub fn certificate(
+    robot: &Robot,
+    urdf: &Path,
+    gains: &Gains,
+    rate: f64,
+    settings: &RegionSettings,
+    gravity: &Vector3<f64>,
+    budget: usize,
+) -> Result<CertificateRecord, CliError> {
+    let region = Region::new(robot, settings)
+        .map_err(|e| CliError::new(format!("{}: {e}", urdf.display())))?;
+    let display = Display::new();
+    let analysis = Analysis::new(
+        robot,
+        region,
+        gravity,
+        gains.structure(),
+        budget,
+        24,
+        &|p| display.show(p),
+    );
+    display.show(dob_design::design::Progress::Step("certificate"));
+    let certificate = analysis.certify(robot, gains, rate, budget);
+    display.finish();
+    Ok(CertificateRecord::new(
+        &certificate,
+        &analysis.region,
+        settings.position_margin,
+    ))
 }
 
 /// The conditions as a table, then r0 and the coverage in words.
@@ -214,125 +246,174 @@ fn absent<T>(
     }
 }
 
-/// The gains of a TOML file for a robot with `n` joints, in the shape of its structure.
-fn toml_gains(path: &Path, t: GainsToml, n: usize) -> Result<Gains, CliError> {
-    let invalid = |e: dob_design::controller::GainsError| {
-        CliError::new(format!("{}: the gains are invalid: {e}", path.display()))
-    };
+/// The gains of a TOML file in the record's shape (each matrix as n×n row lists), and its
+/// structure: a record's gains and a file's are then validated by the one
+/// [`GainsRecord::gains`].
+fn toml_gains(path: &Path, t: GainsToml, n: usize) -> Result<(GainsRecord, Structure), CliError> {
     let structure = structure(path, &t.structure)?;
-    match structure {
+    let as_rows = |key: &str, m: MatrixText| rows(path, key, m, n);
+    let record = match structure {
         Structure::Momentum => {
             absent(path, "K1", structure, &t.K1)?;
             absent(path, "L", structure, &t.L)?;
             absent(path, "K2", structure, &t.K2)?;
-            let a = required(path, "A", structure, t.A)?;
-            let b = required(path, "B", structure, t.B)?;
-            Ok(Gains::Momentum(
-                MomentumGains::new(MomentumValues {
-                    lambda: matrix(path, "Lambda", t.Lambda, n)?,
-                    k1: required(path, "k1", structure, t.k1)?,
-                    a: matrix(path, "A", a, n)?,
-                    b: matrix(path, "B", b, n)?,
-                    gamma: t.gamma,
-                    alpha: t.alpha,
-                    epsilon: t.epsilon,
-                })
-                .map_err(invalid)?,
-            ))
+            GainsRecord::Momentum(MomentumGainsRecord {
+                Lambda: as_rows("Lambda", t.Lambda)?,
+                k1: required(path, "k1", structure, t.k1)?,
+                A: as_rows("A", required(path, "A", structure, t.A)?)?,
+                B: as_rows("B", required(path, "B", structure, t.B)?)?,
+                gamma: t.gamma,
+                alpha: t.alpha,
+                epsilon: t.epsilon,
+            })
         }
         Structure::Paper | Structure::Weighted => {
             absent(path, "k1", structure, &t.k1)?;
             absent(path, "A", structure, &t.A)?;
             absent(path, "B", structure, &t.B)?;
-            let k1 = required(path, "K1", structure, t.K1)?;
-            let l = required(path, "L", structure, t.L)?;
-            let k2 = required(path, "K2", structure, t.K2)?;
-            Ok(Gains::Observer(
-                ObserverGains::new(GainValues {
-                    lambda: matrix(path, "Lambda", t.Lambda, n)?,
-                    k1: matrix(path, "K1", k1, n)?,
-                    l: matrix(path, "L", l, n)?,
-                    k2: matrix(path, "K2", k2, n)?,
-                    gamma: t.gamma,
-                    alpha: t.alpha,
-                    epsilon: t.epsilon,
-                    structure,
-                })
-                .map_err(invalid)?,
-            ))
+            GainsRecord::Observer(ObserverGainsRecord {
+                Lambda: as_rows("Lambda", t.Lambda)?,
+                K1: as_rows("K1", required(path, "K1", structure, t.K1)?)?,
+                L: as_rows("L", required(path, "L", structure, t.L)?)?,
+                K2: as_rows("K2", required(path, "K2", structure, t.K2)?)?,
+                gamma: t.gamma,
+                alpha: t.alpha,
+                epsilon: t.epsilon,
+            })
         }
+    };
+    Ok((record, structure))
+}
+
+/// A matrix of the TOML format as n×n row lists (a number: that times the identity; a list of
+/// n numbers: the diagonal; rows as they are, checked by [`GainsRecord::gains`]).
+fn rows(file: &Path, key: &str, m: MatrixText, n: usize) -> Result<Vec<Vec<f64>>, CliError> {
+    let diagonal = |d: &[f64]| {
+        (0..n)
+            .map(|i| (0..n).map(|j| if i == j { d[i] } else { 0.0 }).collect())
+            .collect()
+    };
+    match m {
+        MatrixText::Scalar(x) => Ok(diagonal(&vec![x; n])),
+        MatrixText::Diagonal(d) if d.len() == n => Ok(diagonal(&d)),
+        MatrixText::Diagonal(d) => Err(CliError::new(format!(
+            "{}: key '{key}': {} diagonal entries for a {n}-joint robot",
+            file.display(),
+            d.len()
+        ))),
+        MatrixText::Rows(r) => Ok(r),
     }
 }
 
-fn matrix(file: &Path, key: &str, m: MatrixText, n: usize) -> Result<DMatrix<f64>, CliError> {
-    let bad = |what: String| {
-        CliError::new(format!(
-            "{}: key '{key}': {what} for a {n}-joint robot",
-            file.display()
-        ))
+/// The validated gains of `record` (a record's `gains` or a file's, `prefix` the keys' path
+/// in it) for a robot with `n` joints, or the sentence naming the file and the key at fault.
+pub fn validated(
+    file: &Path,
+    prefix: &str,
+    record: &GainsRecord,
+    structure: Structure,
+    n: usize,
+) -> Result<Gains, CliError> {
+    record.gains(n, structure).map_err(|e| {
+        let file = file.display();
+        match (&e, e.key()) {
+            (GainsError::Rows { .. }, Some(key)) => CliError::new(format!(
+                "{file}: key '{prefix}{key}': {e} for a {n}-joint robot"
+            )),
+            (_, Some(key)) => CliError::new(format!(
+                "{file}: the gains are invalid: {e} (key '{prefix}{key}')"
+            )),
+            (_, None) => CliError::new(format!("{file}: the gains are invalid: {e}")),
+        }
+    })
+}
+
+/// A TOML error as one sentence: the file, the line and key at fault, and what is wrong.
+fn toml_error(file: &Path, text: &str, e: &toml::de::Error) -> CliError {
+    let message = e.message().lines().collect::<Vec<_>>().join(" ");
+    let Some(span) = e.span() else {
+        return CliError::new(format!("{}: {message}", file.display()));
     };
-    match m {
-        MatrixText::Scalar(x) => Ok(DMatrix::identity(n, n) * x),
-        MatrixText::Diagonal(d) if d.len() == n => {
-            Ok(DMatrix::from_diagonal(&nalgebra::DVector::from_vec(d)))
-        }
-        MatrixText::Diagonal(d) => Err(bad(format!("{} diagonal entries", d.len()))),
-        MatrixText::Rows(r) if r.len() == n && r.iter().all(|row| row.len() == n) => {
-            Ok(DMatrix::from_fn(n, n, |i, j| r[i][j]))
-        }
-        MatrixText::Rows(r) => Err(bad(format!(
-            "rows of lengths {:?} instead of {n} rows of {n}",
-            r.iter().map(Vec::len).collect::<Vec<_>>()
-        ))),
+    let start = span.start.min(text.len());
+    let end = span.end.clamp(start, text.len());
+    if text.as_bytes()[start..end].contains(&b'\n') {
+        // A span over several lines (a missing key: the whole table) names no line.
+        return CliError::new(format!("{}: {message}", file.display()));
     }
+    let line = text.as_bytes()[..start]
+        .iter()
+        .filter(|&&b| b == b'\n')
+        .count();
+    let key = text
+        .lines()
+        .nth(line)
+        .and_then(|l| l.split_once('='))
+        .map(|(k, _)| k.trim())
+        .filter(|k| !k.is_empty());
+    match key {
+        Some(k) => CliError::new(format!(
+            "{}: line {}, key '{k}': {message}",
+            file.display(),
+            line + 1
+        )),
+        None => CliError::new(format!("{}: line {}: {message}", file.display(), line + 1)),
+    }
+}
+
+/// The rate of a gains file or a design record (its key `rate_hz`): positive and finite, Hz.
+pub fn file_rate(file: &Path, rate: f64) -> Result<f64, CliError> {
+    if rate.is_finite() && rate > 0.0 {
+        Ok(rate)
+    } else {
+        Err(CliError::new(format!(
+            "{}: key 'rate_hz': {rate} is not a positive rate in Hz",
+            file.display()
+        )))
+    }
+}
+
+/// The region settings a design record was made with.
+pub fn record_region(record: &DesignRecord) -> RegionSettings {
+    RegionSettings {
+        qd_max: SpeedLimits::PerJoint(record.region.qd_max.clone()),
+        ref_qd_max: Some(record.region.ref_qd_max),
+        ref_qdd_max: Some(record.region.ref_qdd_max),
+        position_margin: record.region.ref_q_margin,
+    }
+}
+
+/// The validated gains of a design record for a robot with `n` joints (made for as many).
+pub fn record_gains(path: &Path, record: &DesignRecord, n: usize) -> Result<Gains, CliError> {
+    if record.robot.joints.len() != n {
+        return Err(CliError::new(format!(
+            "{}: key 'robot.joints': the design is for {} joints, the robot has {n}",
+            path.display(),
+            record.robot.joints.len()
+        )));
+    }
+    validated(path, "gains.", &record.gains, record.structure, n)
 }
 
 /// Reads a design record (JSON) or a TOML gains file for a robot with `n` joints.
 fn read_gains(path: &Path, n: usize) -> Result<GainsFile, CliError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::new(format!("{}: cannot read ({e})", path.display())))?;
-    let invalid = |e: dob_design::controller::GainsError| {
-        CliError::new(format!("{}: the gains are invalid: {e}", path.display()))
-    };
     if path.extension().is_some_and(|e| e == "toml") {
-        let t: GainsToml = toml::from_str(&text).map_err(|e| {
-            CliError::new(format!(
-                "{}: {}",
-                path.display(),
-                e.to_string().lines().collect::<Vec<_>>().join(" ")
-            ))
-        })?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| CliError::new(format!("{}: cannot read ({e})", path.display())))?;
+        let t: GainsToml = toml::from_str(&text).map_err(|e| toml_error(path, &text, &e))?;
         let rate_hz = t.rate_hz;
-        let gains = toml_gains(path, t, n)?;
+        let (record, structure) = toml_gains(path, t, n)?;
         return Ok(GainsFile {
-            gains,
+            gains: validated(path, "", &record, structure, n)?,
             rate_hz,
             region: RegionSettings::default(),
             sha256: None,
         });
     }
-    let record: DesignRecord = serde_json::from_str(&text)
-        .map_err(|e| CliError::new(format!("{}: not a design record ({e})", path.display())))?;
-    if record.robot.joints.len() != n {
-        return Err(CliError::new(format!(
-            "{}: the design is for {} joints, the robot has {n}",
-            path.display(),
-            record.robot.joints.len()
-        )));
-    }
-    let gains = record
-        .gains
-        .gains(n, structure(path, &record.structure)?)
-        .map_err(invalid)?;
+    let record = read_record(path)?;
     Ok(GainsFile {
-        gains,
+        gains: record_gains(path, &record, n)?,
         rate_hz: record.rate_hz,
-        region: RegionSettings {
-            qd_max: SpeedLimits::PerJoint(record.region.qd_max.clone()),
-            ref_qd_max: Some(record.region.ref_qd_max),
-            ref_qdd_max: Some(record.region.ref_qdd_max),
-            position_margin: record.region.ref_q_margin,
-        },
+        region: record_region(&record),
         sha256: Some(record.robot.sha256),
     })
 }

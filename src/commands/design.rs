@@ -1,13 +1,15 @@
 //! `dob design`: synthesise certified gains and write the design record (and a report).
 
+use super::certify::record_gains;
 use crate::args::{DesignArgs, DesignFlags, GainFormArg, SelectionArgs};
 use crate::error::CliError;
 use crate::output::emit;
 use crate::parse::{budget, check_rate, parse_gravity, parse_selection, region_settings};
 use crate::progress::{Display, StepTimes};
 use crate::Outcome;
+use dob_design::controller::Gains;
 use dob_design::design::record::{sha256_hex, CertificateRecord, DesignRecord, SelectionRecord};
-use dob_design::design::{design, report, DesignError, DesignSettings};
+use dob_design::design::{design, json, report, DesignError, DesignSettings};
 use dob_design::gains::form::GainForm;
 use dob_design::gains::momentum::{ObserverRates, Rates};
 use dob_design::gains::SynthesisSettings;
@@ -99,6 +101,11 @@ pub fn designed(urdf: &Path, flags: &DesignFlags) -> Result<(Designed, StepTimes
 /// The design `dob generate` and `dob simulate` act on, with the robot it was made for.
 pub struct DesignInput {
     pub record: DesignRecord,
+    /// The record's gains, validated for the robot.
+    pub gains: Gains,
+    /// Whether the record was read from a file (not designed by this run): its certificate is
+    /// then a claim to check.
+    pub from_file: bool,
     /// The URDF the record names (or was given).
     pub urdf: PathBuf,
     pub robot: Robot,
@@ -138,19 +145,24 @@ pub fn design_input(
             urdf.display()
         )));
     }
+    let gains = record_gains(input, &record, robot.dof())?;
     Ok(Ok(DesignInput {
         record,
+        gains,
+        from_file: is_record,
         urdf,
         robot,
         selection,
     }))
 }
 
-/// A design record read back.
-fn read_record(path: &Path) -> Result<DesignRecord, CliError> {
+/// A design record read back: every key of the record, with its type, or the sentence naming
+/// the key at fault.
+pub fn read_record(path: &Path) -> Result<DesignRecord, CliError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| CliError::new(format!("{}: cannot read ({e})", path.display())))?;
-    serde_json::from_str(&text)
+    json::from_str(&text)
+        .and_then(|record: DesignRecord| record.check().map(|()| record))
         .map_err(|e| CliError::new(format!("{}: not a design record ({e})", path.display())))
 }
 
@@ -166,17 +178,22 @@ fn selection_record(s: &SelectionArgs) -> SelectionRecord {
 /// The sentence for a certificate that does not hold, about `path` (the URDF of a design, or
 /// the gains file certified).
 pub fn failed(path: &Path, certificate: &CertificateRecord) -> String {
+    format!(
+        "{}: the certificate does not hold: {}",
+        path.display(),
+        failed_conditions(certificate)
+    )
+}
+
+/// The conditions of `certificate` that fail, in words.
+pub fn failed_conditions(certificate: &CertificateRecord) -> String {
     let names: Vec<String> = certificate
         .conditions
         .iter()
         .filter(|c| !c.holds)
         .map(|c| c.failure())
         .collect();
-    format!(
-        "{}: the certificate does not hold: {}",
-        path.display(),
-        names.join("; ")
-    )
+    names.join("; ")
 }
 
 /// Loads the robot and the bytes of its file (for the record's SHA-256).

@@ -26,6 +26,7 @@ pub fn run(args: &SimulateArgs) -> Result<Outcome, CliError> {
         urdf,
         robot,
         selection,
+        ..
     } = match design_input(&args.input, &args.flags)? {
         Ok(input) => input,
         Err(why) => return Ok(Outcome::Failed(why)),
@@ -63,6 +64,15 @@ pub fn run(args: &SimulateArgs) -> Result<Outcome, CliError> {
              joint",
             matched.ndo.y, matched.ndo.beta
         );
+    }
+    let steps = scenario.duration / comparison.period();
+    if steps > MAX_STEPS {
+        return Err(CliError::new(format!(
+            "{}: key 'duration': {} s is {steps:.3e} controller periods at {} Hz, more than {MAX_STEPS:e}",
+            scenario_path.display(),
+            scenario.duration,
+            comparison.rate_hz
+        )));
     }
     let total = scenario.steps(comparison.period()) * scenario.controllers.len();
     let bar = ProgressBar::new(total as u64);
@@ -106,6 +116,10 @@ pub fn run(args: &SimulateArgs) -> Result<Outcome, CliError> {
     print!("{markdown}");
     Ok(Outcome::Success)
 }
+
+/// The most controller periods a scenario may last: a day at 1 kHz is below it, and a
+/// duration beyond it would run for days (or overflow the step count).
+const MAX_STEPS: f64 = 1e9;
 
 /// The plant's robot before the scenario's mass scale and payload: the URDF of `[plant] urdf`
 /// (relative to the scenario file, with the design's selection) or the model itself.

@@ -1,7 +1,7 @@
 //! One condition of a certificate: what is compared with what, how it was established, and
 //! whether it holds.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::fmt;
 
 /// The conditions a certificate can check (controller.md §5, §6b, §7).
@@ -97,7 +97,7 @@ impl fmt::Display for ConditionName {
 }
 
 /// How a condition's value was obtained.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Evidence {
     /// From certified bounds and exact (outward-rounded) arithmetic: holds on all of R.
@@ -107,12 +107,44 @@ pub enum Evidence {
 }
 
 /// Which side of the threshold the value must be on.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Relation {
     #[serde(rename = ">")]
     Above,
     #[serde(rename = "<")]
     Below,
+}
+
+impl Evidence {
+    /// Its name in records and tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            Evidence::Certified => "certified",
+            Evidence::Sampled => "sampled",
+        }
+    }
+}
+
+impl Relation {
+    /// Its sign in records and tables.
+    pub fn sign(self) -> &'static str {
+        match self {
+            Relation::Above => ">",
+            Relation::Below => "<",
+        }
+    }
+}
+
+impl fmt::Display for Evidence {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.pad(self.name())
+    }
+}
+
+impl fmt::Display for Relation {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.pad(self.sign())
+    }
 }
 
 /// One checked condition.

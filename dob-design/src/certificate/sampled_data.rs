@@ -116,18 +116,21 @@ const FASTEST_SAMPLES: NonZeroUsize = match NonZeroUsize::new(4096) {
 /// The seed of the sampled states (fixed: certificates are deterministic).
 const SAMPLE_SEED: u64 = 0x5d0b;
 
-/// The largest generalised eigenvalue of (K, M): λmax(M⁻¹K) for symmetric K, M ≻ 0.
+/// The largest generalised eigenvalue of (K, M): λmax(M⁻¹K) for symmetric K, M ≻ 0; infinite
+/// (so the gain–period condition fails) where M has no Cholesky factor with an inverse or
+/// L⁻¹KL⁻ᵀ is not finite: nalgebra's symmetric eigen-solver is never given a non-finite matrix,
+/// on which it need not terminate.
 fn generalised_max(k: &DMatrix<f64>, m: &DMatrix<f64>) -> f64 {
-    let Some(chol) = m.clone().cholesky() else {
+    let Some(l_inv) = m.clone().cholesky().and_then(|c| c.l().try_inverse()) else {
         return f64::INFINITY;
     };
-    let l_inv = chol
-        .l()
-        .try_inverse()
-        .unwrap_or_else(|| m.clone() * f64::NAN);
     let s = &l_inv * k * l_inv.transpose();
     let s = (&s + s.transpose()) * 0.5;
-    s.symmetric_eigenvalues().max()
+    if s.iter().all(|x| x.is_finite()) {
+        s.symmetric_eigenvalues().max()
+    } else {
+        f64::INFINITY
+    }
 }
 
 /// The limit of the gain–period products, h·ω ≤ ½ (module documentation).

@@ -49,8 +49,13 @@ pub fn tracking_block_lower(inputs: &Inputs<ObserverGains>) -> f64 {
 }
 
 /// T ≈ (αL)^{-1/2} by the symmetric eigendecomposition of αL (floating point: any T is sound).
+/// Where αL is not finite (α and L near f64::MAX), T = I: nalgebra's symmetric eigen-solver is
+/// never given a non-finite matrix, on which it need not terminate.
 pub fn observer_scaling(inputs: &Inputs<ObserverGains>) -> DMatrix<f64> {
     let al = inputs.gains.l() * inputs.gains.alpha();
+    if !al.iter().all(|x| x.is_finite()) {
+        return DMatrix::identity(al.nrows(), al.ncols());
+    }
     let e = al.symmetric_eigen();
     let d = DMatrix::from_diagonal(&e.eigenvalues.map(|x| 1.0 / x.sqrt()));
     let t = &e.eigenvectors * d * e.eigenvectors.transpose();

@@ -16,8 +16,10 @@
 use nalgebra::{DMatrix, DVector};
 
 /// The structure of a design: which control law and observer, and so which certificate
-/// (controller.md §4, §6b, §6c). Parsed once from its name; an unknown name is an error.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+/// (controller.md §4, §6b, §6c). Parsed once from its name (in a record, a gains file or on the
+/// command line); an unknown name is an error.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Structure {
     /// Law (2), observer (4) with the coupling −(γ/α) z2: the paper's, certified by (27a–c).
     Paper,
@@ -178,7 +180,8 @@ impl From<MomentumGains> for Gains {
     }
 }
 
-/// One of the gain matrices, to name it in a [`GainsError`].
+/// One of the gain matrices, to name it in a [`GainsError`] by its key in records and gains
+/// files.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum GainMatrix {
     Lambda,
@@ -191,7 +194,8 @@ pub enum GainMatrix {
     B,
 }
 
-/// One of the gain scalars, to name it in a [`GainsError`].
+/// One of the gain scalars, to name it in a [`GainsError`] by its key in records and gains
+/// files.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum GainScalar {
     Gamma,
@@ -201,35 +205,97 @@ pub enum GainScalar {
     K1,
 }
 
+impl GainMatrix {
+    /// The key of the matrix in records and gains files.
+    pub fn key(self) -> &'static str {
+        match self {
+            GainMatrix::Lambda => "Lambda",
+            GainMatrix::K1 => "K1",
+            GainMatrix::L => "L",
+            GainMatrix::K2 => "K2",
+            GainMatrix::A => "A",
+            GainMatrix::B => "B",
+        }
+    }
+}
+
+impl GainScalar {
+    /// The key of the scalar in records and gains files (the momentum structure's `k1` is not
+    /// the other structures' matrix `K1`).
+    pub fn key(self) -> &'static str {
+        match self {
+            GainScalar::Gamma => "gamma",
+            GainScalar::Alpha => "alpha",
+            GainScalar::Epsilon => "epsilon",
+            GainScalar::K1 => "k1",
+        }
+    }
+}
+
+impl std::fmt::Display for GainMatrix {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.key())
+    }
+}
+
+impl std::fmt::Display for GainScalar {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.key())
+    }
+}
+
 /// Why a set of [`GainValues`] is not a [`Gains`].
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum GainsError {
-    #[error("{matrix:?} is {rows}×{cols}, expected {expected}×{expected} (the size of Λ)")]
+    #[error("{matrix} is {rows}×{cols}, expected {expected}×{expected} (the size of Λ)")]
     Size {
         matrix: GainMatrix,
         rows: usize,
         cols: usize,
         expected: usize,
     },
-    #[error("{matrix:?} has a non-finite entry")]
+    /// Row lists (a record's or a gains file's) that are not n rows of n.
+    #[error("rows of lengths {lengths:?} instead of {expected} rows of {expected}")]
+    Rows {
+        matrix: GainMatrix,
+        lengths: Vec<usize>,
+        expected: usize,
+    },
+    #[error("{matrix} has a non-finite entry")]
     NonFinite { matrix: GainMatrix },
     #[error(
-        "{matrix:?} is not symmetric: max |A − Aᵀ| is {asymmetry:e} of max |A|, \
+        "{matrix} is not symmetric: max |A − Aᵀ| is {asymmetry:e} of max |A|, \
          above the tolerance {SYMMETRY_TOLERANCE:e}"
     )]
     Asymmetric { matrix: GainMatrix, asymmetry: f64 },
-    #[error("{matrix:?} is not positive definite (its Cholesky factorisation fails)")]
+    #[error("{matrix} is not positive definite (its Cholesky factorisation fails)")]
     NotPositiveDefinite { matrix: GainMatrix },
-    #[error("{scalar:?} is {value}, it must be finite and positive")]
+    #[error("{scalar} is {value}, it must be finite and positive")]
     Scalar { scalar: GainScalar, value: f64 },
     #[error(
-        "{matrix:?} must be diagonal for the momentum structure (max off-diagonal |entry| {off:e})"
+        "{matrix} must be diagonal for the momentum structure (max off-diagonal |entry| {off:e})"
     )]
     NotDiagonal { matrix: GainMatrix, off: f64 },
     #[error("gains of the {structure} structure have no L and K2 (use MomentumGains)")]
     Structure { structure: Structure },
     #[error("the gains' keys are not those of the {structure} structure")]
     Shape { structure: Structure },
+}
+
+impl GainsError {
+    /// The key of the gain at fault, where one is.
+    pub fn key(&self) -> Option<&'static str> {
+        match self {
+            GainsError::Size { matrix, .. }
+            | GainsError::Rows { matrix, .. }
+            | GainsError::NonFinite { matrix }
+            | GainsError::Asymmetric { matrix, .. }
+            | GainsError::NotPositiveDefinite { matrix }
+            | GainsError::NotDiagonal { matrix, .. } => Some(matrix.key()),
+            GainsError::Scalar { scalar, .. } => Some(scalar.key()),
+            GainsError::Structure { .. } | GainsError::Shape { .. } => None,
+        }
+    }
 }
 
 /// Largest accepted asymmetry max|A − Aᵀ| / max|A| of a gain matrix. Gains come from an SDP

@@ -168,6 +168,11 @@ const SCHUR_ITERATIONS_PER_ROW: usize = 100;
 /// much, far below what decides a spectral radius against 1.
 const CLUSTERED_TOLERANCE: f64 = 1e-10;
 
+/// The largest |log₂ max|aᵢⱼ|| of a matrix whose spectral radius is computed at its own scale:
+/// row and column norms of an n×n matrix (n below 2⁴⁰) then stay far from overflow and
+/// underflow.
+const UNIT_SCALE_EXPONENT: f64 = 400.0;
+
 /// How many times the first attempt's iterations the second may take.
 const CLUSTERED_SWEEPS: usize = 10;
 
@@ -194,6 +199,19 @@ pub fn spectral_radius(a: &DMatrix<f64>) -> Result<f64, LinearisedError> {
     }
     if a.is_empty() {
         return Ok(0.0);
+    }
+    // ρ(2ᵏA) = 2ᵏρ(A), and a power of two scales every entry exactly: a matrix far from unit
+    // scale is brought to it first, since balancing loops forever once a row or column norm
+    // overflows (gains near f64::MAX give such maps). Matrices of ordinary scale are left as
+    // they are, bit for bit.
+    let largest = a.amax();
+    if largest == 0.0 {
+        return Ok(0.0);
+    }
+    let exponent = largest.log2().floor();
+    if exponent.abs() > UNIT_SCALE_EXPONENT {
+        let scale = 2f64.powf(exponent);
+        return spectral_radius(&(a / scale)).map(|rho| rho * scale);
     }
     let iterations = SCHUR_ITERATIONS_PER_ROW * a.nrows();
     let mut balanced = a.clone();

@@ -8,6 +8,7 @@
 //! part before the certified bounds is [`Sampled`]: the weighted synthesis runs on it.
 
 mod effort;
+pub mod json;
 pub mod record;
 mod report;
 

@@ -135,16 +135,66 @@ pub struct RegionRecord {
 /// the record's structure: `{"Lambda", "K1", "L", "K2", "gamma", "alpha", "epsilon"}` for the
 /// paper's and the weighted structure, `{"Lambda", "k1", "A", "B", "gamma", "alpha",
 /// "epsilon"}` for the momentum structure (k1 a number, the rest n×n row lists).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum GainsRecord {
     Observer(ObserverGainsRecord),
     Momentum(MomentumGainsRecord),
 }
 
+/// Read by its keys, so that a missing, unknown or mistyped key is named (an untagged enum
+/// would only say that neither shape matched).
+impl<'de> Deserialize<'de> for GainsRecord {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<GainsRecord, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(deny_unknown_fields)]
+        #[allow(non_snake_case)]
+        struct Keys {
+            Lambda: Vec<Vec<f64>>,
+            K1: Option<Vec<Vec<f64>>>,
+            L: Option<Vec<Vec<f64>>>,
+            K2: Option<Vec<Vec<f64>>>,
+            k1: Option<f64>,
+            A: Option<Vec<Vec<f64>>>,
+            B: Option<Vec<Vec<f64>>>,
+            gamma: f64,
+            alpha: f64,
+            epsilon: f64,
+        }
+        let k = Keys::deserialize(d)?;
+        match (k.K1, k.L, k.K2, k.k1, k.A, k.B) {
+            (Some(k1_matrix), Some(l), Some(k2), None, None, None) => {
+                Ok(GainsRecord::Observer(ObserverGainsRecord {
+                    Lambda: k.Lambda,
+                    K1: k1_matrix,
+                    L: l,
+                    K2: k2,
+                    gamma: k.gamma,
+                    alpha: k.alpha,
+                    epsilon: k.epsilon,
+                }))
+            }
+            (None, None, None, Some(k1), Some(a), Some(b)) => {
+                Ok(GainsRecord::Momentum(MomentumGainsRecord {
+                    Lambda: k.Lambda,
+                    k1,
+                    A: a,
+                    B: b,
+                    gamma: k.gamma,
+                    alpha: k.alpha,
+                    epsilon: k.epsilon,
+                }))
+            }
+            _ => Err(serde::de::Error::custom(
+                "the gains have neither exactly the keys K1, L, K2 (the paper's and the weighted \
+                 structure) nor exactly k1, A, B (the momentum structure)",
+            )),
+        }
+    }
+}
+
 /// The gains of (2), (4)/(4w), (5).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[allow(non_snake_case)]
 pub struct ObserverGainsRecord {
     pub Lambda: Vec<Vec<f64>>,
@@ -157,8 +207,7 @@ pub struct ObserverGainsRecord {
 }
 
 /// The gains of (2m), (4m) (controller.md §6c).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq, Serialize)]
 #[allow(non_snake_case)]
 pub struct MomentumGainsRecord {
     pub Lambda: Vec<Vec<f64>>,
@@ -205,12 +254,12 @@ pub struct ConditionRecord {
     #[serde(with = "extended")]
     pub threshold: f64,
     /// `>` or `<`.
-    pub relation: String,
+    pub relation: Relation,
     #[serde(with = "extended")]
     pub margin: f64,
     pub holds: bool,
     /// `certified` or `sampled`.
-    pub evidence: String,
+    pub evidence: Evidence,
     /// For a certified condition, its value at the worst sampled state (an estimate), where
     /// the certificate computes one.
     #[serde(default, with = "extended::option")]
@@ -248,10 +297,9 @@ impl ConditionRecord {
 
     /// Whether `value` is on the good side of the threshold.
     fn satisfied_by(&self, value: f64) -> bool {
-        if self.relation == "<" {
-            value < self.threshold
-        } else {
-            value > self.threshold
+        match self.relation {
+            Relation::Below => value < self.threshold,
+            Relation::Above => value > self.threshold,
         }
     }
 }
@@ -294,26 +342,96 @@ pub struct EffortRecord {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DesignRecord {
     pub robot: RobotRecord,
-    /// `weighted` or `paper`.
-    pub structure: String,
+    pub structure: Structure,
     pub rate_hz: f64,
-    /// `scalar`, `diagonal` or `full`.
-    pub gain_form: String,
+    pub gain_form: GainForm,
     pub gravity: [f64; 3],
     pub region: RegionRecord,
     pub gains: GainsRecord,
     pub bounds: BoundsRecord,
     pub certificate: CertificateRecord,
     /// What each structure needs on this robot (controller.md §6b).
-    pub requirements: serde_json::Value,
+    pub requirements: RequirementsRecord,
     pub effort: Vec<EffortRecord>,
-    /// What the synthesis found (rates of the loops at the samples, cutting planes).
-    pub synthesis: serde_json::Value,
-    pub solver: serde_json::Value,
-    pub versions: serde_json::Value,
+    /// What the synthesis was asked for and found (rates of the loops at the samples, cutting
+    /// planes).
+    pub synthesis: SynthesisRecord,
+    pub solver: SolverRecord,
+    pub versions: VersionsRecord,
+}
+
+/// An f64 that the record writes as `null` when it is not finite (serde_json's way), read
+/// back as NaN.
+fn nullable<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
+/// One requirement: the sampled estimate and the certified bound (NaN, written `null`, where
+/// none was computed).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct NeedRecord {
+    #[serde(deserialize_with = "nullable")]
+    pub certified: f64,
+    #[serde(deserialize_with = "nullable")]
+    pub sampled: f64,
+}
+
+/// `requirements`: what each structure needs on the robot (crate::gains::requirements), keys
+/// in alphabetical order.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RequirementsRecord {
+    pub momentum_m_min: NeedRecord,
+    pub paper_alpha_l: NeedRecord,
+    pub paper_k1: NeedRecord,
+    pub paper_observer_rate: NeedRecord,
+    pub paper_velocity_rate: NeedRecord,
+    pub weighted_alpha_l: NeedRecord,
+    pub weighted_observer_rate: NeedRecord,
+}
+
+/// `synthesis`: the synthesis settings and, for the weighted structure, what it found; keys in
+/// alphabetical order.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SynthesisRecord {
+    pub check_samples: usize,
+    pub position_speed: f64,
+    pub samples: usize,
+    pub speed: f64,
+    pub weighted: Option<WeightedRecord>,
+}
+
+/// What the weighted synthesis found besides the gains (crate::gains::weighted::WeightedInfo),
+/// keys in alphabetical order.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WeightedRecord {
+    pub coupling_halvings: usize,
+    pub cuts: usize,
+    #[serde(deserialize_with = "nullable")]
+    pub observer_cap: f64,
+    pub observer_lmis: usize,
+    #[serde(deserialize_with = "nullable")]
+    pub observer_rate: f64,
+    #[serde(deserialize_with = "nullable")]
+    pub sampled_margin: f64,
+    #[serde(deserialize_with = "nullable")]
+    pub velocity_rate: f64,
+}
+
+/// `solver`: which solver solved the semidefinite programmes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SolverRecord {
+    pub name: String,
+    pub version: String,
+}
+
+/// `versions`: the version of dob-design that made the record.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct VersionsRecord {
+    pub dob_design: String,
 }
 
 use super::effort::effort_records;
+use super::json::JsonError;
 use super::{Design, DesignSettings};
 use crate::bounds::certified::Bound;
 use crate::certificate::{Certificate, Coverage, Evidence, Relation};
@@ -322,7 +440,9 @@ use crate::controller::{
     Structure,
 };
 use crate::gains::form::GainForm;
+use crate::gains::requirements::{Need, Requirements};
 use crate::gains::sdp::solver_info;
+use crate::gains::weighted::WeightedInfo;
 use crate::region::{JointRange, Region};
 use crate::robot::Robot;
 use nalgebra::DMatrix;
@@ -347,23 +467,50 @@ pub fn matrix(rows: &[Vec<f64>], n: usize) -> Option<DMatrix<f64>> {
         .then(|| DMatrix::from_fn(n, n, |i, j| rows[i][j]))
 }
 
-/// Row lists as the n×n gain `which`, or the size error naming it (a ragged list is as wide
-/// as its widest row).
+/// Row lists as the n×n gain `which`, or the error naming it with the lengths of its rows.
 fn gain_matrix(which: GainMatrix, rows: &[Vec<f64>], n: usize) -> Result<DMatrix<f64>, GainsError> {
-    matrix(rows, n).ok_or(GainsError::Size {
+    matrix(rows, n).ok_or_else(|| GainsError::Rows {
         matrix: which,
-        rows: rows.len(),
-        cols: rows.iter().map(Vec::len).max().unwrap_or(0),
+        lengths: rows.iter().map(Vec::len).collect(),
         expected: n,
     })
 }
 
-/// The gain form's name in records and on the command line.
-pub fn form_name(f: GainForm) -> &'static str {
-    match f {
-        GainForm::Scalar => "scalar",
-        GainForm::Diagonal => "diagonal",
-        GainForm::Full => "full",
+impl NeedRecord {
+    fn new(n: &Need) -> NeedRecord {
+        NeedRecord {
+            certified: n.certified,
+            sampled: n.sampled,
+        }
+    }
+}
+
+impl RequirementsRecord {
+    /// The record of what each structure needs.
+    pub fn new(r: &Requirements) -> RequirementsRecord {
+        RequirementsRecord {
+            momentum_m_min: NeedRecord::new(&r.momentum_m_min),
+            paper_alpha_l: NeedRecord::new(&r.paper_alpha_l),
+            paper_k1: NeedRecord::new(&r.paper_k1),
+            paper_observer_rate: NeedRecord::new(&r.paper_observer_rate),
+            paper_velocity_rate: NeedRecord::new(&r.paper_velocity_rate),
+            weighted_alpha_l: NeedRecord::new(&r.weighted_alpha_l),
+            weighted_observer_rate: NeedRecord::new(&r.weighted_observer_rate),
+        }
+    }
+}
+
+impl WeightedRecord {
+    fn new(w: &WeightedInfo) -> WeightedRecord {
+        WeightedRecord {
+            coupling_halvings: w.coupling_halvings,
+            cuts: w.cuts,
+            observer_cap: w.observer_cap,
+            observer_lmis: w.observer_lmis,
+            observer_rate: w.observer_rate,
+            sampled_margin: w.sampled_margin,
+            velocity_rate: w.velocity_rate,
+        }
     }
 }
 
@@ -475,18 +622,10 @@ impl CertificateRecord {
                     statement: k.name.statement().to_string(),
                     value: k.value,
                     threshold: k.threshold,
-                    relation: match k.relation {
-                        Relation::Above => ">",
-                        Relation::Below => "<",
-                    }
-                    .to_string(),
+                    relation: k.relation,
                     margin: k.margin,
                     holds: k.holds,
-                    evidence: match k.evidence {
-                        Evidence::Certified => "certified",
-                        Evidence::Sampled => "sampled",
-                    }
-                    .to_string(),
+                    evidence: k.evidence,
                     sampled: k.sampled,
                 })
                 .collect(),
@@ -573,9 +712,9 @@ impl DesignRecord {
                 path: String::new(),
                 selection: SelectionRecord::default(),
             },
-            structure: design.gains.structure().name().to_string(),
+            structure: design.gains.structure(),
             rate_hz: settings.synthesis.rate_hz,
-            gain_form: form_name(settings.synthesis.gain_form).to_string(),
+            gain_form: settings.synthesis.gain_form,
             gravity: [settings.gravity.x, settings.gravity.y, settings.gravity.z],
             region: RegionRecord::new(&a.region, margin),
             gains: GainsRecord::new(&design.gains),
@@ -587,20 +726,46 @@ impl DesignRecord {
                 Minv_dot_norm_max: BoundRecord::new(&b.minv_dot_norm_max),
             },
             certificate: CertificateRecord::new(&design.certificate, &a.region, margin),
-            requirements: serde_json::to_value(a.requirements).unwrap_or_default(),
+            requirements: RequirementsRecord::new(&a.requirements),
             effort: effort_records(robot, &a.region, &settings.gravity, settings.check_samples),
-            synthesis: serde_json::json!({
-                "speed": settings.synthesis.speed,
-                "position_speed": settings.synthesis.position_speed,
-                "samples": settings.synthesis.samples,
-                "check_samples": settings.check_samples,
-                "weighted": design.weighted,
-            }),
-            solver: serde_json::to_value(solver_info()).unwrap_or_default(),
-            versions: serde_json::json!({
-                "dob_design": env!("CARGO_PKG_VERSION"),
-            }),
+            synthesis: SynthesisRecord {
+                check_samples: settings.check_samples,
+                position_speed: settings.synthesis.position_speed,
+                samples: settings.synthesis.samples,
+                speed: settings.synthesis.speed,
+                weighted: design.weighted.as_ref().map(WeightedRecord::new),
+            },
+            solver: SolverRecord {
+                name: solver_info().name.to_string(),
+                version: solver_info().version.to_string(),
+            },
+            versions: VersionsRecord {
+                dob_design: env!("CARGO_PKG_VERSION").to_string(),
+            },
         }
+    }
+}
+
+impl DesignRecord {
+    /// What the record's types do not say: one entry of each list of `region` per joint of
+    /// `robot.joints` (the report and the region read them side by side). The first list that
+    /// has another length is the error, named by its key.
+    pub fn check(&self) -> Result<(), JsonError> {
+        let n = self.robot.joints.len();
+        let r = &self.region;
+        for (key, len) in [
+            ("region.q_min", r.q_min.len()),
+            ("region.q_max", r.q_max.len()),
+            ("region.qd_max", r.qd_max.len()),
+        ] {
+            if len != n {
+                return Err(JsonError::Shape {
+                    key: key.to_string(),
+                    message: format!("{len} entries for the {n} joints of robot.joints"),
+                });
+            }
+        }
+        Ok(())
     }
 }
 
@@ -626,6 +791,7 @@ fn value_beside(value: f64, threshold: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::{value_beside, ConditionRecord};
+    use crate::certificate::{Evidence, Relation};
 
     /// Four digits when they tell the value from the threshold; more when they do not.
     #[test]
@@ -643,10 +809,10 @@ mod tests {
             statement: "(6w) αL + ½Ṁ(q, q̇) ≻ 0 on R".into(),
             value,
             threshold: 0.0,
-            relation: ">".into(),
+            relation: Relation::Above,
             margin: value,
             holds: value > 0.0,
-            evidence: "certified".into(),
+            evidence: Evidence::Certified,
             sampled,
         }
     }
@@ -662,7 +828,7 @@ mod tests {
         let refuted = observer(-17.0, Some(-0.2)).failure();
         assert!(refuted.ends_with("sampled -2.0000e-1 fails too, so no budget proves it)"));
         let below = ConditionRecord {
-            relation: "<".into(),
+            relation: Relation::Below,
             threshold: 1.0,
             ..observer(1.0002, Some(0.99))
         };

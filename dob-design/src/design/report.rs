@@ -3,7 +3,7 @@
 //! structure would need and give on the robot, side by side, and the effort warnings. Written from the record alone, so it
 //! is as deterministic as the record.
 
-use super::record::{DesignRecord, GainsRecord};
+use super::record::{DesignRecord, GainsRecord, NeedRecord};
 use std::fmt::Write;
 
 /// A number for a table: 4 significant digits in scientific notation.
@@ -194,8 +194,8 @@ pub fn report(record: &DesignRecord) -> String {
 fn structures(out: &mut String, record: &DesignRecord) {
     let req = &record.requirements;
     let rate = record.rate_hz;
-    let value = |k: &str, kind: &str| req[k][kind].as_f64().filter(|x| x.is_finite());
-    let pair = |k: &str| match (value(k, "sampled"), value(k, "certified")) {
+    let finite = |x: f64| Some(x).filter(|x| x.is_finite());
+    let pair = |n: &NeedRecord| match (finite(n.sampled), finite(n.certified)) {
         (Some(s), Some(c)) => format!("{} / {}", num(s), num(c)),
         (Some(s), None) => format!("{} / not bounded by this design", num(s)),
         _ => "not estimated".to_string(),
@@ -204,13 +204,13 @@ fn structures(out: &mut String, record: &DesignRecord) {
     // limit). The sampled need is met at a real state, so beyond the limit it rules the
     // structure out; only the certified need proves it within reach.
     let limit = 0.5 * rate;
-    let reach = |k: &str| match (value(k, "sampled"), value(k, "certified")) {
+    let reach = |n: &NeedRecord| match (finite(n.sampled), finite(n.certified)) {
         (Some(s), _) if s >= limit => "no",
         (_, Some(c)) if c < limit => "yes",
         (Some(_), _) => "not decided: the sampled need is within reach, the certified bound is not",
         (None, _) => "not estimated",
     };
-    let momentum_reach = match value("momentum_m_min", "certified") {
+    let momentum_reach = match finite(req.momentum_m_min.certified) {
         Some(m) if m > 0.0 => "yes",
         _ => "no",
     };
@@ -228,26 +228,26 @@ fn structures(out: &mut String, record: &DesignRecord) {
     let _ = writeln!(
         out,
         "| momentum (§6c) | (6m): λmin(M) > 0 | Mm = {} | {fast} (h·aᵢ = h·k1 = ¼, for every robot) | {momentum_reach} |",
-        pair("momentum_m_min")
+        pair(&req.momentum_m_min)
     );
     let rows = [
         (
             "weighted (§6b)",
             "(6w), scalar L: αLm >",
-            "weighted_alpha_l",
-            "weighted_observer_rate",
+            &req.weighted_alpha_l,
+            &req.weighted_observer_rate,
         ),
         (
             "paper (§5)",
             "(27b): k1 >",
-            "paper_k1",
-            "paper_velocity_rate",
+            &req.paper_k1,
+            &req.paper_velocity_rate,
         ),
         (
             "paper (§5)",
             "(27c): αLm >",
-            "paper_alpha_l",
-            "paper_observer_rate",
+            &req.paper_alpha_l,
+            &req.paper_observer_rate,
         ),
     ];
     for (structure, condition, need, loop_rate) in rows {

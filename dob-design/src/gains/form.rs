@@ -17,7 +17,8 @@
 use nalgebra::DMatrix;
 
 /// How a symmetric n×n matrix is parametrised (architecture.md's `--gain-form`).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum GainForm {
     /// x·I: one variable.
     Scalar,
@@ -28,6 +29,15 @@ pub enum GainForm {
 }
 
 impl GainForm {
+    /// The name in records and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            GainForm::Scalar => "scalar",
+            GainForm::Diagonal => "diagonal",
+            GainForm::Full => "full",
+        }
+    }
+
     /// The number of scalar variables of an n×n matrix of this form: 1, n or n(n+1)/2.
     pub fn count(self, n: usize) -> usize {
         match self {
@@ -35,6 +45,12 @@ impl GainForm {
             GainForm::Diagonal => n,
             GainForm::Full => n * (n + 1) / 2,
         }
+    }
+}
+
+impl std::fmt::Display for GainForm {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 

@@ -19,7 +19,7 @@ use super::model::PolarisedDynamics;
 use super::plant::PlantError;
 use super::run::{run, Run, RunError, Setup};
 use super::scenario::Scenario;
-use crate::controller::{EffortError, EffortLimits, Gains, GainsError, SetupError, Structure};
+use crate::controller::{EffortError, EffortLimits, Gains, GainsError, SetupError};
 use crate::design::{Design, DesignRecord, DesignSettings};
 use crate::rbd;
 use crate::region::{Region, RegionError, RegionSettings, SpeedLimits};
@@ -28,8 +28,6 @@ use crate::robot::Robot;
 /// Why a comparison cannot be set up or run.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum SimError {
-    #[error("the design record's structure is '{0}', expected 'weighted' or 'paper'")]
-    Structure(String),
     #[error("the design record's gains are invalid: {0}")]
     Gains(#[from] GainsError),
     #[error("the design record's region does not fit the robot: {0}")]
@@ -100,8 +98,6 @@ impl Comparison {
 
     /// The comparison of a design record for `robot` (the robot it was made for).
     pub fn from_record(robot: &Robot, record: &DesignRecord) -> Result<Comparison, SimError> {
-        let structure = Structure::from_name(&record.structure)
-            .ok_or_else(|| SimError::Structure(record.structure.clone()))?;
         let r = &record.region;
         let region = Region::new(
             robot,
@@ -119,7 +115,7 @@ impl Comparison {
         Ok(Comparison {
             model: robot.clone(),
             gravity: Vector3::from(record.gravity),
-            gains: record.gains.gains(robot.dof(), structure)?,
+            gains: record.gains.gains(robot.dof(), record.structure)?,
             bounds: InertiaBounds {
                 m_eig_min: b.M_eig_min.certified,
                 m_eig_max: b.M_eig_max.certified,

@@ -84,6 +84,13 @@ pub struct Matched {
 pub enum MatchError {
     #[error("the mass matrix at the start of the reference is not positive definite")]
     MassNotPositiveDefinite,
+    /// A reference that starts far outside R (a prismatic joint near f64::MAX, say): the
+    /// symmetric eigen-solver is never given a non-finite matrix, on which it need not
+    /// terminate.
+    #[error(
+        "the mass matrix at the start of the reference, or the observer gain at it, is not finite"
+    )]
+    NonFinite,
 }
 
 impl Matched {
@@ -97,6 +104,10 @@ impl Matched {
         h: f64,
         omega: f64,
     ) -> Result<Matched, MatchError> {
+        let finite = |m: &DMatrix<f64>| m.iter().all(|x| x.is_finite());
+        if !finite(m0) {
+            return Err(MatchError::NonFinite);
+        }
         let chol = m0
             .clone()
             .cholesky()
@@ -116,6 +127,9 @@ impl Matched {
                     .ok_or(MatchError::MassNotPositiveDefinite)?;
                 let similar = &r_inv * &frozen.alpha_l * r_inv.transpose();
                 let symmetric = (&similar + similar.transpose()) * 0.5;
+                if !finite(&symmetric) {
+                    return Err(MatchError::NonFinite);
+                }
                 SymmetricEigen::new(symmetric).eigenvalues.min()
             }
             // M0⁻¹(A M0) is similar to A.
