@@ -16,4 +16,4 @@ crate planar_2link dob-planar-2link
 crate scara dob-scara --qd-max 2
 # The 7-joint arm (the Panda) at its URDF limits: the momentum certificate holds there
 # (README.md, "Where it holds").
-crate arm_7dof dob-arm-7dof
+crate panda_arm dob-panda-arm

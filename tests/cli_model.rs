@@ -100,7 +100,7 @@ fn summary_lists_joints_in_order_with_limits_and_mass() {
 fn stats_json_has_the_documented_shape() {
     let json: Value = serde_json::from_str(&stdout(&dob(&[
         "model",
-        "examples/urdf/arm_7dof.urdf",
+        "examples/urdf/panda_arm.urdf",
         "--stats",
         "--format",
         "json",

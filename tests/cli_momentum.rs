@@ -37,8 +37,8 @@ fn the_example_arms_hold_at_their_own_limits_and_certify() {
     for urdf in [
         "examples/urdf/planar_2link.urdf",
         "examples/urdf/scara.urdf",
-        "examples/urdf/arm_7dof.urdf",
-        "examples/urdf/industrial_6dof.urdf",
+        "examples/urdf/panda_arm.urdf",
+        "examples/urdf/puma560.urdf",
         "examples/urdf/gripper_mimic.urdf",
         "tests/data/real/ur5_robot.urdf",
         "tests/data/real/kinova.urdf",
@@ -233,7 +233,7 @@ fn the_rate_flags_set_the_gains_and_bad_values_are_errors() {
 }
 
 /// The 7-DOF arm at its URDF limits under Stribeck friction on every joint
-/// (`examples/scenarios/arm_7dof_friction.toml`): the design's controller stays in R and its
+/// (`examples/scenarios/panda_arm_friction.toml`): the design's controller stays in R and its
 /// RMS error is below the NDO's (matched to its observer rate).
 #[test]
 fn the_seven_joint_arm_under_friction_tracks_ahead_of_the_ndo() {
@@ -241,12 +241,12 @@ fn the_seven_joint_arm_under_friction_tracks_ahead_of_the_ndo() {
     let out_dir = dir.join("out");
     let out = dob(&[
         "simulate",
-        "examples/urdf/arm_7dof.urdf",
+        "examples/urdf/panda_arm.urdf",
         "--structure",
         "momentum",
         "--scenario",
         root()
-            .join("examples/scenarios/arm_7dof_friction.toml")
+            .join("examples/scenarios/panda_arm_friction.toml")
             .to_str()
             .expect("utf-8"),
         "-o",

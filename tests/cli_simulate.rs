@@ -306,7 +306,7 @@ fn bad_scenarios_are_one_sentence_naming_key_and_line_with_exit_2() {
 /// `[plant] urdf`: a second URDF, relative to the scenario file, is the plant. With link 2
 /// 0.2 kg heavier than the model's, holding q = 0 (the arm level) the plant feels the extra
 /// gravity torque 0.2 g · 1.5 m on the shoulder and 0.2 g · 0.5 m on the elbow (link 2's centre
-/// of mass is 0.5 m past the elbow, examples/README.md). Another robot's URDF is refused naming
+/// of mass is 0.5 m past the elbow, examples/urdf/README.md). Another robot's URDF is refused naming
 /// the key and the line.
 #[test]
 fn a_second_urdf_is_the_plant() {

@@ -22,7 +22,7 @@ use std::path::{Path, PathBuf};
 const CRATES: [(&str, &str); 3] = [
     ("planar_2link", "dob-planar-2link"),
     ("scara", "dob-scara"),
-    ("arm_7dof", "dob-arm-7dof"),
+    ("panda_arm", "dob-panda-arm"),
 ];
 
 fn root() -> PathBuf {
@@ -127,8 +127,8 @@ emitted!(TwoLink64, dob_planar_2link, f64);
 emitted!(TwoLink32, dob_planar_2link, f32);
 emitted!(Scara64, dob_scara, f64);
 emitted!(Scara32, dob_scara, f32);
-emitted!(Arm64, dob_arm_7dof, f64);
-emitted!(Arm32, dob_arm_7dof, f32);
+emitted!(Arm64, dob_panda_arm, f64);
+emitted!(Arm32, dob_panda_arm, f32);
 
 /// The reference controller drives the loop; the emitted controllers are given the same
 /// measurements and references, and the largest differences of their torques are kept.
@@ -259,7 +259,7 @@ fn the_scara_crate_matches_the_reference_controller() {
 
 #[test]
 fn the_seven_joint_crate_matches_the_reference_controller() {
-    check::<Arm64, Arm32>("arm_7dof");
+    check::<Arm64, Arm32>("panda_arm");
 }
 
 /// An emitted controller as the simulator's controller: it runs its own closed loop.
@@ -383,7 +383,7 @@ fn the_scara_crate_in_the_loop_reproduces_the_reference_run() {
 
 #[test]
 fn the_seven_joint_crate_in_the_loop_reproduces_the_payload_experiment() {
-    in_the_loop::<Arm64>("arm_7dof", &scenario_file("arm_7dof_payload.toml"));
+    in_the_loop::<Arm64>("panda_arm", &scenario_file("panda_arm_payload.toml"));
 }
 
 /// The temporaries of the first `let` of `line`: `let t4 = …` gives [4], `let (t5, t6) = …`

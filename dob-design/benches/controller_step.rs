@@ -1,8 +1,8 @@
-//! One controller step of the 7-DOF example arm (`generated/arm_7dof`: the design's certified
+//! One controller step of the 7-DOF example arm (`generated/panda_arm`: the design's certified
 //! gains, 1000 Hz, of the structure its record names: momentum (2m), (4m) or weighted (4w))
 //! computed three ways in one criterion run:
 //!
-//! * `emitted_f64`, `emitted_f32`: the step `dob generate` emitted (crate `dob-arm-7dof`):
+//! * `emitted_f64`, `emitted_f32`: the step `dob generate` emitted (crate `dob-panda-arm`):
 //!   straight-line code of the whole-step closed form;
 //! * `interpreted`: the reference controller [`Controller`] over the closed forms run by the IR
 //!   interpreter ([`Program`] on [`ClosedForm::ir`], one program each: M, τ_ref, â, Cᵀq̇, G);
@@ -27,7 +27,7 @@ use nalgebra::{DMatrix, DVector, Vector3};
 use std::cell::RefCell;
 use std::path::PathBuf;
 
-use dob_arm_7dof as emitted;
+use dob_panda_arm as emitted;
 
 /// Relative agreement of the three first steps before they are timed: the closed forms and the
 /// numeric reference agree to about 1e-13 per quantity (tests/generated_crates.rs holds the
@@ -152,7 +152,7 @@ fn root() -> PathBuf {
 
 /// The emitted crate's design record and its robot.
 fn design() -> (DesignRecord, Robot) {
-    let text = std::fs::read_to_string(root().join("generated/arm_7dof/DESIGN.json"))
+    let text = std::fs::read_to_string(root().join("generated/panda_arm/DESIGN.json"))
         .expect("the 7-DOF crate's design record");
     let record: DesignRecord = serde_json::from_str(&text).expect("a design record");
     let robot = load_file(&root().join(&record.robot.path), &Selection::default())
@@ -254,7 +254,7 @@ fn bench_step(c: &mut Criterion) {
     // The steps repeat at one frozen state, as in the emitted crates' own benchmark, and the
     // observer state evolves from step to step; the fault counts checked at the end show that
     // every step stayed finite, so no variant timed its (cheaper) fault path.
-    let mut group = c.benchmark_group("controller_step/arm_7dof");
+    let mut group = c.benchmark_group("controller_step/panda_arm");
     let (q64, qd64) = (array(Q), array(QD));
     group.bench_function("emitted_f64", |b| {
         b.iter(|| {

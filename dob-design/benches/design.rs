@@ -85,7 +85,7 @@ fn designs(c: &mut Criterion) {
     bench_robot(c, "scara", scara);
     let mut arm = DesignSettings::default();
     arm.region.qd_max = SpeedLimits::All(0.3);
-    bench_synthesis(c, "arm_7dof", arm);
+    bench_synthesis(c, "panda_arm", arm);
 }
 
 criterion_group!(benches, designs);

@@ -49,7 +49,7 @@ fn sim(c: &mut Criterion) {
         budget: 50_000,
         ..DesignSettings::default()
     };
-    bench_comparison(c, "arm_7dof", arm, "arm_7dof_payload");
+    bench_comparison(c, "panda_arm", arm, "panda_arm_payload");
     let mut scara = DesignSettings::default();
     scara.region.qd_max = SpeedLimits::All(2.0);
     bench_comparison(c, "scara", scara, "scara_friction");

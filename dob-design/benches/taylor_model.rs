@@ -1,4 +1,4 @@
-//! Taylor-model enclosures on the 7-DOF example arm (`examples/urdf/arm_7dof.urdf`): the cost of
+//! Taylor-model enclosures on the 7-DOF example arm (`examples/urdf/panda_arm.urdf`): the cost of
 //! one box of the branch and bound, beside the centred-form objective it improves on.
 //!
 //! The box: 1/16 of each side of the position box of the URDF limits (0.36 rad on the
@@ -32,7 +32,7 @@ const DESIGNED_L: [f64; 7] = [7.085, 44.263, 2.280, 14.912, 0.957, 4.037, 0.031]
 fn benches(c: &mut Criterion) {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../examples/urdf/arm_7dof.urdf"
+        "/../examples/urdf/panda_arm.urdf"
     );
     let robot = load_file(std::path::Path::new(path), &Selection::default()).expect("the example");
     let region = Region::new(&robot, &RegionSettings::default()).expect("the example's region");

@@ -348,7 +348,7 @@ fn the_inertia_floor_is_exact_for_a_pendulum() {
 /// is still positive, below the smallest λmin(M) of a scan of R and within 1 % of it.
 #[test]
 fn the_inertia_floor_of_the_puma_is_positive_and_within_one_percent_of_its_samples() {
-    let robot = example("industrial_6dof");
+    let robot = example("puma560");
     let region = Region::new(&robot, &RegionSettings::default()).expect("a region");
     let floor = mass_floor(&robot, &region);
     let lowest = region
@@ -371,7 +371,7 @@ fn the_inertia_floor_of_the_puma_is_positive_and_within_one_percent_of_its_sampl
 #[test]
 fn the_inertia_floor_and_ceiling_of_four_arms_are_as_documented_and_tight() {
     for (robot, floor_doc, ceiling_doc) in [
-        (example("arm_7dof"), 4.378e-3, 4.626),
+        (example("panda_arm"), 4.378e-3, 4.626),
         (real("ur5_robot"), 1.582e-2, 4.735),
         (example("gripper_mimic"), 3.317e-3, 0.4562),
         (example("scara"), 5.738e-2, 14.99),

@@ -82,7 +82,7 @@ fn settings(samples: usize, refinements: usize, seed: u64) -> SamplingSettings {
     }
 }
 
-/// The planar 2-link arm of examples/README.md (m = 1 kg, l = 1 m, lc = 0.5 m, I = 1/12 kg·m²):
+/// The planar 2-link arm of examples/urdf/README.md (m = 1 kg, l = 1 m, lc = 0.5 m, I = 1/12 kg·m²):
 /// M = [[a + 2b c2, d + b c2], [d + b c2, d]], textbook C = h [[q̇2, q̇1 + q̇2], [−q̇1, 0]] with
 /// h = −b s2, hence Ṁ = −b s2 q̇2 [[2, 1], [1, 0]].
 #[test]

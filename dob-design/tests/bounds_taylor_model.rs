@@ -499,7 +499,7 @@ fn the_observer_condition_is_decided_on_the_two_link_arm() {
 /// elimination order is tip first.
 #[test]
 fn serial_chains_are_eliminated_tip_first() {
-    let forms = forms_of(&example("arm_7dof"));
+    let forms = forms_of(&example("panda_arm"));
     assert_eq!(elimination_order(&forms), vec![6, 5, 4, 3, 2, 1, 0]);
 }
 

@@ -175,7 +175,7 @@ fn the_block_condition_flips_at_its_threshold() {
 #[test]
 fn the_decay_rate_bounds_the_derivative_of_v_at_random_states() {
     let mut rng = Rng::new(11);
-    for name in ["planar_2link", "scara", "arm_7dof"] {
+    for name in ["planar_2link", "scara", "panda_arm"] {
         let robot = example(name);
         let settings = DesignSettings {
             structure: Structure::Momentum,

@@ -144,10 +144,7 @@ fn state(rng: &mut Rng, sides: &[dob_design::expr::Interval], speed: f64) -> (Ve
 /// enclosures are some 350× its sampled values; they are not pinned.
 #[test]
 fn the_momentum_rate_bound_contains_the_numeric_rate_and_is_within_a_factor() {
-    for (name, factor, against_largest) in [
-        ("planar_2link", 3.0, false),
-        ("industrial_6dof", 25.0, true),
-    ] {
+    for (name, factor, against_largest) in [("planar_2link", 3.0, false), ("puma560", 25.0, true)] {
         let robot = example(name);
         let d = momentum(&robot);
         let region = &d.analysis.region;
@@ -195,7 +192,7 @@ fn the_momentum_rate_bound_contains_the_numeric_rate_and_is_within_a_factor() {
 #[test]
 fn the_effort_bound_contains_the_torque_of_the_envelope() {
     let mut rng = Rng::new(23);
-    let robots = ["planar_2link", "scara", "arm_7dof"]
+    let robots = ["planar_2link", "scara", "panda_arm"]
         .map(|name| (name, example(name)))
         .into_iter()
         .chain([("allegro_left_hand", common::real("allegro_left_hand"))]);

@@ -98,7 +98,7 @@ fn close(what: &str, got: &DVector<f64>, want: &DVector<f64>) {
 #[test]
 fn two_steps_follow_the_contract_of_the_momentum_structure() {
     let mut rng = Rng::new(5);
-    for name in ["planar_2link", "scara", "arm_7dof"] {
+    for name in ["planar_2link", "scara", "panda_arm"] {
         let robot = example(name);
         let n = robot.dof();
         for observer in [Observer::TwoStage, Observer::StageOne] {

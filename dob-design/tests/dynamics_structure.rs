@@ -153,7 +153,7 @@ proptest! {
 
 /// The 6-DOF example with every right angle written as 1.5707963 (π/2 to 7 digits).
 fn rounded_right_angles() -> Robot {
-    let text = std::fs::read_to_string(example_path("industrial_6dof")).unwrap();
+    let text = std::fs::read_to_string(example_path("puma560")).unwrap();
     assert!(text.contains("1.5707963267948966"));
     let rounded = text.replace("1.5707963267948966", "1.5707963");
     load_str(&rounded, "rounded.urdf", &Selection::default()).unwrap()
@@ -161,7 +161,7 @@ fn rounded_right_angles() -> Robot {
 
 #[test]
 fn snapping_removes_the_dead_terms_of_rounded_right_angles() {
-    let exact = example("industrial_6dof");
+    let exact = example("puma560");
     let rounded = rounded_right_angles();
     let total = |c: &ClosedForm| c.ir(&[Quantity::TauRef]).op_count().total;
     let exact_forms = ClosedForm::derive(&exact, &gravity());

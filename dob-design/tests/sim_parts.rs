@@ -32,7 +32,7 @@ fn state(n: usize, phase: f64) -> Vec<f64> {
 /// torques of order 1–100).
 #[test]
 fn polarised_reference_torque_matches_the_christoffel_form() {
-    for name in ["planar_2link", "scara", "arm_7dof", "gripper_mimic"] {
+    for name in ["planar_2link", "scara", "panda_arm", "gripper_mimic"] {
         let robot = example(name);
         let n = robot.dof();
         let polarised = PolarisedDynamics {
@@ -59,7 +59,7 @@ fn polarised_reference_torque_matches_the_christoffel_form() {
 /// A point mass m at the tip of the 2-link arm (1 m along link 2's x axis): by the textbook
 /// point-mass terms, M22 grows by m l2², M11 by m (l1² + l2² + 2 l1 l2 cos q2), M12 by
 /// m (l2² + l1 l2 cos q2), and G1 by m g (l1 cos q1 + l2 cos(q1 + q2)) (the arm lifts with
-/// positive q, examples/README.md).
+/// positive q, examples/urdf/README.md).
 #[test]
 fn payload_adds_a_point_mass_at_its_offset() {
     let robot = example("planar_2link");
@@ -106,7 +106,7 @@ fn payload_adds_a_point_mass_at_its_offset() {
 /// inertial parameters).
 #[test]
 fn mass_scale_scales_the_dynamics() {
-    let robot = example("arm_7dof");
+    let robot = example("panda_arm");
     let heavy = scaled(&robot, 1.2);
     let (q, qd, qdd) = (state(7, 0.3), state(7, 1.1), state(7, 2.2));
     let a = rbd::inverse_dynamics(&heavy, &q, &qd, &qdd, &gravity());

@@ -4,7 +4,7 @@
 * scara.urdf: crba equals the p1…p5 matrix of controller.md §9 and G = (0, 0, ±(m3+m4)g, 0);
 * planar_2link.urdf: M, C, G equal the textbook closed form (Spong, Hutchinson,
   Vidyasagar, "Robot Modeling and Control", §7.4.2, C from Christoffel symbols);
-* industrial_6dof.urdf, prismatic_chain.urdf: every link's centre of mass and rotational
+* puma560.urdf, stanford_arm.urdf: every link's centre of mass and rotational
   inertia, placed in the base frame by Pinocchio from the URDF, equal those placed by the
   standard-DH product T1…Ti of the published table (this checks the DH → URDF conversion
   of make_examples.py, which the fixtures alone cannot).
@@ -129,7 +129,7 @@ def main():
     check_scara(rng)
     check_planar(rng)
     d = math.pi / 180
-    check_dh("industrial_6dof",
+    check_dh("puma560",
              [(0, 0, 0, math.pi / 2), (0, 0, 0.4318, 0), (0, 0.15005, 0.0203, -math.pi / 2),
               (0, 0.4318, 0, math.pi / 2), (0, 0, 0, -math.pi / 2), (0, 0, 0, 0)],
              ["revolute"] * 6,
@@ -137,7 +137,7 @@ def main():
               (0, 0, 0), (0, 0, 0.032)],
              [(0, 0.35, 0), (0.13, 0.524, 0.539), (0.066, 0.086, 0.0125), (1.8e-3, 1.3e-3, 1.8e-3),
               (0.3e-3, 0.4e-3, 0.3e-3), (0.15e-3, 0.15e-3, 0.04e-3)], rng)
-    check_dh("prismatic_chain",
+    check_dh("stanford_arm",
              [(0, 0.412, 0, -math.pi / 2), (0, 0.154, 0, math.pi / 2), (-math.pi / 2, 0, 0, 0),
               (0, 0, 0, -math.pi / 2), (0, 0, 0, math.pi / 2), (0, 0.263, 0, 0)],
              ["revolute", "revolute", "prismatic", "revolute", "revolute", "revolute"],

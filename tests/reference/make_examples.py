@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Write the example robots of examples/urdf/ (issue 2 §6) from their published parameters.
 
-The numbers and where they come from are in examples/README.md; this script only turns
+The numbers and where they come from are in examples/urdf/README.md; this script only turns
 them into URDF (DH tables into joint origins, solid-box masses into inertia tensors), so
 that every number in the URDF files can be traced. Run from the repository root:
 
@@ -190,7 +190,7 @@ def dh_chain(u, links, kinds, masses, coms, inertias, limits, base="base_link"):
     u.link("flange")
 
 
-def industrial_6dof():
+def puma560():
     u = Urdf("puma560", "Unimation PUMA 560, parameters of Corke's mdl_puma560; see examples/README.md")
     d = PI / 180
     links = [(0, 0, 0, PI / 2), (0, 0, 0.4318, 0), (0, 0.15005, 0.0203, -PI / 2),
@@ -208,10 +208,10 @@ def industrial_6dof():
               for (lo, hi), w, g, e in zip(qlim, motor_speed, gear, effort)]
     u.link("base_link")
     dh_chain(u, links, ["revolute"] * 6, masses, coms, inertias, limits)
-    u.write("industrial_6dof.urdf")
+    u.write("puma560.urdf")
 
 
-def prismatic_chain():
+def stanford_arm():
     u = Urdf("stanford_arm", "Stanford (Scheinman) arm R R P R R R, Corke's mdl_stanford; see examples/README.md")
     d = PI / 180
     links = [(0, 0.412, 0, -PI / 2), (0, 0.154, 0, PI / 2), (-PI / 2, 0, 0, 0),
@@ -227,7 +227,7 @@ def prismatic_chain():
               (-90 * d, 90 * d, 2.0, 20.0), (-170 * d, 170 * d, 2.0, 20.0)]
     u.link("base_link")
     dh_chain(u, links, kinds, masses, coms, inertias, limits)
-    u.write("prismatic_chain.urdf")
+    u.write("stanford_arm.urdf")
 
 
 PANDA = [  # Gaz et al. 2019: mass, com, (Ixx, Iyy, Izz, Ixy, Ixz, Iyz)
@@ -257,7 +257,7 @@ PANDA_JOINTS = [  # franka_description: origin xyz, rpy; limits lower, upper, ve
 ]
 
 
-def arm_7dof():
+def panda_arm():
     u = Urdf("panda_arm", "Franka Emika Panda with the identified inertias of Gaz et al. 2019; see examples/README.md")
     u.link("link0", 0.629769, (-0.041018, -0.00014, 0.049974),
            inertia=(0.00315, 0.00388, 0.004285, 8.2904e-07, 0.00015, 8.2299e-06))
@@ -271,7 +271,7 @@ def arm_7dof():
     u.link("hand", 0.73, (-0.01, 0, 0.03), inertia=(0.001, 0.0025, 0.0017, 0, 0, 0))
     u.joint("hand_tcp_joint", "fixed", "hand", "hand_tcp", xyz=(0, 0, 0.1034))
     u.link("hand_tcp")
-    u.write("arm_7dof.urdf")
+    u.write("panda_arm.urdf")
 
 
 ALU = 2700.0  # kg/m³
@@ -313,5 +313,5 @@ def gripper_mimic():
 
 if __name__ == "__main__":
     os.makedirs(OUT, exist_ok=True)
-    for make in (planar_2link, scara, industrial_6dof, arm_7dof, prismatic_chain, gripper_mimic):
+    for make in (planar_2link, scara, puma560, panda_arm, stanford_arm, gripper_mimic):
         make()

@@ -578,8 +578,8 @@ mod tests {
             "planar_2link",
             "scara",
             "gripper_mimic",
-            "prismatic_chain",
-            "industrial_6dof",
+            "stanford_arm",
+            "puma560",
         ] {
             let path = dir.join(format!("{name}.urdf"));
             let robot = load_file(&path, &Selection::default()).expect("the example loads");

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds and runs the Pinocchio step benchmark (step.cpp) for one emitted crate's design, of the
 # momentum or the weighted structure (the record's `structure`):
-#   dob-design/benches/pinocchio/run.sh [CRATE_DIR]      (default generated/arm_7dof)
+#   dob-design/benches/pinocchio/run.sh [CRATE_DIR]      (default generated/panda_arm)
 # Needs g++ and a Python 3 with PyPI's `pin` 4.1 (Pinocchio's headers and libraries, as a
 # cmeel prefix) plus Eigen's headers (`cmeel-eigen`):
 #   python3 -m venv /tmp/pin && /tmp/pin/bin/pip install pin==4.1.0 cmeel-eigen
@@ -10,7 +10,7 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../../.." && pwd)"
-crate="${1:-generated/arm_7dof}"
+crate="${1:-generated/panda_arm}"
 [[ "$crate" = /* ]] || crate="$root/$crate"
 python="${PYTHON:-python3}"
 prefix="$("$python" -c 'import os, sysconfig; print(os.path.join(sysconfig.get_paths()["purelib"], "cmeel.prefix"))')"

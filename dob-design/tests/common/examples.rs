@@ -7,9 +7,9 @@ use std::path::PathBuf;
 pub const EXAMPLES: [&str; 6] = [
     "planar_2link",
     "scara",
-    "industrial_6dof",
-    "arm_7dof",
-    "prismatic_chain",
+    "puma560",
+    "panda_arm",
+    "stanford_arm",
     "gripper_mimic",
 ];
 

@@ -285,7 +285,7 @@ mod tests {
     /// bit for bit: the same matrices reach the same eigen solver.
     #[test]
     fn pruning_keeps_the_best_vertex() {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/urdf/arm_7dof.urdf");
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/urdf/panda_arm.urdf");
         let robot = load_file(&path, &Selection::default()).expect("example loads");
         let speeds: Vec<f64> = robot
             .joints

@@ -2,7 +2,7 @@
 //! (values baked in at generation), its controller's start, and a short closed loop.
 #[rustfmt::skip]
 mod reference {
-    use dob_arm_7dof::*;
+    use dob_panda_arm::*;
     const K: usize = 8;
     const Q: [[f64; DOF]; K] = [
         [

@@ -3,7 +3,7 @@ use criterion::{criterion_group, criterion_main};
 #[rustfmt::skip]
 mod step {
     use criterion::{black_box, Criterion};
-    use dob_arm_7dof::*;
+    use dob_panda_arm::*;
     pub fn bench(c: &mut Criterion) {
         let q: [f64; DOF] = [0.3, 0.3, 0.3, 0.3, 0.3, 0.3, 0.3];
         let qd = [0.2; DOF];
