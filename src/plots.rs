@@ -6,9 +6,8 @@
 //! licence file there), never with a system font lookup, which an offline machine or CI may
 //! not have. SVGs name the font family and leave the drawing of text to the viewer.
 
-use crate::commands::simulate::Units;
 use crate::error::CliError;
-use dob_design::robot::Robot;
+use dob_design::robot::{JointKind, Robot};
 use dob_design::sim::{ControllerKind, Outcome, Sample};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -87,13 +86,32 @@ fn thinned(times: &[f64], values: impl Fn(usize) -> Option<f64>) -> Vec<(f64, f6
         .collect()
 }
 
+/// Per joint: the unit of a position and of a torque.
+struct Units {
+    position: &'static str,
+    torque: &'static str,
+}
+
+fn units(robot: &Robot) -> Vec<Units> {
+    robot
+        .joints
+        .iter()
+        .map(|j| match j.kind {
+            JointKind::Prismatic => Units {
+                position: "m",
+                torque: "N",
+            },
+            JointKind::Revolute { .. } => Units {
+                position: "rad",
+                torque: "N·m",
+            },
+        })
+        .collect()
+}
+
 /// The three figures of a comparison.
-fn figures(
-    outcomes: &[Outcome],
-    robot: &Robot,
-    units: &[Units],
-    settle: f64,
-) -> Vec<(String, Figure)> {
+fn figures(outcomes: &[Outcome], robot: &Robot, settle: f64) -> Vec<(String, Figure)> {
+    let units = units(robot);
     let joint = |i: usize| format!("joint {} ({})", i + 1, robot.joints[i].name);
     let times = |o: &Outcome| o.run.samples.iter().map(|s| s.t).collect::<Vec<f64>>();
     // One controller's line, in its colour, of `value` at each (thinned) sample.
@@ -326,7 +344,6 @@ pub fn draw_all(
     dir: &Path,
     outcomes: &[Outcome],
     robot: &Robot,
-    units: &[Units],
     settle: f64,
 ) -> Result<(), CliError> {
     register_font();
@@ -338,7 +355,7 @@ pub fn draw_all(
         .fold(0.0, f64::max)
         .max(settle)
         .max(f64::MIN_POSITIVE);
-    for (name, figure) in figures(outcomes, robot, units, settle) {
+    for (name, figure) in figures(outcomes, robot, settle) {
         let height = PANEL_HEIGHT * figure.panels.len() as u32 + 50;
         let png = dir.join(format!("{name}.png"));
         let svg = dir.join(format!("{name}.svg"));

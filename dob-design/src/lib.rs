@@ -1,6 +1,9 @@
 //! dob-design: URDF → Robot → closed-form dynamics → bounds → gains → Design.
 //!
-//! One module per pipeline step (see `shared/design/architecture.md`).
+//! One module per pipeline step (see `shared/design/architecture.md`), over two utilities that
+//! sit below every step that uses them: [`sdp`] (semidefinite programs on Clarabel, for the
+//! bounds and the gains) and `sampling` (the deterministic Halton and SplitMix64 point sources
+//! of the region, the sampled bounds and the simulator's noise).
 //!
 //! ```
 //! use dob_design::dynamics::{symbols::Q, ClosedForm, Quantity};
@@ -40,6 +43,8 @@ mod lapack;
 pub mod rbd;
 pub mod region;
 pub mod robot;
+pub(crate) mod sampling;
+pub mod sdp;
 pub mod sim;
 pub mod spatial;
 

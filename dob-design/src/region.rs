@@ -156,6 +156,23 @@ pub struct Region {
     position_margin: f64,
 }
 
+/// The vertices of the box |xₖ| ≤ `half_widths[k]`, all 2ᵐ of them in binary order: bit k of
+/// a vertex's index gives −`half_widths[k]`, so the first vertex is all positive. The one
+/// enumeration of the velocity box's vertices (controller.md §6: for a quantity linear or
+/// convex in q̇ they suffice) behind the sampled and certified bounds, the observer LMI and
+/// the weighted synthesis; each caller decides which coordinates are free and caps the count
+/// its own way.
+pub(crate) fn box_vertices(half_widths: &[f64]) -> impl Iterator<Item = Vec<f64>> + '_ {
+    let m = half_widths.len();
+    (0..1usize << m).map(move |bits| {
+        half_widths
+            .iter()
+            .enumerate()
+            .map(|(k, &v)| if (bits >> k) & 1 == 1 { -v } else { v })
+            .collect()
+    })
+}
+
 impl Region {
     /// R for `robot` from its limits and the caller's settings.
     pub fn new(robot: &Robot, settings: &RegionSettings) -> Result<Region, RegionError> {
@@ -296,7 +313,7 @@ impl Region {
     /// sequence), for the sampled constraints of the synthesis and the sampled checks of §7.
     pub fn sample_positions(&self, count: usize, seed: u64) -> Vec<Vec<f64>> {
         let sides = self.q_box();
-        let halton = crate::bounds::sequence::Halton::new(self.dof(), seed);
+        let halton = crate::sampling::Halton::new(self.dof(), seed);
         (0..count as u64)
             .map(|k| {
                 halton
@@ -485,4 +502,20 @@ pub enum RegionError {
     InvalidRefAcceleration { value: f64 },
     #[error("--ref-q-margin {value} is not a fraction of each joint's range in [0, 0.5)")]
     InvalidPositionMargin { value: f64 },
+}
+
+#[cfg(test)]
+mod tests {
+    use super::box_vertices;
+
+    /// Binary order, bit k giving −wₖ: the order the bounds' and the synthesis's ties rely on.
+    #[test]
+    fn box_vertices_are_in_binary_order() {
+        let v: Vec<Vec<f64>> = box_vertices(&[1.0, 2.0]).collect();
+        assert_eq!(
+            v,
+            [[1.0, 2.0], [-1.0, 2.0], [1.0, -2.0], [-1.0, -2.0]].map(|x| x.to_vec())
+        );
+        assert_eq!(box_vertices(&[]).collect::<Vec<_>>(), [Vec::<f64>::new()]);
+    }
 }

@@ -17,10 +17,10 @@ mod common;
 use common::textbook::Scara;
 use common::Rng;
 use dob_design::gains::form::{GainForm, MatrixVariable};
-use dob_design::gains::sdp::{
+use dob_design::rbd;
+use dob_design::sdp::{
     solver_info, Accuracy, Lmi, LmiPart, ProblemError, Sdp, SdpError, SdpSolution, TOLERANCE,
 };
-use dob_design::rbd;
 use nalgebra::{DMatrix, SymmetricEigen};
 
 fn min_eigenvalue(m: &DMatrix<f64>) -> f64 {

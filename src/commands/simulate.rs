@@ -12,7 +12,7 @@ use crate::output::emit;
 use crate::plots;
 use crate::Outcome;
 use dob_design::design::DesignRecord;
-use dob_design::robot::{JointKind, Robot};
+use dob_design::robot::Robot;
 use dob_design::sim::matching::Matched;
 use dob_design::sim::{parse, Comparison, ControllerSummary, Run, Scenario};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -111,8 +111,7 @@ pub fn run(args: &SimulateArgs) -> Result<Outcome, CliError> {
     emit(Some(&dir.join("summary.json")), &json)?;
     let markdown = markdown(&summary, &record);
     emit(Some(&dir.join("summary.md")), &markdown)?;
-    let units = units(&robot);
-    plots::draw_all(dir, &outcomes, &robot, &units, scenario.settle)?;
+    plots::draw_all(dir, &outcomes, &robot, scenario.settle)?;
     print!("{markdown}");
     Ok(Outcome::Success)
 }
@@ -154,29 +153,6 @@ fn plant_robot(
         )));
     }
     Ok(robot)
-}
-
-/// Per joint: the unit of a position and of a torque.
-pub struct Units {
-    pub position: &'static str,
-    pub torque: &'static str,
-}
-
-fn units(robot: &Robot) -> Vec<Units> {
-    robot
-        .joints
-        .iter()
-        .map(|j| match j.kind {
-            JointKind::Prismatic => Units {
-                position: "m",
-                torque: "N",
-            },
-            JointKind::Revolute { .. } => Units {
-                position: "rad",
-                torque: "N·m",
-            },
-        })
-        .collect()
 }
 
 /// `summary.json` (the `controllers` list and its keys are a contract).

@@ -15,9 +15,9 @@
 //! (evaluate the form at the robot's v: the G terms vanish or are ≤ 0). This is the
 //! Lagrangian (S-lemma) relaxation of the extreme ratio of the two energies over the
 //! velocities the joints can make. The best c and μ are found by a semidefinite programme
-//! (Clarabel, through [`crate::gains::sdp`]), in coordinates where 𝓘 has a unit diagonal,
-//! with the matrix kept above [`MARGIN`]·I so that rounding cannot break it, and with the
-//! multipliers bounded by each of [`CAPS`] in turn. The matrix has the sparsity of the
+//! (Clarabel, through [`crate::sdp`]), in coordinates where 𝓘 has a unit diagonal,
+//! with the matrix kept above `MARGIN`·I so that rounding cannot break it, and with the
+//! multipliers bounded by each of `CAPS` in turn. The matrix has the sparsity of the
 //! kinematic tree (each form couples a body to its parent), so it is split into one block per
 //! joint, a body and its parent, whose sum it is (Agler's theorem on chordal patterns: no
 //! loss); the programme's size then grows linearly with the number of joints.
@@ -46,8 +46,8 @@ use super::interval_matrix::{is_positive_definite, SymmetricIntervalMatrix};
 use super::velocity_stack::{InvariantKind, VelocityStack};
 use super::Sense;
 use crate::expr::Interval;
-use crate::gains::sdp::{Lmi, Sdp};
 use crate::robot::Robot;
+use crate::sdp::{Lmi, Sdp};
 use nalgebra::DMatrix;
 use rayon::prelude::*;
 

@@ -47,11 +47,12 @@ use super::interval_matrix::{lambda_max_upper, lambda_min_lower, SymmetricInterv
 use super::objectives::{lower, symmetric, with_lanes};
 use super::rates::RateForms;
 use super::search::{search, BoxBound, BoxObjective, SearchSettings, Sense};
-use super::sequence::Halton;
 use crate::dynamics::symbols::Q;
 use crate::expr::{Interval, Ir};
+use crate::rbd;
 use crate::region::Region;
 use crate::robot::{Coord, JointKind, Robot};
+use crate::sampling::Halton;
 use nalgebra::{DMatrix, DVector, Vector3};
 
 /// The largest |τ_i| over the envelope at one position, every joint (module documentation):
@@ -67,9 +68,7 @@ pub fn needed_at(
     let n = m.nrows();
     (0..n)
         .map(|i| {
-            let gamma = DMatrix::from_fn(n, n, |j, k| {
-                0.5 * (dm[k][(i, j)] + dm[j][(i, k)] - dm[i][(j, k)])
-            });
+            let gamma = DMatrix::from_fn(n, n, |j, k| rbd::christoffel_symbol(dm, i, j, k));
             let gamma = (&gamma + gamma.transpose()) * 0.5;
             let e = gamma.symmetric_eigenvalues();
             let row = m.row(i).norm() * a;

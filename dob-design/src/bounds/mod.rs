@@ -3,22 +3,38 @@
 //! (27a–c) and (6w) consume.
 //!
 //! Two kinds, reported side by side (their difference is "the gap"):
-//! * certified enclosures, proven for every state of R, which the certificate uses: the
-//!   closed forms behind the bounds ([`forms`]: M, ∂M/∂q, ∂M⁻¹/∂q) evaluated in mean-value
-//!   forms ([`centred`]) over boxes of joint positions, turned into guaranteed eigenvalue and
-//!   norm bounds ([`interval_matrix`]), and refined by branch and bound ([`objectives`],
-//!   [`search`]), beside the configuration-independent [`inertia_floor`] and
-//!   [`inertia_ceiling`] of λmin(M) and λmax(M);
-//! * [`sampled`]: estimates from quasi-random samples with local refinement. They are values
-//!   attained at points of R, so an estimate of a maximum is a lower bound of it and an
-//!   estimate of a minimum an upper bound: never a proof, and the independent check that a
-//!   certified enclosure contains them.
+//! * certified enclosures, proven for every state of R, which the certificate uses;
+//! * sampled estimates, values attained at points of R: an estimate of a maximum is a lower
+//!   bound of it and an estimate of a minimum an upper bound, never a proof, and the
+//!   independent check that a certified enclosure contains them.
 //!
-//! A tree whose subtrees hang from the base independently has a block-diagonal M, and both
-//! kinds are computed block by block and joined ([`subtrees`]).
-//! For the momentum structure (§6c, §7) beside them: [`envelope_torque`], the torque the
-//! reference envelope needs against the effort limits; [`energy_rates`], C and Ṁ in the metric
-//! of M; [`rates`], the time derivatives behind the sampling remainders of §7.
+//! # Module map
+//! What is bounded:
+//! * [`certified`]: the five bounds of §5 (Mm, MM, CM, ‖Ṁ‖, δ) over R by branch and bound,
+//!   beside their sampled estimates, on one shared budget of boxes;
+//! * [`energy_ratio`]: the configuration-independent floor under Mm and ceiling over MM,
+//!   from the URDF's constants (an SDP over [`velocity_stack`]'s quadratic forms);
+//! * [`inertia_ceiling`]: a solver-free ceiling over MM, looser than [`energy_ratio`]'s;
+//! * [`energy_rates`]: C and Ṁ in the metric of M (κ, μ) for the momentum structure's §7;
+//! * [`rates`]: the time derivatives behind the sampling remainders of §7, per joint;
+//! * [`envelope_torque`]: the torque the reference envelope needs against the effort limits;
+//! * [`subtrees`]: the bounds of a tree joined from its independent subtrees (block-diagonal
+//!   M);
+//! * [`sampled`]: the sampled estimates (quasi-random samples, local refinement).
+//!
+//! How:
+//! * [`forms`]: the closed forms behind the bounds (M, ∂M/∂q, ∂M⁻¹/∂q), lowered once;
+//! * [`centred`]: mean-value forms, the value domain that encloses them over a box of q;
+//! * [`taylor`]: second-order Taylor forms, for the eigenvalue bounds of M;
+//! * [`taylor_model`]: Taylor models, for wide boxes (Mm, MM and the weighted observer
+//!   condition αL + ½Ṁ ≻ 0 of §6b);
+//! * [`interval_matrix`]: guaranteed eigenvalue and norm bounds of interval matrices;
+//! * `eigen` (private): a rigorous bound of an extreme eigenvalue separated from the rest of
+//!   the spectrum, over a box;
+//! * [`objectives`]: the bounded quantities as branch-and-bound objectives;
+//! * [`search`]: branch and bound over boxes of joint positions;
+//! * [`velocity_stack`]: the body velocities stacked in one vector, and the constant quadratic
+//!   forms on it that the floor and ceilings are made of.
 
 pub mod centred;
 pub mod certified;
@@ -33,7 +49,6 @@ pub mod objectives;
 pub mod rates;
 pub mod sampled;
 pub mod search;
-pub(crate) mod sequence;
 pub mod subtrees;
 pub mod taylor;
 pub mod taylor_model;

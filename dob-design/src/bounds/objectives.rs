@@ -31,6 +31,7 @@ use super::interval_matrix::{
 };
 use super::search::{BoxBound, BoxObjective};
 use crate::expr::{Domain, Interval};
+use crate::region::box_vertices;
 use nalgebra::DMatrix;
 
 /// Vertices of the velocity box are enumerated up to this many joints (2^(n−1) = 256).
@@ -132,13 +133,16 @@ impl BoxObjective for VelocityNorm<'_> {
 /// The velocity vectors at which a norm is evaluated: the vertices of the box up to sign
 /// (the first joint's velocity is kept positive), over the joints the matrix depends on.
 pub(crate) fn vertices(qd_max: &[f64], joints: &[usize]) -> Vec<Vec<f64>> {
-    let k = joints.len();
-    (0..1usize << k.saturating_sub(1))
-        .map(|bits| {
+    let Some((&first, free)) = joints.split_first() else {
+        return vec![vec![0.0; qd_max.len()]];
+    };
+    let widths: Vec<f64> = free.iter().map(|&j| qd_max[j]).collect();
+    box_vertices(&widths)
+        .map(|signed| {
             let mut v = vec![0.0; qd_max.len()];
-            for (i, &j) in joints.iter().enumerate() {
-                let negative = i > 0 && (bits >> (i - 1)) & 1 == 1;
-                v[j] = if negative { -qd_max[j] } else { qd_max[j] };
+            v[first] = qd_max[first];
+            for (&j, x) in free.iter().zip(signed) {
+                v[j] = x;
             }
             v
         })

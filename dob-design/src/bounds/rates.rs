@@ -34,10 +34,10 @@ use super::centred::{Centred, Offsets};
 use super::forms::QBox;
 use super::objectives::with_lanes;
 use super::search::{search, BoxBound, BoxObjective, SearchSettings, Sense};
-use super::sequence::Halton;
 use crate::dynamics::symbols::{GRAVITY, Q, QD, QDD_R, QD_R};
 use crate::dynamics::ClosedForm;
 use crate::expr::{Graph, Id, Interval, Ir, Label, Output, Shape, Symbol, SymbolInfo, Var};
+use crate::sampling::Halton;
 use nalgebra::Vector3;
 
 /// The joint accelerations q̈ (an input of the rate forms alone).

@@ -30,8 +30,8 @@ use std::num::NonZeroUsize;
 
 use serde::Serialize;
 
-use super::sequence::Halton;
 use crate::region::Region;
+use crate::sampling::Halton;
 
 pub use dynamics::{sampled_bounds, sampled_bounds_with, SampledBounds, Sampling};
 pub use vertices::MAX_VERTICES;

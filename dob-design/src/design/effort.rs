@@ -18,22 +18,31 @@ use nalgebra::Vector3;
 /// The seed of the effort estimate's sampled positions (fixed: records are deterministic).
 const EFFORT_SEED: u64 = 0xeff;
 
-/// Each joint's estimate against its URDF effort limit, from `count` sampled positions of
-/// `region`, with the certified bound where the certificate has one.
-pub fn effort_records(
+/// The effort estimate of a design: each joint's largest |τ_i| for the reference envelope
+/// over `count` sampled positions of `region` ([`needed_torque`] at a fixed seed).
+pub fn effort_estimate(
     robot: &Robot,
     region: &Region,
     gravity: &Vector3<f64>,
     count: usize,
+) -> Vec<f64> {
+    let positions = region.sample_positions(count, EFFORT_SEED);
+    needed_torque(robot, region, gravity, &positions)
+}
+
+/// Each joint's estimate `needed` ([`effort_estimate`]) against its URDF effort limit, with
+/// the certified bound where the certificate has one.
+pub fn effort_records(
+    robot: &Robot,
+    needed: &[f64],
     certified: Option<&EffortCheck>,
 ) -> Vec<EffortRecord> {
-    let positions = region.sample_positions(count, EFFORT_SEED);
     robot
         .joints
         .iter()
-        .zip(needed_torque(robot, region, gravity, &positions))
+        .zip(needed)
         .enumerate()
-        .map(|(i, (j, needed))| EffortRecord {
+        .map(|(i, (j, &needed))| EffortRecord {
             joint: j.name.clone(),
             needed,
             limit: j.limits.effort,

@@ -12,7 +12,7 @@ pub mod json;
 pub mod record;
 mod report;
 
-pub use effort::{effort_records, needed_torque};
+pub use effort::{effort_estimate, effort_records, needed_torque};
 pub use record::DesignRecord;
 pub use report::report;
 
@@ -354,6 +354,9 @@ pub struct Design {
     pub analysis: Analysis,
     /// Weighted designs only.
     pub weighted: Option<WeightedInfo>,
+    /// The effort estimate ([`effort_estimate`]): per joint, the largest torque the reference
+    /// envelope needs at the sampled positions of R, against the URDF's effort limits.
+    pub effort: Vec<f64>,
 }
 
 /// Designs gains for `robot` (module documentation).
@@ -406,10 +409,17 @@ pub fn design(
     };
     progress(Progress::Step("certificate"));
     let certificate = analysis.certify(robot, &gains, settings.synthesis.rate_hz, settings.budget);
+    let effort = effort_estimate(
+        robot,
+        &analysis.region,
+        &settings.gravity,
+        settings.check_samples,
+    );
     Ok(Design {
         gains,
         certificate,
         analysis,
         weighted,
+        effort,
     })
 }

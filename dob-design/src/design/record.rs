@@ -570,10 +570,10 @@ use crate::controller::{
 };
 use crate::gains::form::GainForm;
 use crate::gains::requirements::{Need, Requirements};
-use crate::gains::sdp::solver_info;
 use crate::gains::weighted::WeightedInfo;
 use crate::region::{JointRange, Region};
 use crate::robot::Robot;
+use crate::sdp::solver_info;
 use nalgebra::DMatrix;
 use sha2::{Digest, Sha256};
 
@@ -972,13 +972,7 @@ impl DesignRecord {
             },
             certificate: CertificateRecord::new(&design.certificate, &a.region, margin),
             requirements: RequirementsRecord::new(&a.requirements),
-            effort: effort_records(
-                robot,
-                &a.region,
-                &settings.gravity,
-                settings.check_samples,
-                design.certificate.effort.as_ref(),
-            ),
+            effort: effort_records(robot, &design.effort, design.certificate.effort.as_ref()),
             synthesis: SynthesisRecord {
                 check_samples: settings.check_samples,
                 position_speed: settings.synthesis.position_speed,

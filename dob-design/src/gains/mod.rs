@@ -3,7 +3,8 @@
 //! certified bounds, and then checked by the independent [`crate::certificate`].
 //!
 //! * [`form`]: how a gain matrix is parametrised by an SDP's variables;
-//! * [`sdp`]: semidefinite programs on Clarabel's PSD cones;
+//! * [`crate::sdp`] (below this module, shared with [`crate::bounds`]): the semidefinite
+//!   programs on Clarabel's PSD cones;
 //! * [`pencil`]: the program of the weighted gains (rates against the inertia);
 //! * [`momentum`], [`weighted`] and [`paper`]: the three structures' syntheses;
 //! * [`requirements`]: what each structure needs on a robot, for the report.
@@ -23,7 +24,6 @@ pub mod momentum;
 pub mod paper;
 pub mod pencil;
 pub mod requirements;
-pub mod sdp;
 pub mod weighted;
 
 use crate::certificate::ConditionName;

@@ -22,7 +22,7 @@
 //! the programmes it solves as posed keep the designs verified as posed.
 
 use super::form::{GainForm, MatrixVariable};
-use super::sdp::{Lmi, ProblemError, Sdp, SdpError, SdpSolution};
+use crate::sdp::{Lmi, ProblemError, Sdp, SdpError, SdpSolution};
 use nalgebra::{DMatrix, DVector};
 
 /// One lower constraint X + F − ρG ⪰ 0.

@@ -52,7 +52,7 @@ use crate::certificate::{
 };
 use crate::controller::{GainValues, Gains, GainsError, ObserverGains, Structure};
 use crate::rbd;
-use crate::region::Region;
+use crate::region::{box_vertices, Region};
 use crate::robot::Robot;
 use nalgebra::DMatrix;
 use std::num::NonZeroUsize;
@@ -89,21 +89,22 @@ pub enum WeightedError {
 }
 
 /// The velocity vertices searched for the worst ½Ṁ: all 2^n corners for n ≤ 8 (2^n ≤ 256),
-/// otherwise 256 corners picked by a fixed pseudo-random sequence.
+/// from the all-negative one up ([`box_vertices`] in reverse), otherwise 256 corners picked by
+/// a fixed pseudo-random sequence (bit i of a draw gives +q̇ᵢ).
 fn corners(qd_max: &[f64]) -> Vec<Vec<f64>> {
     let n = qd_max.len();
-    let count = if n <= 8 { 1usize << n } else { 256 };
+    if n <= 8 {
+        let mut all: Vec<Vec<f64>> = box_vertices(qd_max).collect();
+        all.reverse();
+        return all;
+    }
     let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
-    (0..count)
-        .map(|k| {
-            let bits = if n <= 8 {
-                k as u64
-            } else {
-                state = state
-                    .wrapping_mul(6364136223846793005)
-                    .wrapping_add(1442695040888963407);
-                state >> 11
-            };
+    (0..256)
+        .map(|_| {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let bits = state >> 11;
             (0..n)
                 .map(|i| {
                     if (bits >> (i % 53)) & 1 == 1 {

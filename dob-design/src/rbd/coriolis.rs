@@ -15,12 +15,20 @@ pub fn coriolis_matrix(robot: &Robot, q: &[f64], qd: &[f64]) -> DMatrix<f64> {
     christoffel(&mass_matrix_derivatives(robot, q), qd)
 }
 
+/// The Christoffel symbol of the first kind Γ_kij = ½ (∂M_kj/∂q_i + ∂M_ki/∂q_j − ∂M_ij/∂q_k)
+/// from the partial derivatives `dm[i]` = ∂M/∂q_i: C_kj = Σ_i Γ_kij q̇_i, and Γ_k is the
+/// quadratic form of the velocity products in coordinate k, (C q̇)_k = q̇ᵀ Γ_k q̇. The one copy
+/// of this contraction, used by C here, the sampled estimate of CM and the envelope torque.
+pub fn christoffel_symbol(dm: &[DMatrix<f64>], k: usize, i: usize, j: usize) -> f64 {
+    0.5 * (dm[i][(k, j)] + dm[j][(k, i)] - dm[k][(i, j)])
+}
+
 /// C from the partial derivatives `dm[i]` = ∂M/∂q_i and the velocity `qd`.
 fn christoffel(dm: &[DMatrix<f64>], qd: &[f64]) -> DMatrix<f64> {
     let n = qd.len();
     DMatrix::from_fn(n, n, |k, j| {
         (0..n)
-            .map(|i| 0.5 * (dm[i][(k, j)] + dm[j][(k, i)] - dm[k][(i, j)]) * qd[i])
+            .map(|i| christoffel_symbol(dm, k, i, j) * qd[i])
             .sum()
     })
 }

@@ -22,7 +22,7 @@ mod mass_derivatives;
 mod rnea;
 
 pub use aba::forward_dynamics;
-pub use coriolis::coriolis_matrix;
+pub use coriolis::{christoffel_symbol, coriolis_matrix};
 pub use crba::mass_matrix;
 pub use energy::{kinetic_energy, potential_energy};
 pub use mass_derivatives::{mass_matrix_derivatives, mass_matrix_rate};

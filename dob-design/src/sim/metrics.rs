@@ -165,7 +165,7 @@ mod tests {
     fn white_torque_noise_gives_its_increment() {
         // Independent ±σ (a random sign each sample) on two joints: E‖Δτ‖² = 2·(σ1² + σ2²).
         let (s1, s2) = (0.3, 0.4);
-        let mut rng = crate::bounds::sequence::SplitMix64::new(7);
+        let mut rng = crate::sampling::SplitMix64::new(7);
         let samples: Vec<Sample> = (0..200_000)
             .map(|k| {
                 let sign = |u: f64| if u < 0.5 { -1.0 } else { 1.0 };

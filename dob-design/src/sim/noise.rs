@@ -1,13 +1,13 @@
 //! Sensor imperfections of the measurement the controller samples: seeded Gaussian noise on q
 //! and q̇ and encoder quantisation of q.
 //!
-//! The generator is SplitMix64 (`bounds::sequence`) with the Box–Muller transform: a
+//! The generator is SplitMix64 (the crate's `sampling` module) with the Box–Muller transform: a
 //! fixed algorithm written out here, so a seed gives the same noise on every host and with
 //! every version of every dependency (the determinism of architecture.md).
 
 use std::f64::consts::PI;
 
-use crate::bounds::sequence::SplitMix64;
+use crate::sampling::SplitMix64;
 
 /// What the sensors add, one entry per joint.
 #[derive(Clone, Debug, PartialEq)]

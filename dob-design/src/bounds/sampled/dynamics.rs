@@ -202,11 +202,7 @@ impl Dynamics<'_> {
                 let dm = rbd::mass_matrix_derivatives(robot, q);
                 let n = q.len();
                 let terms = (0..n)
-                    .map(|i| {
-                        DMatrix::from_fn(n, n, |k, j| {
-                            0.5 * (dm[i][(k, j)] + dm[j][(k, i)] - dm[k][(i, j)])
-                        })
-                    })
+                    .map(|i| DMatrix::from_fn(n, n, |k, j| rbd::christoffel_symbol(&dm, k, i, j)))
                     .collect();
                 AtQ::Norm {
                     terms,

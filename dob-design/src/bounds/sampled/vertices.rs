@@ -4,7 +4,8 @@
 use std::collections::BTreeSet;
 
 use super::VelocityCoverage;
-use crate::bounds::sequence::SplitMix64;
+use crate::region::box_vertices;
+use crate::sampling::SplitMix64;
 
 /// At most this many vertices are tried at each position: all of them when the box has that
 /// few (n ≤ 8, or n ≤ 9 for an even objective), else a pseudo-random subset of this size.
@@ -32,8 +33,11 @@ pub(super) fn vertex_set(
     };
     if free < usize::BITS as usize && 1usize << free <= MAX_VERTICES {
         let count = 1usize << free;
-        let set = (0..count)
-            .map(|mask| vertex(&(0..free).map(|j| mask >> j & 1 == 1).collect::<Vec<_>>()))
+        let set = box_vertices(&speeds[..free])
+            .map(|mut v| {
+                v.extend_from_slice(&speeds[free..]);
+                v
+            })
             .collect();
         return (set, VelocityCoverage::AllVertices { count });
     }

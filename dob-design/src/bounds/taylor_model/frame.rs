@@ -19,9 +19,9 @@
 //!
 //! *No subnormal arithmetic.* These bounds run for every operation on every model, so they
 //! are kept off subnormal numbers, on which each x86 operation takes a microcode assist of
-//! about a hundred cycles: the allowance Nη is replaced by the normal [`UNDERFLOW`] ≥ Nη, the
+//! about a hundred cycles: the allowance Nη is replaced by the normal `UNDERFLOW` ≥ Nη, the
 //! bounds are rounded up one-sidedly ([`Interval::up`]) instead of as intervals (whose lower
-//! end, next below a bound as small as [`UNDERFLOW`], is subnormal), and a product with a
+//! end, next below a bound as small as `UNDERFLOW`, is subnormal), and a product with a
 //! weight that small is bounded by the weight itself, and a degree part without non-zero
 //! coefficients is exactly zero (`model.rs`). Measured on the UR5's observer decision
 //! (`dob-design/benches/README.md`), this evaluates 5.4 times as many boxes in the same time.

@@ -40,6 +40,7 @@ use crate::bounds::forms::{BoundForms, Form, QBox};
 use crate::bounds::interval_matrix::{lambda_min_lower, SymmetricIntervalMatrix};
 use crate::bounds::search::{BoxBound, BoxObjective};
 use crate::expr::Interval;
+use crate::region::box_vertices;
 use nalgebra::{DMatrix, SymmetricEigen};
 
 /// Joints whose velocities the condition may enumerate (2^12 = 4096 vertices).
@@ -146,18 +147,7 @@ impl<'a> ObserverCondition<'a> {
 
     /// The velocity vertices: bit k of the index set gives −v̄_k.
     fn vertices(&self) -> impl Iterator<Item = Vec<f64>> + '_ {
-        let m = self.speeds.len();
-        (0..1usize << m).map(move |bits| {
-            (0..m)
-                .map(|k| {
-                    if (bits >> k) & 1 == 1 {
-                        -self.speeds[k]
-                    } else {
-                        self.speeds[k]
-                    }
-                })
-                .collect()
-        })
+        box_vertices(&self.speeds)
     }
 
     /// ½ T S T for a symmetric S given by its lower triangle, in any linear combination

@@ -1,4 +1,5 @@
-//! Deterministic point sources for the sampled estimates (see [`super::sampled`]): the Halton
+//! Deterministic point sources, below their users (the region's and the bounds' sampled
+//! estimates, [`crate::bounds::sampled`], and the simulator's sensor noise): the Halton
 //! sequence for the quasi-random samples of a box, and SplitMix64 for the seed-drawn choices.
 //! Both are pure functions of their seed and index, so results are bit-identical run to run.
 
