@@ -440,3 +440,18 @@ fn a_block_whose_estimate_misses_its_extremum_is_searched_again() {
     );
     assert!(b.certified >= 0.95 * index_min, "{b:?}");
 }
+
+/// Equal blocks share M whatever their mounting, but G only when gravity is the same in their
+/// root frames: Baxter's arms differ by a yaw about the vertical and share it; the Allegro
+/// hand's three equal fingers are tilted against each other and do not.
+#[test]
+fn equal_blocks_share_gravity_only_when_mounted_alike() {
+    let alike = |robot: &Robot| {
+        let region = Region::new(robot, &RegionSettings::default()).expect("a region");
+        let blocks = SubtreeBlocks::new(robot, &region, &gravity()).expect("several parts");
+        let classes: Vec<usize> = blocks.members.iter().map(|(_, c)| *c).collect();
+        (classes, blocks.gravity_alike)
+    };
+    assert_eq!(alike(&real("baxter")), (vec![0, 1, 1], true));
+    assert_eq!(alike(&real("allegro_left_hand")), (vec![0, 0, 0, 1], false));
+}

@@ -187,15 +187,16 @@ fn the_momentum_rate_bound_contains_the_numeric_rate_and_is_within_a_factor() {
 
 /// The certified torque of the reference envelope against the numeric inverse dynamics of the
 /// whole robot at random states of the envelope: never below, on the 2-link arm, the SCARA, the
-/// Panda and the four-fingered Allegro hand (bounded finger by finger, the subtrees' bounds
-/// scattered to the whole's joints).
+/// Panda, the whole Baxter (bounded subtree by subtree, its arms mounted alike, the blocks'
+/// bounds scattered to the whole's joints) and the four-fingered Allegro hand (whose equal
+/// fingers are tilted against each other, so it is bounded whole).
 #[test]
 fn the_effort_bound_contains_the_torque_of_the_envelope() {
     let mut rng = Rng::new(23);
     let robots = ["planar_2link", "scara", "panda_arm"]
         .map(|name| (name, example(name)))
         .into_iter()
-        .chain([("allegro_left_hand", common::real("allegro_left_hand"))]);
+        .chain(["baxter", "allegro_left_hand"].map(|name| (name, common::real(name))));
     for (name, robot) in robots {
         let d = momentum(&robot);
         let region = &d.analysis.region;

@@ -50,6 +50,10 @@ pub struct SubtreeBlocks {
     pub distinct: Vec<SubtreeForms>,
     /// Every subtree in order: its coordinates among the whole's, and its class in `distinct`.
     pub members: Vec<(Vec<usize>, usize)>,
+    /// Whether every member of each class also sees gravity as its class's first does (the
+    /// same Rᵀg in each root body's frame), so that G, unlike M, is shared by the class too: a
+    /// subtree mounted at another tilt has the same block of M but another G.
+    pub gravity_alike: bool,
 }
 
 impl SubtreeBlocks {
@@ -63,6 +67,7 @@ impl SubtreeBlocks {
         }
         let mut classes: Vec<(Subtree, Region)> = Vec::new();
         let mut members = Vec::with_capacity(subtrees.len());
+        let mut gravity_alike = true;
         for subtree in subtrees {
             let part = region.restrict(&subtree.coordinates);
             let class = classes
@@ -72,6 +77,8 @@ impl SubtreeBlocks {
                     classes.push((subtree.clone(), part));
                     classes.len() - 1
                 });
+            gravity_alike &=
+                root_gravity(&classes[class].0, gravity) == root_gravity(&subtree, gravity);
             members.push((subtree.coordinates, class));
         }
         let distinct = classes
@@ -86,7 +93,11 @@ impl SubtreeBlocks {
                 }
             })
             .collect();
-        Some(SubtreeBlocks { distinct, members })
+        Some(SubtreeBlocks {
+            distinct,
+            members,
+            gravity_alike,
+        })
     }
 
     /// A per-coordinate quantity of the whole robot of `dof` coordinates from that of each
@@ -124,6 +135,18 @@ impl SubtreeBlocks {
             minv_dot_norm_max: join(|s| &s.minv_dot_norm_max),
         }
     }
+}
+
+/// Gravity in the frame of each root body of `subtree` (whose pose is its origin on the fixed
+/// base), in the order of its bodies.
+fn root_gravity(subtree: &Subtree, gravity: &Vector3<f64>) -> Vec<Vector3<f64>> {
+    subtree
+        .robot
+        .bodies
+        .iter()
+        .filter(|b| b.parent.is_none())
+        .map(|b| b.origin.rotation.transpose() * gravity)
+        .collect()
 }
 
 /// Whether subtrees `a` on `ra` and `b` on `rb` have the same block of M over the same box

@@ -213,9 +213,10 @@ impl EffortCheck {
 /// The torque the reference envelope needs, certified over R with `budget` boxes, against the
 /// URDF effort limits (module documentation). A tree of independent subtrees is bounded block
 /// by block, `budget` shared equally: a joint's row of M and entry of G, and so its torque,
-/// depend on its own subtree alone.
+/// depend on its own subtree alone. A class of equal blocks shares G only when its members are
+/// mounted alike with respect to gravity; otherwise the whole robot is bounded at once.
 pub fn effort_check(inputs: &Inputs<MomentumGains>, budget: usize) -> EffortCheck {
-    let torque = match inputs.blocks {
+    let torque = match inputs.blocks.filter(|b| b.gravity_alike) {
         None => envelope_torque(
             inputs.robot,
             inputs.forms,
