@@ -79,6 +79,7 @@ fn settings(samples: usize, refinements: usize, seed: u64) -> SamplingSettings {
         samples: NonZeroUsize::new(samples).unwrap(),
         refinements,
         seed,
+        ..SamplingSettings::default()
     }
 }
 
@@ -508,6 +509,26 @@ fn many_joints_try_a_subset_of_vertices() {
     );
     assert!(got.qd.iter().zip(&speeds).all(|(v, s)| v.abs() == *s));
     assert!(got.value <= speeds.iter().sum::<f64>());
+    // A smaller vertex count gives a subset of that size, still of vertices of the box.
+    let fewer = SamplingSettings {
+        vertices: NonZeroUsize::new(64).unwrap(),
+        ..settings(16, 1, 3)
+    };
+    let got = sample_extremum(&region, &objective, &fewer);
+    assert_eq!(got.velocities, VelocityCoverage::SomeVertices { count: 64 });
+    assert!(got.qd.iter().zip(&speeds).all(|(v, s)| v.abs() == *s));
+    // A box of at most six joints has at most 64 vertices: all of them.
+    let (_, region) = limited_random_robot(42, 6);
+    let n = region.dof();
+    let objective = Linear {
+        w: vec![1.0; n],
+        sense: Sense::Max,
+    };
+    let got = sample_extremum(&region, &objective, &fewer);
+    assert_eq!(
+        got.velocities,
+        VelocityCoverage::AllVertices { count: 1 << n }
+    );
 }
 
 /// An interior optimum in both q and q̇: −‖q − a‖² − ‖q̇ − b‖², largest (0) at (a, b), found to

@@ -10,9 +10,9 @@
 //!    their maximum (minimum) over the velocity box is attained at one of its vertices (§6).
 //!    Such an objective declares [`VelocityShape::Vertices`]; the value at q is then the
 //!    extremum over the vertex set, which is every vertex when there are at most
-//!    [`MAX_VERTICES`] (half of them for an objective even in q̇, one of each ±q̇ pair), otherwise
-//!    a fixed pseudo-random subset of that many, drawn from the seed ([`VelocityCoverage`] says
-//!    which). Other objectives declare [`VelocityShape::Interior`] and are searched over
+//!    [`SamplingSettings::vertices`] (by default [`MAX_VERTICES`]; half of them for an
+//!    objective even in q̇, one of each ±q̇ pair), otherwise a fixed pseudo-random subset of
+//!    that many, drawn from the seed ([`VelocityCoverage`] says which). Other objectives declare [`VelocityShape::Interior`] and are searched over
 //!    (q, q̇) jointly; those that ignore q̇ declare [`VelocityShape::Independent`].
 //! 2. Samples. `samples` points of the Halton sequence (shifted by the seed) mapped onto the
 //!    position box, or onto the position × velocity box for interior objectives.
@@ -109,15 +109,19 @@ pub struct SamplingSettings {
     pub refinements: usize,
     /// Selects the Halton shift and the vertex subset.
     pub seed: u64,
+    /// Velocity vertices tried at each position for a [`VelocityShape::Vertices`] objective,
+    /// at most: every vertex when the box has that few, else a fixed subset of this many.
+    pub vertices: NonZeroUsize,
 }
 
 impl Default for SamplingSettings {
-    /// 256 samples, 3 refinements, seed 0.
+    /// 256 samples, 3 refinements, seed 0, [`MAX_VERTICES`] vertices.
     fn default() -> Self {
         SamplingSettings {
             samples: NonZeroUsize::new(256).expect("256 is not zero"),
             refinements: 3,
             seed: 0,
+            vertices: NonZeroUsize::new(MAX_VERTICES).expect("MAX_VERTICES is not zero"),
         }
     }
 }
@@ -139,7 +143,7 @@ pub fn sample_extremum<O: Objective>(
     objective: &O,
     settings: &SamplingSettings,
 ) -> Estimate {
-    let space = Space::new(region, objective.velocity_shape(), settings.seed);
+    let space = Space::new(region, objective.velocity_shape(), settings);
     let sense = objective.sense();
     let score = |x: &[f64]| space.evaluate(objective, sense, x).score;
     let halton = Halton::new(space.lo.len(), settings.seed);
@@ -192,7 +196,7 @@ struct Point {
 }
 
 impl Space {
-    fn new(region: &Region, shape: VelocityShape, seed: u64) -> Space {
+    fn new(region: &Region, shape: VelocityShape, settings: &SamplingSettings) -> Space {
         let n = region.dof();
         let mut lo: Vec<f64> = region.q_box().iter().map(|i| i.lo).collect();
         let mut hi: Vec<f64> = region.q_box().iter().map(|i| i.hi).collect();
@@ -200,7 +204,8 @@ impl Space {
         let (velocities, coverage) = match shape {
             VelocityShape::Independent => (Velocities::Zero, VelocityCoverage::Ignored),
             VelocityShape::Vertices { even } => {
-                let (set, coverage) = vertices::vertex_set(&speeds, even, seed);
+                let (set, coverage) =
+                    vertices::vertex_set(&speeds, even, settings.seed, settings.vertices.get());
                 (Velocities::Vertices(set), coverage)
             }
             VelocityShape::Interior => {

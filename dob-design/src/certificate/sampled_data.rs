@@ -104,6 +104,7 @@ pub fn fastest_search(seed: u64) -> SamplingSettings {
         samples: FASTEST_SAMPLES,
         refinements: 4,
         seed,
+        ..SamplingSettings::default()
     }
 }
 

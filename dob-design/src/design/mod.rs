@@ -37,6 +37,7 @@ use crate::region::{Region, RegionError, RegionSettings};
 use crate::robot::Robot;
 use nalgebra::Vector3;
 use rayon::prelude::*;
+use std::num::NonZeroUsize;
 
 /// Everything a design is asked for.
 #[derive(Clone, Debug)]
@@ -164,8 +165,18 @@ fn budget_weights(structure: Structure) -> BudgetWeights {
 /// δ with a share of its budget, so for both the rate norms are refined three times as well.
 /// The momentum structure needs none of the three, which only tell the report what the other
 /// structures would require and get their root box alone ([`budget_weights`]), so they are
-/// refined once: about a third of the work of the estimates, which come out a few per cent
-/// lower (still values attained in R, labelled sampled).
+/// refined once and tried at [`MOMENTUM_RATE_VERTICES`] velocities per position: about a
+/// third of the work of the estimates on an arm, which come out a few per cent lower (still
+/// values attained in R, labelled sampled).
+/// The velocity vertices at which the momentum structure samples the rate norms: every vertex
+/// up to sign for up to seven joints (2⁶), so an arm's estimates are those of every vertex;
+/// a larger part of a tree gets a fixed subset this size rather than four times as many
+/// (each vertex costs a norm of an n×n matrix, and only the report reads these estimates).
+const MOMENTUM_RATE_VERTICES: NonZeroUsize = match NonZeroUsize::new(64) {
+    Some(n) => n,
+    None => unreachable!(),
+};
+
 fn sampling(structure: Structure) -> Sampling {
     let full = SamplingSettings::default();
     match structure {
@@ -173,6 +184,7 @@ fn sampling(structure: Structure) -> Sampling {
             mass: full,
             rates: SamplingSettings {
                 refinements: 1,
+                vertices: MOMENTUM_RATE_VERTICES,
                 ..full
             },
         },

@@ -246,6 +246,7 @@ pub fn synthesize(
                 samples: REFUTATION_SAMPLES,
                 refinements: 4,
                 seed: 0x0b5 + cuts as u64,
+                ..SamplingSettings::default()
             },
         );
         if worst.value < 0.5 * MARGIN_TARGET && cuts < MAX_CUTS {

@@ -65,8 +65,8 @@ pub fn sampled_bounds(
 pub struct Sampling {
     /// Mm and MM: one eigenvalue problem of M per position.
     pub mass: SamplingSettings,
-    /// CM, sup‖Ṁ‖ and δ: ∂M/∂q and a norm at up to [`super::MAX_VERTICES`] velocities per
-    /// position, a few hundred times the work of the former.
+    /// CM, sup‖Ṁ‖ and δ: ∂M/∂q and a norm at up to [`SamplingSettings::vertices`] velocities
+    /// per position, a few hundred times the work of the former.
     pub rates: SamplingSettings,
 }
 
@@ -275,6 +275,7 @@ mod tests {
 
     use super::*;
     use crate::bounds::sampled::vertices::vertex_set;
+    use crate::bounds::sampled::MAX_VERTICES;
     use crate::robot::{load_file, Selection};
 
     /// The Frobenius pruning returns what trying every vertex returns (value and first index),
@@ -288,7 +289,7 @@ mod tests {
             .iter()
             .map(|j| j.limits.velocity.unwrap())
             .collect();
-        let (vertices, _) = vertex_set(&speeds, true, 0);
+        let (vertices, _) = vertex_set(&speeds, true, 0, MAX_VERTICES);
         for quantity in [
             Quantity::CoriolisNorm,
             Quantity::MassRateNorm,
