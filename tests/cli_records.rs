@@ -47,8 +47,8 @@ fn refused_by_every_command(dir: &Path, file: &Path, message: &str) {
     }
 }
 
-/// Ragged and mis-sized gain rows, a mistyped gain and an unknown structure: exit 2 naming the
-/// file and the key, from `certify --gains`, `generate` and `simulate`.
+/// Ragged and mis-sized gain rows, a mistyped gain, an unknown structure, a NaN bound and a
+/// missing key: exit 2 naming the file and the key, from `certify --gains`, `generate` and `simulate`.
 #[test]
 fn a_malformed_record_is_one_sentence_with_exit_2_from_every_command() {
     let dir = scratch("records-malformed");
@@ -104,6 +104,19 @@ fn a_malformed_record_is_one_sentence_with_exit_2_from_every_command() {
         ),
     );
 
+    let mut nan = record();
+    nan["bounds"]["M_eig_max"]["certified"] = Value::from("nan");
+    let file = write(&dir, "nan.json", &nan);
+    refused_by_every_command(
+        &dir,
+        &file,
+        &format!(
+            "{}: not a design record (key 'bounds.M_eig_max.certified': NaN, where a bound is a \
+             number or ±inf)",
+            file.display()
+        ),
+    );
+
     let mut missing = record();
     missing["certificate"]
         .as_object_mut()
@@ -118,6 +131,46 @@ fn a_malformed_record_is_one_sentence_with_exit_2_from_every_command() {
             file.display()
         ),
     );
+}
+
+/// A record whose selection does not fit its URDF (a base link or a locked joint the file does
+/// not have): the sentence names the record and its key, not a command-line flag the user
+/// never gave, from `generate` and `simulate` (which load the robot the record names).
+#[test]
+fn a_record_whose_selection_does_not_fit_its_file_names_the_record() {
+    let dir = scratch("records-selection");
+    for (name, key, value, fault) in [
+        (
+            "base.json",
+            "base",
+            Value::from("nope"),
+            "--base nope: no link is named 'nope'",
+        ),
+        (
+            "lock.json",
+            "locks",
+            serde_json::json!(["elbow=0.5"]),
+            "--lock elbow=0.5: no joint is named 'elbow'",
+        ),
+    ] {
+        let mut edited = record();
+        edited["robot"]["selection"][key] = value;
+        let file = write(&dir, name, &edited);
+        let message = format!(
+            "{}: key 'robot.selection' does not fit {TWO_LINK}: {fault}",
+            file.display()
+        );
+        let f = file.to_str().unwrap();
+        let o = dir.join("out");
+        let o = o.to_str().unwrap();
+        for args in [
+            vec!["generate", f, "-o", o],
+            vec!["simulate", f, "--scenario", SCENARIO, "-o", o],
+        ] {
+            assert_error(&dob(&args), &message);
+            assert!(!dir.join("out").exists(), "{args:?} wrote its output");
+        }
+    }
 }
 
 /// A record whose k1 was raised past §7's limit h·k1 < 2 but still claims the certificate, and

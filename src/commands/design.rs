@@ -136,7 +136,11 @@ pub fn design_input(
         tip: record.robot.selection.tip.clone(),
         locks: record.robot.selection.locks.clone(),
     };
-    let (robot, bytes) = load(&urdf, &selection)?;
+    let (robot, bytes) = if is_record {
+        load_recorded(input, &urdf, &selection)?
+    } else {
+        load(&urdf, &selection)?
+    };
     if sha256_hex(&bytes) != record.robot.sha256 {
         return Err(CliError::new(format!(
             "{}: the design was made for another file (SHA-256 {}), not {}",
@@ -196,13 +200,43 @@ pub fn failed_conditions(certificate: &CertificateRecord) -> String {
     names.join("; ")
 }
 
+/// Loads the robot of the design record at `record_path` from `urdf` with the record's
+/// selection. A selection that does not fit the file is the record's fault, so the sentence
+/// names the record and its key; a fault of the file itself names the file, as [`load`] does.
+fn load_recorded(
+    record_path: &Path,
+    urdf: &Path,
+    selection: &crate::args::SelectionArgs,
+) -> Result<(Robot, Vec<u8>), CliError> {
+    let in_record = |what: &dyn std::fmt::Display| {
+        CliError::new(format!(
+            "{}: key 'robot.selection' does not fit {}: {what}",
+            record_path.display(),
+            urdf.display()
+        ))
+    };
+    let parsed = parse_selection(selection).map_err(|e| in_record(&e))?;
+    let robot = robot::load_file(urdf, &parsed).map_err(|e| {
+        if e.kind.is_selection() {
+            in_record(&e.kind)
+        } else {
+            CliError::from(e)
+        }
+    })?;
+    loaded(urdf, robot)
+}
+
 /// Loads the robot and the bytes of its file (for the record's SHA-256).
 pub fn load(
     path: &Path,
     selection: &crate::args::SelectionArgs,
 ) -> Result<(Robot, Vec<u8>), CliError> {
     let selection = parse_selection(selection)?;
-    let robot = robot::load_file(path, &selection)?;
+    loaded(path, robot::load_file(path, &selection)?)
+}
+
+/// The loaded robot, with its warnings printed, and the bytes of its file.
+fn loaded(path: &Path, robot: Robot) -> Result<(Robot, Vec<u8>), CliError> {
     for warning in &robot.warnings {
         eprintln!("warning: {warning}");
     }

@@ -993,8 +993,9 @@ impl DesignRecord {
 
 impl DesignRecord {
     /// What the record's types do not say: one entry of each list of `region` per joint of
-    /// `robot.joints` (the report and the region read them side by side). The first list that
-    /// has another length is the error, named by its key.
+    /// `robot.joints` (the report and the region read them side by side), and bounds that are
+    /// numbers or ±inf, never NaN (the baselines are matched to them). The first key at fault
+    /// is the error.
     pub fn check(&self) -> Result<(), JsonError> {
         let n = self.robot.joints.len();
         let r = &self.region;
@@ -1008,6 +1009,23 @@ impl DesignRecord {
                     key: key.to_string(),
                     message: format!("{len} entries for the {n} joints of robot.joints"),
                 });
+            }
+        }
+        let b = &self.bounds;
+        for (name, bound) in [
+            ("M_eig_min", &b.M_eig_min),
+            ("M_eig_max", &b.M_eig_max),
+            ("C_norm_max", &b.C_norm_max),
+            ("Mdot_norm_max", &b.Mdot_norm_max),
+            ("Minv_dot_norm_max", &b.Minv_dot_norm_max),
+        ] {
+            for (part, value) in [("certified", bound.certified), ("sampled", bound.sampled)] {
+                if value.is_nan() {
+                    return Err(JsonError::Shape {
+                        key: format!("bounds.{name}.{part}"),
+                        message: "NaN, where a bound is a number or ±inf".to_string(),
+                    });
+                }
             }
         }
         Ok(())

@@ -149,6 +149,22 @@ pub enum LoadErrorKind {
 }
 
 impl LoadErrorKind {
+    /// Whether the fault is in the selection (`--base`, `--tip`, `--lock`) rather than in the
+    /// file: a caller whose selection came from elsewhere (a design record) names that source.
+    pub fn is_selection(&self) -> bool {
+        matches!(
+            self,
+            LoadErrorKind::UnknownLink { .. }
+                | LoadErrorKind::TipNotBelowBase { .. }
+                | LoadErrorKind::LockUnknown { .. }
+                | LoadErrorKind::LockFixed { .. }
+                | LoadErrorKind::LockMimic { .. }
+                | LoadErrorKind::LockOutOfLimits { .. }
+                | LoadErrorKind::LockNotFinite { .. }
+                | LoadErrorKind::LockTwice(_)
+        )
+    }
+
     /// Attaches the file label.
     pub fn in_file(self, file: &str) -> LoadError {
         LoadError {
