@@ -183,9 +183,9 @@ const CLUSTERED_SWEEPS: usize = 10;
 /// maps: their rows mix scales from h·Λ to h·K2 (six orders of magnitude for the SCARA), and
 /// nalgebra's QR iteration, which has no balancing of its own, then needs 10⁴–10⁵ sweeps
 /// instead of a few per eigenvalue. A matrix on which the iteration does not converge at
-/// machine precision is tried once more at [`CLUSTERED_TOLERANCE`]; both attempts are limited
+/// machine precision is tried once more at `CLUSTERED_TOLERANCE`; both attempts are limited
 /// by counts, so the result is the same on any machine. Where neither converges (the 80×80 map
-/// of a 20-joint tree), the result is [`gelfand_bound`], an upper bound of the radius: a check
+/// of a 20-joint tree), the result is `gelfand_bound`, an upper bound of the radius: a check
 /// against it can only be stricter.
 pub fn spectral_radius(a: &DMatrix<f64>) -> Result<f64, LinearisedError> {
     if !a.is_square() {

@@ -4,7 +4,7 @@
 //! serde_json reports where a value failed only as a line and column. The text is therefore
 //! parsed twice: once into a [`serde_json::Value`] (a syntax error keeps its line and column),
 //! then, pretty-printed so that every key and scalar has a line of its own, into the typed
-//! shape; the line of a typed error then names one key path, which [`path_at`] recovers.
+//! shape; the line of a typed error then names one key path, which `path_at` recovers.
 
 use serde::de::DeserializeOwned;
 

@@ -14,7 +14,7 @@
 //!    ceiling, or when the optimum does not grow with the cap, the design is infeasible at
 //!    this rate; so it is when, with the cap at the ceiling and every cut taken, the margin
 //!    at the worst sampled state is still ≤ 0 (no certificate could prove those gains:
-//!    [`refuted`]). The certificate then proves the condition on all of R, or not.
+//!    `refuted`). The certificate then proves the condition on all of R, or not.
 //!
 //!    The caps of K1 and L, too, hold at the sampled positions only, and M(q) can be smaller
 //!    elsewhere. So the position of R with the largest gain–period product of §7 is sought by
