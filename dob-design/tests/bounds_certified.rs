@@ -425,3 +425,67 @@ fn the_inertia_floor_of_the_two_link_arm_is_its_minimum() {
         "{floor} vs {lowest}"
     );
 }
+
+/// The searches' budgets count reference boxes (`bounds::objectives::box_weight`): every part
+/// of the example and real arms, and of the trees split into subtrees, is at most the
+/// reference and searches the boxes its shares say, while the PR2's one 20-joint part, whose
+/// boxes evaluate a curvature form with a few times the work, affords proportionally fewer.
+#[test]
+fn budgets_count_work_in_reference_boxes() {
+    use dob_design::bounds::forms::BoundForms;
+    use dob_design::bounds::objectives::{affordable_boxes, box_weight};
+    use dob_design::bounds::subtrees::SubtreeBlocks;
+    use dob_design::dynamics::ClosedForm;
+    let gravity = Vector3::new(0.0, 0.0, -9.81);
+    let parts = |robot: &Robot| -> Vec<usize> {
+        let region = Region::new(
+            robot,
+            &RegionSettings {
+                qd_max: SpeedLimits::All(1.0),
+                ..RegionSettings::default()
+            },
+        )
+        .unwrap();
+        match SubtreeBlocks::new(robot, &region, &gravity) {
+            Some(blocks) => blocks
+                .distinct
+                .iter()
+                .map(|b| box_weight(&b.forms))
+                .collect(),
+            None => {
+                let mut closed = ClosedForm::derive(robot, &gravity);
+                vec![box_weight(&BoundForms::new(&mut closed))]
+            }
+        }
+    };
+    let mut robots: Vec<Robot> = ["panda_arm", "puma560", "stanford_arm", "scara"]
+        .iter()
+        .map(|name| example(name))
+        .collect();
+    robots.extend(
+        [
+            "panda",
+            "kinova",
+            "xarm7",
+            "z1",
+            "ur5_robot",
+            "baxter",
+            "allegro_left_hand",
+        ]
+        .iter()
+        .map(|name| real(name)),
+    );
+    for robot in &robots {
+        assert!(parts(robot).iter().all(|&w| w == 1), "{}", robot.name);
+    }
+    let pr2 = real("pr2");
+    let mut closed = ClosedForm::derive(&pr2, &gravity);
+    let forms = BoundForms::new(&mut closed);
+    let weight = box_weight(&forms);
+    assert!(weight >= 2, "{weight}");
+    for budget in [weight, 100, 1500, 30_000] {
+        let boxes = affordable_boxes(&forms, budget);
+        assert!(boxes * weight <= budget && (boxes + 1) * weight > budget);
+    }
+    assert_eq!(affordable_boxes(&forms, 1), 1, "the root box always");
+}

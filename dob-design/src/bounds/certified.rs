@@ -2,7 +2,8 @@
 //! beside their sampled estimates.
 //!
 //! Each bound runs its own [`search`] to a relative tolerance; all of them share one budget of
-//! box evaluations, handed out by [`BudgetWeights`]: each search gets the part of what is left
+//! box evaluations, counted in reference boxes ([`box_weight`]: a box of a part larger than
+//! a 7-joint arm counts as several) and handed out by [`BudgetWeights`]: each search gets the part of what is left
 //! that its weight is of the weights still to come (its own, the later bounds' and the work
 //! after the bounds that the same budget must leave boxes for), so boxes one search does not
 //! use go to the later ones. The budget is a count, never a time, so the bounds are the same
@@ -16,7 +17,9 @@
 use super::energy_ratio::{energy_ceiling, inertia_floor};
 use super::forms::{BoundForms, QBox};
 use super::inertia_ceiling::inertia_ceiling;
-use super::objectives::{Extreme, MassEigen, RateMatrix, VelocityNorm};
+use super::objectives::{
+    affordable_boxes, box_weight, Extreme, MassEigen, RateMatrix, VelocityNorm,
+};
 use super::sampled::SampledBounds;
 use super::search::{search, BoxObjective, SearchResult, SearchSettings, Tighter};
 use super::taylor_model::TaylorEigen;
@@ -35,6 +38,9 @@ pub struct Bound {
     pub sampled: f64,
     /// Boxes the branch and bound evaluated.
     pub boxes: usize,
+    /// Their work in reference boxes, what the budget counts ([`box_weight`]).
+    #[serde(skip)]
+    pub work: usize,
     /// Whether the relative gap reached the tolerance before the budget ran out.
     pub converged: bool,
 }
@@ -303,7 +309,7 @@ pub fn certified_bounds(
         // At least one box: the root's bound, which every search needs.
         let share = ((left as f64 * settings.weights.share(k)) as usize).max(1);
         let bound = over_blocks(blocks, name, settings.tolerance, share, progress);
-        left = left.saturating_sub(bound.boxes);
+        left = left.saturating_sub(bound.work);
         results.push(bound);
     }
     RegionBounds {
@@ -324,31 +330,35 @@ fn over_blocks(
     progress: &dyn Fn(BoundName, &SearchResult),
 ) -> Bound {
     let sense = name.sense();
-    let bound = |r: SearchResult| Bound {
-        sense,
-        certified: r.certified,
-        sampled: r.sampled,
-        boxes: r.boxes,
-        converged: r.converged,
-    };
-    let run = |block: &Block, decide: Option<f64>, max_boxes: usize| {
+    // A search within `work` reference boxes; its result and the work it did.
+    let run = |block: &Block, decide: Option<f64>, work: usize| {
         let settings = SearchSettings {
             tolerance,
             absolute: 0.0,
-            max_boxes: max_boxes.max(1),
+            max_boxes: affordable_boxes(block.forms, work),
             seed: Some(block.estimate(name)),
             decide,
         };
-        search(
+        let r = search(
             block.objective(name).as_ref(),
             root_box(block.forms, block.region),
             sense,
             &settings,
             &|partial| progress(name, partial),
-        )
+        );
+        let work = r.boxes * box_weight(block.forms);
+        (r, work)
     };
     if let [block] = blocks {
-        return bound(run(block, None, share));
+        let (r, work) = run(block, None, share);
+        return Bound {
+            sense,
+            certified: r.certified,
+            sampled: r.sampled,
+            boxes: r.boxes,
+            work,
+            converged: r.converged,
+        };
     }
     // For a lower bound of a minimum and for its sampled value alike the extremum over the
     // blocks is the smallest, for a maximum the largest.
@@ -367,20 +377,20 @@ fn over_blocks(
     });
     let mut sampled = order[0].estimate(name);
     let mut certified = None;
-    let mut boxes = 0;
+    let (mut boxes, mut work) = (0, 0);
     for (rank, block) in order.into_iter().enumerate() {
         let threshold = match sense {
             Sense::Min => sampled - tolerance * sampled.abs(),
             Sense::Max => sampled + tolerance * sampled.abs(),
         };
         let decide = (rank > 0 && threshold.is_finite()).then_some(threshold);
-        let mut r = run(block, decide, share.saturating_sub(boxes));
-        boxes += r.boxes;
+        let (mut r, w) = run(block, decide, share.saturating_sub(work));
+        (boxes, work) = (boxes + r.boxes, work + w);
         if decide.is_some() && extremum(r.sampled, threshold) != threshold {
             // A value beyond the threshold: this block has the extremum after all. Both
             // searches' bounds are sound; the second's is the tighter unless the share ran out.
-            let again = run(block, None, share.saturating_sub(boxes));
-            boxes += again.boxes;
+            let (again, w) = run(block, None, share.saturating_sub(work));
+            (boxes, work) = (boxes + again.boxes, work + w);
             let tighter = match sense {
                 Sense::Max => r.certified.min(again.certified),
                 Sense::Min => r.certified.max(again.certified),
@@ -392,12 +402,12 @@ fn over_blocks(
         certified = Some(certified.map_or(r.certified, |c| extremum(c, r.certified)));
     }
     let certified = certified.expect("a robot has a block");
-    bound(SearchResult {
+    Bound {
         sense,
         certified,
         sampled,
-        at: Vec::new(),
         boxes,
+        work,
         converged: (certified - sampled).abs() <= tolerance * sampled.abs(),
-    })
+    }
 }

@@ -23,7 +23,7 @@ use super::interval_matrix::{
     lambda_min_lower, spectral_norm_upper, IntervalMatrix, SymmetricIntervalMatrix,
 };
 use super::objectives::{
-    lower, rate_matrix, symmetric, vertices, with_lanes, RateMatrix, VelocityNorm,
+    affordable_boxes, lower, rate_matrix, symmetric, vertices, with_lanes, RateMatrix, VelocityNorm,
 };
 use super::search::{search, BoxBound, BoxObjective, SearchSettings, Sense};
 use crate::expr::Interval;
@@ -44,7 +44,8 @@ pub struct EnergyBound {
 }
 
 /// sup over R of ‖M^{-1/2} A M^{-1/2}‖ for A = C ([`RateMatrix::Coriolis`]) or Ṁ
-/// ([`RateMatrix::MassRate`]), with at most `budget` boxes over `root` (the position box of
+/// ([`RateMatrix::MassRate`]), with at most `budget` reference boxes ([`affordable_boxes`])
+/// over `root` (the position box of
 /// the joints M depends on), velocities |q̇_j| ≤ `qd_max[j]`.
 pub fn energy_rate(
     forms: &BoundForms,
@@ -67,7 +68,7 @@ pub fn energy_rate(
         &SearchSettings {
             tolerance: TOLERANCE,
             absolute: 0.0,
-            max_boxes: budget.max(1),
+            max_boxes: affordable_boxes(forms, budget),
             seed: None,
             decide: None,
         },

@@ -44,7 +44,7 @@ use super::centred::{Centred, Offsets};
 use super::certified::prismatic_stroke;
 use super::forms::{BoundForms, Form, QBox};
 use super::interval_matrix::{lambda_max_upper, lambda_min_lower, SymmetricIntervalMatrix};
-use super::objectives::{lower, symmetric, with_lanes};
+use super::objectives::{affordable_boxes, lower, symmetric, with_lanes};
 use super::rates::RateForms;
 use super::search::{search, BoxBound, BoxObjective, SearchSettings, Sense};
 use crate::dynamics::symbols::Q;
@@ -220,8 +220,8 @@ const SCALE_SAMPLES: u64 = 256;
 /// The seed of those positions (fixed: certificates are deterministic).
 const SCALE_SEED: u64 = 0xe4f;
 
-/// Bounds the envelope's torque over `region` with at most `budget` boxes in all, one search
-/// per joint, each stopping once its bound is below the joint's effort limit (module
+/// Bounds the envelope's torque over `region` with at most `budget` reference boxes in all
+/// ([`affordable_boxes`]), one search per joint, each stopping once its bound is below the joint's effort limit (module
 /// documentation).
 pub fn envelope_torque(
     robot: &Robot,
@@ -284,7 +284,7 @@ pub fn envelope_torque(
             &SearchSettings {
                 tolerance: TOLERANCE,
                 absolute: 0.0,
-                max_boxes: (budget / n).max(1),
+                max_boxes: affordable_boxes(forms, budget / n),
                 seed: Some(*seed),
                 decide: robot.joints[i].limits.effort,
             },

@@ -214,6 +214,11 @@ impl BoundForms {
         }
     }
 
+    /// The operations of the curvature form ∂²M/∂q², the largest of the forms a box evaluates.
+    pub fn curvature_ops(&self) -> usize {
+        self.mass_curvatures.ops().len()
+    }
+
     /// Number of joints n.
     pub fn dof(&self) -> usize {
         self.dof

@@ -53,6 +53,37 @@ macro_rules! with_lanes {
 }
 pub(crate) use with_lanes;
 
+/// The lane count `D` that [`with_lanes`] picks for a box of `dims` dimensions.
+pub fn lanes(dims: usize) -> usize {
+    fn count<const D: usize>() -> usize {
+        D
+    }
+    with_lanes!(dims, count())
+}
+
+/// The work of the reference box of the searches' budgets ([`box_weight`]): operations of
+/// ∂²M/∂q² times lanes, a little above that of the largest part of the arms that the budgets'
+/// shares were sized on (a 7-joint arm with its gripper: 15,476 operations in 8 lanes and the
+/// value). Every part up to that size searches the boxes its shares say.
+pub const REFERENCE_BOX_WORK: usize = 140_000;
+
+/// The work of one box of a search over `forms`, in reference boxes ([`REFERENCE_BOX_WORK`]),
+/// at least 1. Every objective over the forms evaluates the second-order forms of M on its
+/// box, whose cost grows as the operations of the curvature form times the lanes of the
+/// centred domain ([`lanes`]: one per box dimension, and the value). The searches' budgets
+/// are counts of reference boxes, so a part larger than the reference gets fewer of its boxes
+/// for the same work, and the same inputs still give the same result on any machine.
+pub fn box_weight(forms: &BoundForms) -> usize {
+    let work = forms.curvature_ops() * (lanes(forms.joints().len()) + 1);
+    work.div_ceil(REFERENCE_BOX_WORK).max(1)
+}
+
+/// The boxes of `forms` that `budget` reference boxes buy ([`box_weight`]), at least one: the
+/// root box, which every search needs.
+pub fn affordable_boxes(forms: &BoundForms, budget: usize) -> usize {
+    (budget / box_weight(forms)).max(1)
+}
+
 /// λmin(M(q)) or λmax(M(q)) over boxes.
 pub struct MassEigen<'a> {
     pub forms: &'a BoundForms,

@@ -22,7 +22,7 @@ use super::condition::{Condition, ConditionName, Evidence, Relation};
 use super::{Conditions, Inputs};
 use crate::bounds::certified::root_box;
 use crate::bounds::interval_matrix::{lambda_min_lower, SymmetricIntervalMatrix};
-use crate::bounds::objectives::{RateMatrix, VelocityNorm};
+use crate::bounds::objectives::{affordable_boxes, box_weight, RateMatrix, VelocityNorm};
 use crate::bounds::search::{search, SearchSettings};
 use crate::bounds::taylor_model::ObserverCondition;
 use crate::bounds::Sense;
@@ -69,8 +69,9 @@ pub struct ObserverTerms {
     pub nu: f64,
     pub nu_sampled: f64,
     pub at: Vec<f64>,
-    /// The boxes the search of ν evaluated.
-    pub boxes: usize,
+    /// The work of the search of ν, in reference boxes
+    /// ([`crate::bounds::objectives::box_weight`]).
+    pub work: usize,
 }
 
 /// The search of ν over R (module documentation).
@@ -92,7 +93,7 @@ pub fn observer_terms(inputs: &Inputs<ObserverGains>) -> ObserverTerms {
     let settings = SearchSettings {
         tolerance: 0.05,
         absolute: 0.0,
-        max_boxes: norm_boxes(inputs.settings.budget),
+        max_boxes: affordable_boxes(inputs.forms, norm_boxes(inputs.settings.budget)),
         seed: None,
         decide: Some(threshold),
     };
@@ -108,7 +109,7 @@ pub fn observer_terms(inputs: &Inputs<ObserverGains>) -> ObserverTerms {
         nu: (p(r.certified) * p(0.5)).hi,
         nu_sampled: 0.5 * r.sampled,
         at: r.at,
-        boxes: r.boxes,
+        work: r.boxes * box_weight(inputs.forms),
     }
 }
 
@@ -155,7 +156,7 @@ fn observer_value(inputs: &Inputs<ObserverGains>, terms: &ObserverTerms) -> (f64
     let (alpha_l, scaling) = (g.l() * g.alpha(), observer_scaling(inputs));
     let root = root_box(inputs.forms, inputs.region);
     let (mut value, mut worst) = (by_norm, sampled);
-    let mut left = inputs.settings.budget.saturating_sub(terms.boxes);
+    let mut left = inputs.settings.budget.saturating_sub(terms.work);
     for fraction in THRESHOLDS {
         if left == 0 {
             break;
@@ -174,14 +175,14 @@ fn observer_value(inputs: &Inputs<ObserverGains>, terms: &ObserverTerms) -> (f64
         let settings = SearchSettings {
             tolerance: 0.0,
             absolute: 0.0,
-            max_boxes: left,
+            max_boxes: affordable_boxes(inputs.forms, left),
             seed: None,
             decide: Some(theta),
         };
         let r = search(&objective, root.clone(), Sense::Min, &settings, &|_| {});
         value = value.max(r.certified);
         worst = worst.min(r.sampled);
-        left = left.saturating_sub(r.boxes);
+        left = left.saturating_sub(r.boxes * box_weight(inputs.forms));
         if !r.converged {
             break;
         }

@@ -122,7 +122,8 @@ pub struct Analysis {
     pub blocks: Option<SubtreeBlocks>,
     pub states: Vec<SampledState>,
     pub requirements: Requirements,
-    /// The boxes the certified bounds evaluated, which the certificate's search has less.
+    /// The work of the certified bounds in reference boxes, which the certificate's searches
+    /// have less ([`crate::bounds::objectives::box_weight`]).
     pub bounds_boxes: usize,
 }
 
@@ -305,7 +306,7 @@ impl Sampled {
                 bounds.minv_dot_norm_max,
             ]
             .iter()
-            .map(|b| b.boxes)
+            .map(|b| b.work)
             .sum(),
             region: self.region,
             forms: self.forms,
