@@ -126,6 +126,5 @@ pub fn readme(spec: &CrateSpec, forms: &Forms) -> Result<String, tera::Error> {
             "the gain matrix–vector products"
         },
     );
-    c.insert("timing", &"");
     render("README.md", README, &c)
 }
