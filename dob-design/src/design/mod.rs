@@ -159,16 +159,6 @@ fn budget_weights(structure: Structure) -> BudgetWeights {
     }
 }
 
-/// How hard the sampled estimates are searched for a design of `structure`. Every estimate
-/// seeds the certified search of its bound, whose tolerance is relative to it, and stands
-/// beside it in the record; Mm and MM cost little and are always refined three times. The
-/// paper's conditions (27b, c) need CM and δ, and the weighted structure searches CM, ‖Ṁ‖ and
-/// δ with a share of its budget, so for both the rate norms are refined three times as well.
-/// The momentum structure needs none of the three, which only tell the report what the other
-/// structures would require and get their root box alone ([`budget_weights`]), so they are
-/// refined once and tried at [`MOMENTUM_RATE_VERTICES`] velocities per position: about a
-/// third of the work of the estimates on an arm, which come out a few per cent lower (still
-/// values attained in R, labelled sampled).
 /// The velocity vertices at which the momentum structure samples the rate norms: every vertex
 /// up to sign for up to seven joints (2⁶), so an arm's estimates are those of every vertex;
 /// a larger part of a tree gets a fixed subset this size rather than four times as many
@@ -178,13 +168,28 @@ const MOMENTUM_RATE_VERTICES: NonZeroUsize = match NonZeroUsize::new(64) {
     None => unreachable!(),
 };
 
-fn sampling(structure: Structure) -> Sampling {
+/// How hard the sampled estimates are searched for a design of `structure`. Every estimate
+/// seeds the certified search of its bound, whose tolerance is relative to it, and stands
+/// beside it in the record; Mm and MM cost little and are always refined three times. The
+/// paper's conditions (27b, c) need CM and δ, and the weighted structure searches CM, ‖Ṁ‖ and
+/// δ with a share of its budget, so for both the rate norms are refined three times as well.
+/// The momentum structure needs none of the three, which only tell the report what the other
+/// structures would require and get their root box alone ([`budget_weights`]), so they are
+/// tried at [`MOMENTUM_RATE_VERTICES`] velocities per position and refined once on a part of
+/// `dof` joints whose vertices that many cover: about a third of the work of the estimates
+/// on an arm, which come out a few per cent lower (still values attained in R, labelled
+/// sampled). On a larger part the vertices are a subset anyway, and the rates are sampled
+/// without refinement: a pattern search in that many coordinates, with ∂M/∂q and the norms
+/// at every vertex at each of its points, would cost several times the rest of the design.
+fn sampling(structure: Structure, dof: usize) -> Sampling {
     let full = SamplingSettings::default();
+    // The ±pairs of the velocity box's vertices, 2^(n−1), within the vertex count.
+    let covered = dof <= MOMENTUM_RATE_VERTICES.get().ilog2() as usize + 1;
     match structure {
         Structure::Momentum => Sampling {
             mass: full,
             rates: SamplingSettings {
-                refinements: 1,
+                refinements: usize::from(covered),
                 vertices: MOMENTUM_RATE_VERTICES,
                 ..full
             },
@@ -231,14 +236,19 @@ impl Sampled {
         let blocks = SubtreeBlocks::new(robot, &region, gravity);
         let rates = RateForms::new(&mut closed, gravity);
         progress(Progress::Step("sampled estimates"));
-        let sampling = sampling(structure);
         let (estimates, subtrees) = match blocks {
-            None => (sampled_bounds_with(robot, &region, &sampling), None),
+            None => (
+                sampled_bounds_with(robot, &region, &sampling(structure, robot.dof())),
+                None,
+            ),
             Some(blocks) => {
                 let estimates: Vec<SampledBounds> = blocks
                     .distinct
                     .par_iter()
-                    .map(|b| sampled_bounds_with(&b.subtree.robot, &b.region, &sampling))
+                    .map(|b| {
+                        let part = &b.subtree.robot;
+                        sampled_bounds_with(part, &b.region, &sampling(structure, part.dof()))
+                    })
                     .collect();
                 let joined = blocks.joined_estimates(robot.dof(), &estimates);
                 (joined, Some((blocks, estimates)))
