@@ -15,12 +15,12 @@
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use dob_design::bounds::certified::root_box;
-use dob_design::bounds::forms::{BoundForms, Form, QBox};
-use dob_design::bounds::objectives::{Extreme, MassEigen};
-use dob_design::bounds::search::BoxObjective;
-use dob_design::bounds::taylor_model::{
-    ModelBox, Monomials, ObserverCondition, TaylorEigen, TaylorModel,
-};
+use dob_design::bounds::enclosure::forms::{BoundForms, Form, QBox};
+use dob_design::bounds::enclosure::objectives::{Extreme, MassEigen};
+use dob_design::bounds::enclosure::search::BoxObjective;
+use dob_design::bounds::enclosure::taylor_model::{ModelBox, Monomials, TaylorModel};
+use dob_design::bounds::inertia::mass_eigenvalues::TaylorEigen;
+use dob_design::bounds::observer::ObserverCondition;
 use dob_design::dynamics::ClosedForm;
 use dob_design::region::{Region, RegionSettings};
 use dob_design::robot::{load_file, Selection};

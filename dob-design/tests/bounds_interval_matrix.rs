@@ -5,7 +5,7 @@
 mod common;
 
 use common::{proptest_config, Rng};
-use dob_design::bounds::interval_matrix::{
+use dob_design::bounds::enclosure::interval_matrix::{
     is_positive_definite, lambda_max_upper, lambda_min_lower, spectral_norm_upper, IntervalMatrix,
     SymmetricIntervalMatrix, SymmetryError,
 };

@@ -10,15 +10,15 @@ mod common;
 use common::examples::example;
 use common::textbook::{Scara, TwoLink};
 use common::{random_robot, Rng, Robot, RobotOptions};
-use dob_design::bounds::forms::{BoundForms, Form, QBox};
-use dob_design::bounds::objectives::Extreme;
-use dob_design::bounds::search::{search, SearchResult, SearchSettings, Sense};
-use dob_design::bounds::taylor_model::monomials::BasisError;
-use dob_design::bounds::taylor_model::observer::ObserverError;
-use dob_design::bounds::taylor_model::order::elimination_order;
-use dob_design::bounds::taylor_model::{
-    ModelBox, Monomials, ObserverCondition, TaylorEigen, TaylorModel,
-};
+use dob_design::bounds::enclosure::forms::{BoundForms, Form, QBox};
+use dob_design::bounds::enclosure::objectives::Extreme;
+use dob_design::bounds::enclosure::search::{search, SearchResult, SearchSettings, Sense};
+use dob_design::bounds::enclosure::taylor_model::monomials::BasisError;
+use dob_design::bounds::enclosure::taylor_model::order::elimination_order;
+use dob_design::bounds::enclosure::taylor_model::{ModelBox, Monomials, TaylorModel};
+use dob_design::bounds::inertia::mass_eigenvalues::TaylorEigen;
+use dob_design::bounds::observer::ObserverCondition;
+use dob_design::bounds::observer::ObserverError;
 use dob_design::dynamics::symbols::Q;
 use dob_design::dynamics::ClosedForm;
 use dob_design::expr::{Graph, Id, Interval, Ir, Label, Output, Shape, Var};

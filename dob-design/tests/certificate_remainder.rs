@@ -9,7 +9,7 @@ mod common;
 
 use common::examples::example;
 use common::Rng;
-use dob_design::bounds::rates::{rate_magnitudes, Rate, StateSet};
+use dob_design::bounds::rates::time_derivatives::{rate_magnitudes, Rate, StateSet};
 use dob_design::certificate::{
     response, sampling_remainder, CertificateSettings, DisturbanceBounds, Evidence, Inputs,
 };

@@ -13,13 +13,13 @@
 //! (quasi-random samples of the numeric reference dynamics, locally refined) and the values
 //! the search met at box centres (the closed forms).
 
-use super::energy_ratio::{energy_ceiling, inertia_floor};
-use super::forms::{BoundForms, QBox};
-use super::inertia_ceiling::inertia_ceiling;
-use super::objectives::{Extreme, MassEigen, RateMatrix, VelocityNorm};
+use super::enclosure::forms::{BoundForms, QBox};
+use super::enclosure::objectives::{Extreme, MassEigen, RateMatrix, VelocityNorm};
+use super::enclosure::search::{search, BoxObjective, SearchResult, SearchSettings, Tighter};
+use super::inertia::ceiling::inertia_ceiling;
+use super::inertia::energy_ratio::{energy_ceiling, inertia_floor};
+use super::inertia::mass_eigenvalues::TaylorEigen;
 use super::sampled::SampledBounds;
-use super::search::{search, BoxObjective, SearchResult, SearchSettings, Tighter};
-use super::taylor_model::TaylorEigen;
 use super::Sense;
 use crate::expr::Interval;
 use crate::region::Region;
@@ -139,13 +139,13 @@ impl BoundName {
     }
 }
 
-/// The floor of λmin(M) of [`super::energy_ratio`] for the robot on `region`.
+/// The floor of λmin(M) of [`super::inertia::energy_ratio`] for the robot on `region`.
 pub fn mass_floor(robot: &Robot, region: &Region) -> f64 {
     inertia_floor(robot, &prismatic_stroke(robot, region))
 }
 
 /// The ceiling of λmax(M) for the robot on `region`: the smaller of the proven bound of
-/// [`super::energy_ratio`] and the lever arms' of [`super::inertia_ceiling`].
+/// [`super::inertia::energy_ratio`] and the lever arms' of [`super::inertia::ceiling`].
 pub fn mass_ceiling(robot: &Robot, region: &Region) -> f64 {
     let stroke = prismatic_stroke(robot, region);
     let arms = inertia_ceiling(robot, &|b| {
@@ -217,7 +217,7 @@ fn mass_eigen<'a>(
 /// One diagonal block of M over its part of R: the closed forms, the region and the sampled
 /// estimates of an independent subtree ([`super::subtrees`]), or of the whole robot when it is
 /// one part, with its `floor` and `ceiling`, bounds of λmin(M) and λmax(M) of the block valid
-/// everywhere ([`super::energy_ratio`], [`mass_ceiling`]), under every box's bound of Mm and
+/// everywhere ([`super::inertia::energy_ratio`], [`mass_ceiling`]), under every box's bound of Mm and
 /// over every box's bound of MM.
 pub struct Block<'a> {
     pub forms: &'a BoundForms,

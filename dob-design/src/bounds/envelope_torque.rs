@@ -24,7 +24,7 @@
 //! that needs no box ([`lever_arm_torque`]), from the Newton–Euler equations themselves:
 //! the torque at joint j is s_j·Σ_b ((c_b − o_j) × m_b a_b + I_b α_b + ω_b × I_b ω_b) − the
 //! same with a_b = g over the bodies b it carries (c_b a centre of mass, I_b the inertia about
-//! it, o_j a point of the axis). With the bounds of [`super::inertia_ceiling`],
+//! it, o_j a point of the axis). With the bounds of [`super::inertia::ceiling`],
 //! ‖ω_b‖ ≤ Σ_k a_bk|ẋ_k| and ‖v_b‖ ≤ Σ_k d_bk|ẋ_k| (and n_bk: one per joint on the path, so
 //! ‖ẋ‖ restricted to it), ρ_jb ≥ |c_b − o_j| and Cauchy–Schwarz against ‖q̇d‖ ≤ V, ‖q̈d‖ ≤ A:
 //!
@@ -40,13 +40,15 @@
 //! the sum over the joints it drives, |m_j| times each. On every box, each of the three parts
 //! is the smaller of its enclosure and its lever-arm bound.
 
-use super::centred::{Centred, Offsets};
 use super::certified::prismatic_stroke;
-use super::forms::{BoundForms, Form, QBox};
-use super::interval_matrix::{lambda_max_upper, lambda_min_lower, SymmetricIntervalMatrix};
-use super::objectives::{lower, symmetric, with_lanes};
-use super::rates::RateForms;
-use super::search::{search, BoxBound, BoxObjective, SearchSettings, Sense};
+use super::enclosure::centred::{Centred, Offsets};
+use super::enclosure::forms::{BoundForms, Form, QBox};
+use super::enclosure::interval_matrix::{
+    lambda_max_upper, lambda_min_lower, SymmetricIntervalMatrix,
+};
+use super::enclosure::objectives::{lower, symmetric, with_lanes};
+use super::enclosure::search::{search, BoxBound, BoxObjective, SearchSettings, Sense};
+use super::rates::time_derivatives::RateForms;
 use crate::dynamics::symbols::Q;
 use crate::expr::{Interval, Ir};
 use crate::rbd;

@@ -12,49 +12,29 @@
 //! What is bounded:
 //! * [`certified`]: the five bounds of §5 (Mm, MM, CM, ‖Ṁ‖, δ) over R by branch and bound,
 //!   beside their sampled estimates, on one shared budget of boxes;
-//! * [`energy_ratio`]: the configuration-independent floor under Mm and ceiling over MM,
-//!   from the URDF's constants (an SDP over [`velocity_stack`]'s quadratic forms);
-//! * [`inertia_ceiling`]: a solver-free ceiling over MM, looser than [`energy_ratio`]'s;
-//! * [`energy_rates`]: C and Ṁ in the metric of M (κ, μ) for the momentum structure's §7;
-//! * [`rates`]: the time derivatives behind the sampling remainders of §7, per joint;
+//! * [`inertia`]: Mm and MM, with the configuration-independent floor and ceilings behind them;
+//! * [`rates`]: C and Ṁ in the metric of M (κ, μ) and the time derivatives behind the
+//!   sampling remainders of §7;
+//! * [`observer`]: the weighted observer condition αL + ½Ṁ ≻ 0 of §6b, decided box by box;
 //! * [`envelope_torque`]: the torque the reference envelope needs against the effort limits;
 //! * [`subtrees`]: the bounds of a tree joined from its independent subtrees (block-diagonal
 //!   M);
 //! * [`sampled`]: the sampled estimates (quasi-random samples, local refinement).
 //!
-//! How:
-//! * [`forms`]: the closed forms behind the bounds (M, ∂M/∂q, ∂M⁻¹/∂q), lowered once;
-//! * [`centred`]: mean-value forms, the value domain that encloses them over a box of q;
-//! * [`taylor`]: second-order Taylor forms, for the eigenvalue bounds of M;
-//! * [`taylor_model`]: Taylor models, for wide boxes (Mm, MM and the weighted observer
-//!   condition αL + ½Ṁ ≻ 0 of §6b);
-//! * [`interval_matrix`]: guaranteed eigenvalue and norm bounds of interval matrices;
-//! * `eigen` (private): a rigorous bound of an extreme eigenvalue separated from the rest of
-//!   the spectrum, over a box;
-//! * [`objectives`]: the bounded quantities as branch-and-bound objectives;
-//! * [`search`]: branch and bound over boxes of joint positions;
-//! * [`velocity_stack`]: the body velocities stacked in one vector, and the constant quadratic
-//!   forms on it that the floor and ceilings are made of.
+//! How: [`enclosure`], the closed forms, their enclosures over a box of joint positions
+//! (centred forms, second-order Taylor forms, Taylor models), interval matrices, the
+//! bounded quantities as objectives and the branch and bound over boxes.
 
-pub mod centred;
 pub mod certified;
-mod eigen;
-pub mod energy_rates;
-pub mod energy_ratio;
+pub mod enclosure;
 pub mod envelope_torque;
-pub mod forms;
-pub mod inertia_ceiling;
-pub mod interval_matrix;
-pub mod objectives;
+pub mod inertia;
+pub mod observer;
 pub mod rates;
 pub mod sampled;
-pub mod search;
 pub mod subtrees;
-pub mod taylor;
-pub mod taylor_model;
-pub mod velocity_stack;
 
-pub use interval_matrix::{
+pub use enclosure::interval_matrix::{
     is_positive_definite, lambda_max_upper, lambda_min_lower, spectral_norm_upper, IntervalMatrix,
     SymmetricIntervalMatrix, SymmetryError,
 };

@@ -13,7 +13,7 @@
 //! (the eigenvalues of a block-diagonal matrix are its blocks', its spectral norm the largest
 //! of theirs, and the extremum of each block is taken over its own part of R independently of
 //! the others'). Each block is a robot of a few joints: its closed forms, its sampled
-//! estimates, the floor and ceiling of [`super::energy_ratio`] and its searches cost a fraction
+//! estimates, the floor and ceiling of [`super::inertia::energy_ratio`] and its searches cost a fraction
 //! of the whole's, whose boxes would span every joint at once (the Allegro hand's twelve, for
 //! four blocks of three). [`super::certified::certified_bounds`] takes the blocks; this module
 //! forms them ([`SubtreeBlocks`], once for subtrees that are copies of each other) and joins
@@ -21,8 +21,8 @@
 
 use nalgebra::Vector3;
 
-use super::forms::BoundForms;
-use super::rates::RateForms;
+use super::enclosure::forms::BoundForms;
+use super::rates::time_derivatives::RateForms;
 use super::sampled::{Estimate, SampledBounds, Sense, VelocityCoverage};
 use crate::dynamics::ClosedForm;
 use crate::region::Region;

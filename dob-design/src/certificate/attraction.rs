@@ -19,7 +19,9 @@
 //! margins m_i by which the reference stays inside the limits of each limited joint: inside R,
 //! where the conditions hold. Everything is rounded so that r0 is a lower bound.
 
-use crate::bounds::interval_matrix::{lambda_max_upper, lambda_min_lower, SymmetricIntervalMatrix};
+use crate::bounds::enclosure::interval_matrix::{
+    lambda_max_upper, lambda_min_lower, SymmetricIntervalMatrix,
+};
 use crate::controller::{Gains, Structure};
 use crate::expr::Interval;
 use crate::region::Region;

@@ -39,8 +39,8 @@ pub use sampled_data::{
 pub use weighted::{observer_terms, ObserverTerms};
 
 use crate::bounds::certified::RegionBounds;
-use crate::bounds::forms::BoundForms;
-use crate::bounds::rates::RateForms;
+use crate::bounds::enclosure::forms::BoundForms;
+use crate::bounds::rates::time_derivatives::RateForms;
 use crate::bounds::subtrees::SubtreeBlocks;
 use crate::controller::{Gains, ObserverGains, Structure};
 use crate::region::Region;

@@ -6,7 +6,7 @@
 //! * **Tracking block**: λmin(P) > 0, a constant matrix, bounded rigorously.
 //! * **Observer LMI**: αL + ½Ṁ(q, q̇) ≻ 0 on R. With T ≈ (αL)^{-1/2} (any symmetric T works,
 //!   floating point is fine), W = T(αL)T ⪰ (1 − η)I rigorously, and ν ≥ ½‖TṀ(q, q̇)T‖₂ on R
-//!   from the branch and bound of [`crate::bounds::objectives::VelocityNorm`]:
+//!   from the branch and bound of [`crate::bounds::enclosure::objectives::VelocityNorm`]:
 //!   αL = T⁻¹WT⁻¹ ⪰ (1 − η)T⁻² and ½Ṁ ⪰ −νT⁻², so αL + ½Ṁ ⪰ ((1 − η) − ν)T⁻² ≻ 0 whenever
 //!   the value (1 − η) − ν is positive. Scaling L by s scales ν by 1/s: the condition's
 //!   boundary is at s = ν/(1 − η). Both are lower bounds of f = λmin(T(αL + ½Ṁ)T) over R; when
@@ -21,10 +21,10 @@ use super::attraction::eigen_range;
 use super::condition::{Condition, ConditionName, Evidence, Relation};
 use super::{Conditions, Inputs};
 use crate::bounds::certified::root_box;
-use crate::bounds::interval_matrix::{lambda_min_lower, SymmetricIntervalMatrix};
-use crate::bounds::objectives::{RateMatrix, VelocityNorm};
-use crate::bounds::search::{search, SearchSettings};
-use crate::bounds::taylor_model::ObserverCondition;
+use crate::bounds::enclosure::interval_matrix::{lambda_min_lower, SymmetricIntervalMatrix};
+use crate::bounds::enclosure::objectives::{RateMatrix, VelocityNorm};
+use crate::bounds::enclosure::search::{search, SearchSettings};
+use crate::bounds::observer::ObserverCondition;
 use crate::bounds::Sense;
 use crate::controller::ObserverGains;
 use crate::expr::Interval;
@@ -134,7 +134,7 @@ const NORM_SHARE: f64 = 0.1;
 /// The observer condition's certified value, a lower bound of min over R of
 /// f = λmin(T(αL + ½Ṁ)T): (1 − η) − ν from the norm search, and when that does not prove
 /// f > 0 while the sampled states do not refute it, the best of that and the Taylor-model
-/// decisions of f > θ ([`crate::bounds::taylor_model::observer`]): the norm bound adds up the
+/// decisions of f > θ ([`crate::bounds::observer`]): the norm bound adds up the
 /// worst cases of the velocity directions, the models keep their cancellations. Also the
 /// sampled minimum.
 ///

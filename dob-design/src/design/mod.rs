@@ -20,10 +20,10 @@ use crate::bounds::certified::{
     certified_bounds, mass_ceiling, mass_floor, Block, BoundName, BoundSettings, BudgetWeights,
     RegionBounds,
 };
-use crate::bounds::forms::BoundForms;
-use crate::bounds::rates::RateForms;
+use crate::bounds::enclosure::forms::BoundForms;
+use crate::bounds::enclosure::search::SearchResult;
+use crate::bounds::rates::time_derivatives::RateForms;
 use crate::bounds::sampled::{sampled_bounds_with, SampledBounds, Sampling, SamplingSettings};
-use crate::bounds::search::SearchResult;
 use crate::bounds::subtrees::SubtreeBlocks;
 use crate::certificate::{self, Certificate, CertificateSettings, Inputs, SampledState};
 use crate::controller::{Gains, Structure};
@@ -134,7 +134,7 @@ pub struct Analysis {
 /// ‖Ṁ‖ only the report, and the certificate searches nothing. Momentum (§6c): (6m) holds with
 /// any positive Mm (its gains are sized from it) and MM enters only the coverage, so each gets
 /// a two-thousandth of the budget (10 boxes of the default 20 000, three rounds of splits).
-/// The floor and ceiling of `bounds::energy_ratio` most often decide at the first box; where
+/// The floor and ceiling of `bounds::inertia::energy_ratio` most often decide at the first box; where
 /// they do not (Baxter's arm, 2 % under its sampled Mm; the Stanford arm, 8 % over its MM), a
 /// thousand boxes did not improve on them either: a search beats the floor only once every box
 /// of its cover does. A larger `budget` buys more. CM, ‖Ṁ‖ and δ only the report, so they get

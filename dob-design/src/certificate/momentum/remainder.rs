@@ -13,7 +13,7 @@
 //!
 //! **Norms.** s = ‖z2‖_M = √(z2ᵀM z2), and ‖x‖_{M⁻¹} for torques. Three rates enter: κ ≥
 //! ‖M^{-1/2} C M^{-1/2}‖ and μ ≥ ‖M^{-1/2} Ṁ M^{-1/2}‖ over R (certified: the smaller of
-//! CM/Mm, sup‖Ṁ‖/Mm and the search of [`crate::bounds::energy_rates`]; sampled: their values at
+//! CM/Mm, sup‖Ṁ‖/Mm and the search of [`crate::bounds::rates::energy_metric`]; sampled: their values at
 //! the sampled states), and ϵ = 1/(1 − hμ/2) ≥ e^{hμ/2},
 //! which bounds how much any ‖·‖_M or ‖·‖_{M⁻¹} changes within a period
 //! (|d/dt xᵀM x| ≤ μ xᵀM x).
@@ -23,7 +23,7 @@
 //!
 //! **Step 2, the tracking loop's remainder.** ‖ρ‖ ≤ h sup‖u̇‖, and, splitting q̈ = q̈r + ż2 and
 //! q⃛r = q⃛d − Λ(q̈ − q̈d) = [q⃛d + Λ²(z2 − Λ z1)] − Λ ż2, u̇ = u̇_A + (C(q, q̇r) − M Λ) ż2, where
-//! u̇_A is the closed form of [`crate::bounds::rates`] with q̈ in the box of q̈r and q⃛r in that
+//! u̇_A is the closed form of [`crate::bounds::rates::time_derivatives`] with q̈ in the box of q̈r and q⃛r in that
 //! bracket (C(q, q̇)q̇r = C(q, q̇r)q̇ by the symmetry of the Christoffel symbols). Hence
 //! ‖ρ‖_{M⁻¹} ≤ ϵ² h (‖U‖/√Mm + (s_r κ + λ̃) ‖ż2‖_M), with U_i ≥ sup|u̇_A,i| certified over R,
 //! s_r = sup|q̇r_j|/min v_j and λ̃ = ‖M^{1/2}ΛM^{-1/2}‖ (λ for Λ = λI, √(MM/Mm)‖Λ‖ otherwise).
@@ -33,7 +33,7 @@
 //!
 //! **Step 3, the observer's remainder.** Δ_k = ∫(w(t) − w_k) dt with w = Cᵀq̇ − G, so
 //! |Δ_k,i| ≤ (h²/2) sup|ẇ_i|, and ẇ = ∂w/∂q q̇ + ∂w/∂q̇ q̈ is the other closed form of
-//! [`crate::bounds::rates`], bounded over R with |q̈_j| ≤ |q̈r|max + Ż/√Mm. With sampled rates
+//! [`crate::bounds::rates::time_derivatives`], bounded over R with |q̈_j| ≤ |q̈r|max + Ż/√Mm. With sampled rates
 //! (below) the box is q̈r's alone and the ż2 part is added as j_i Ż, j_i = √(J_i M⁻¹ J_iᵀ),
 //! J = ∂w/∂q̇, sampled.
 //!
@@ -84,9 +84,11 @@
 
 use super::response::{response, Response};
 use crate::bounds::certified::root_box;
-use crate::bounds::energy_rates::{energy_rate, EnergyBound};
-use crate::bounds::objectives::RateMatrix;
-use crate::bounds::rates::{rate_magnitudes, rate_samples, Magnitudes, Rate, StateSet};
+use crate::bounds::enclosure::objectives::RateMatrix;
+use crate::bounds::rates::energy_metric::{energy_rate, EnergyBound};
+use crate::bounds::rates::time_derivatives::{
+    rate_magnitudes, rate_samples, Magnitudes, Rate, StateSet,
+};
 use crate::certificate::condition::Evidence;
 use crate::certificate::sampled_data::SampledState;
 use crate::certificate::Inputs;

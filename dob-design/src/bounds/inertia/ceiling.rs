@@ -27,7 +27,7 @@
 //! It ignores how the axes align (every joint's contribution adds at full length): on the
 //! 7-DOF example arm it is 14.3 against a sampled MM of 4.6.
 
-use super::interval_matrix::{lambda_max_upper, SymmetricIntervalMatrix};
+use crate::bounds::enclosure::interval_matrix::{lambda_max_upper, SymmetricIntervalMatrix};
 use crate::expr::Interval;
 use crate::robot::{Coord, JointKind, Robot};
 

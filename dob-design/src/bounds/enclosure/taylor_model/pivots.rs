@@ -5,7 +5,7 @@
 //! At each q, PA(q)Pᵀ = L D Lᵀ (P the permutation of the order, L unit lower triangular)
 //! exists as long as the pivots met so far are non-zero, and A(q) ≻ 0 if and only if every
 //! pivot is positive. The recursion is that of the lowered pivot form of
-//! [`crate::bounds::forms`] on PAPᵀ, written with u_ij = l_ij·d_j so that each pivot's
+//! [`crate::bounds::enclosure::forms`] on PAPᵀ, written with u_ij = l_ij·d_j so that each pivot's
 //! reciprocal is formed once:
 //!
 //! ```text

@@ -18,7 +18,7 @@
 //! machine, however fast.
 
 use super::forms::QBox;
-pub use super::Sense;
+pub use crate::bounds::Sense;
 use rayon::prelude::*;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;

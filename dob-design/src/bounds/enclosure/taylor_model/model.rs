@@ -23,7 +23,7 @@
 
 use super::frame::{gamma, inflate, rounding, ModelBox, UNDERFLOW, UNIT_ROUNDOFF};
 use super::monomials::MAX_ORDER;
-use crate::bounds::eigen::Enclosure;
+use crate::bounds::enclosure::extreme_eigenvalue::Enclosure;
 use crate::expr::{Domain, Interval};
 use std::ops::{Add, Div, Mul, Neg, Sub};
 

@@ -16,8 +16,8 @@
 //! (Ṁ, C, d/dt M⁻¹) keep their shared slopes instead of adding up interval widths.
 
 use super::centred::{Centred, Offsets};
-use super::eigen::Extreme;
-use super::taylor::Taylor2;
+use super::extreme_eigenvalue::Extreme;
+use super::second_order::Taylor2;
 use crate::dynamics::symbols::{MASS, MASS_INVERSE, Q};
 use crate::dynamics::ClosedForm;
 use crate::expr::{Domain, Graph, Id, Interval, Ir, Label, Output, Shape, Symbol, SymbolInfo};

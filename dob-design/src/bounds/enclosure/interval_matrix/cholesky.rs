@@ -64,7 +64,7 @@ fn square(x: Interval) -> Interval {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::bounds::interval_matrix::IntervalMatrix;
+    use crate::bounds::enclosure::interval_matrix::IntervalMatrix;
     use nalgebra::DMatrix;
 
     fn point(rows: &[&[f64]]) -> SymmetricIntervalMatrix {

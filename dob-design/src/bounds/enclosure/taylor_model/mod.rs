@@ -1,6 +1,6 @@
 //! Taylor models (Berz & Makino) over a box of joint positions: enclosures for the boxes of
 //! tenths of a radian and more on which the centred forms of [`super::centred`] and the
-//! second-order forms of [`super::taylor`] are too wide for the bounds of controller.md §5
+//! second-order forms of [`super::second_order`] are too wide for the bounds of controller.md §5
 //! (Mm, MM) and the weighted observer condition αL + ½Ṁ ≻ 0 of §6b.
 //!
 //! A Taylor model of f over the box X with centre c is a polynomial P of order K in the
@@ -21,21 +21,18 @@
 //!   rigorous arithmetic (f64 coefficients, every rounding error bounded into R) and its range;
 //! * `series`: sin, cos, 1/v and √v by Taylor series with the Lagrange remainder;
 //! * [`pivots`]: Sylvester's test on LDLᵀ pivots in Taylor models, in the elimination order
-//!   of [`order`] (tip first);
-//! * [`eigen`]: [`TaylorEigen`], the branch-and-bound objective of λmin(M) and λmax(M);
-//! * [`observer`]: [`ObserverCondition`], the decision of αL + ½Ṁ(q, q̇) ≻ 0 on a box.
+//!   of [`order`] (tip first).
+//!
+//! Their users: [`crate::bounds::inertia::mass_eigenvalues`] (λmin(M) and λmax(M) on a box)
+//! and [`crate::bounds::observer`] (αL + ½Ṁ(q, q̇) ≻ 0 on a box).
 
-pub mod eigen;
 pub mod frame;
 pub mod model;
 pub mod monomials;
-pub mod observer;
 pub mod order;
 pub mod pivots;
 mod series;
 
-pub use eigen::TaylorEigen;
 pub use frame::ModelBox;
 pub use model::TaylorModel;
 pub use monomials::{BasisError, Monomials};
-pub use observer::ObserverCondition;

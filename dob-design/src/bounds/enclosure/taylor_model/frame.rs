@@ -27,7 +27,7 @@
 //! (`dob-design/benches/README.md`), this evaluates 5.4 times as many boxes in the same time.
 
 use super::monomials::Monomials;
-use crate::bounds::forms::QBox;
+use crate::bounds::enclosure::forms::QBox;
 use crate::expr::Interval;
 
 /// The unit roundoff of f64, 2⁻⁵³.

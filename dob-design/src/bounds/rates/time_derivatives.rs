@@ -30,10 +30,10 @@
 //! The sampled value of a box is attained: the exact maximum over the balls at its centre, its
 //! velocity pulled onto the speed's ball when outside.
 
-use super::centred::{Centred, Offsets};
-use super::forms::QBox;
-use super::objectives::with_lanes;
-use super::search::{search, BoxBound, BoxObjective, SearchSettings, Sense};
+use crate::bounds::enclosure::centred::{Centred, Offsets};
+use crate::bounds::enclosure::forms::QBox;
+use crate::bounds::enclosure::objectives::with_lanes;
+use crate::bounds::enclosure::search::{search, BoxBound, BoxObjective, SearchSettings, Sense};
 use crate::dynamics::symbols::{GRAVITY, Q, QD, QDD_R, QD_R};
 use crate::dynamics::ClosedForm;
 use crate::expr::{Graph, Id, Interval, Ir, Label, Output, Shape, Symbol, SymbolInfo, Var};

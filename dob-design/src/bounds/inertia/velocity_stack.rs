@@ -40,7 +40,7 @@
 //!
 //! Every form is enclosed in interval arithmetic from the URDF's numbers.
 
-use super::interval_matrix::SymmetricIntervalMatrix;
+use crate::bounds::enclosure::interval_matrix::SymmetricIntervalMatrix;
 use crate::expr::Interval;
 use crate::robot::{Body, Coord, JointKind, Robot};
 

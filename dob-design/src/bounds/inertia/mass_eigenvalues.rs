@@ -2,10 +2,10 @@
 //! behind Mm ≤ λmin(M) and λmax(M) ≤ MM of controller.md §5.
 //!
 //! On a box X, with the Taylor models of the lower triangle of M evaluated once:
-//! 1. a first certified bound from the rotated trailing-Schur bound of `bounds::eigen`
+//! 1. a first certified bound from the rotated trailing-Schur bound of `bounds::enclosure::extreme_eigenvalue`
 //!    on the models (with the configuration-independent floor or ceiling behind it), and the centre's eigenvalue
 //!    λ_c, which bounds the extremum from the other side (a sampled value);
-//! 2. Sylvester's test ([`super::pivots`], tip first: [`super::order`]) on M − sI (λmin(M) > s on X when its pivots are
+//! 2. Sylvester's test ([`crate::bounds::enclosure::taylor_model::pivots`], tip first: [`crate::bounds::enclosure::taylor_model::order`]) on M − sI (λmin(M) > s on X when its pivots are
 //!    positive) or on sI − M (λmax(M) < s), with s a constant of the models, tried first at
 //!    λ_c less the wanted precision, then ever further from λ_c (4× per step) until proven
 //!    or the first bound is met, then by bisection between the last proven and the last
@@ -14,14 +14,14 @@
 //! The split suggested is the box side that contributes most to the model of the first
 //! pivot that failed.
 
-use super::frame::ModelBox;
-use super::model::TaylorModel;
-use super::monomials::{BasisError, Monomials};
-use super::order::elimination_order;
-use super::pivots::positive_definite;
-use crate::bounds::eigen::{extreme_eigenvalue, Extreme};
-use crate::bounds::forms::{BoundForms, Form, QBox};
-use crate::bounds::search::{BoxBound, BoxObjective};
+use crate::bounds::enclosure::extreme_eigenvalue::{extreme_eigenvalue, Extreme};
+use crate::bounds::enclosure::forms::{BoundForms, Form, QBox};
+use crate::bounds::enclosure::search::{BoxBound, BoxObjective};
+use crate::bounds::enclosure::taylor_model::frame::ModelBox;
+use crate::bounds::enclosure::taylor_model::model::TaylorModel;
+use crate::bounds::enclosure::taylor_model::monomials::{BasisError, Monomials};
+use crate::bounds::enclosure::taylor_model::order::elimination_order;
+use crate::bounds::enclosure::taylor_model::pivots::positive_definite;
 use crate::expr::Interval;
 use nalgebra::DMatrix;
 
@@ -41,7 +41,7 @@ pub struct TaylorEigen<'a> {
 impl<'a> TaylorEigen<'a> {
     /// The objective for `extreme` with Taylor models of `order` in the joints of `forms`.
     /// `everywhere` bounds the extreme at every configuration (a floor of λmin or a ceiling
-    /// of λmax, [`crate::bounds::energy_ratio`]); `precision` is the relative width, to |λ_c|, at which a box's
+    /// of λmax, [`crate::bounds::inertia::energy_ratio`]); `precision` is the relative width, to |λ_c|, at which a box's
     /// bisection stops.
     pub fn new(
         forms: &'a BoundForms,
@@ -75,7 +75,7 @@ impl<'a> TaylorEigen<'a> {
 }
 
 /// Position of entry (i, j) in a lower triangle stored row by row.
-pub(super) fn lower(i: usize, j: usize) -> usize {
+pub(crate) fn lower(i: usize, j: usize) -> usize {
     let (a, b) = if j <= i { (i, j) } else { (j, i) };
     a * (a + 1) / 2 + b
 }
@@ -86,7 +86,7 @@ fn symmetric(n: usize, triangle: &[f64]) -> DMatrix<f64> {
 }
 
 /// The index of the largest width (`None` when all are zero).
-pub(super) fn widest(widths: &[f64]) -> Option<usize> {
+pub(crate) fn widest(widths: &[f64]) -> Option<usize> {
     widths
         .iter()
         .enumerate()

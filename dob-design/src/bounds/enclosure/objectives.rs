@@ -22,8 +22,8 @@
 //! The sampled value of a box is the quantity at the box centre, in f64, at the best vertex.
 
 use super::centred::{Centred, Offsets};
-pub use super::eigen::Extreme;
-use super::eigen::{extreme_eigenvalue, BoxTaylor, EigenBound};
+pub use super::extreme_eigenvalue::Extreme;
+use super::extreme_eigenvalue::{extreme_eigenvalue, BoxTaylor, EigenBound};
 use super::forms::{BoundForms, Form, QBox};
 use super::interval_matrix::{
     lambda_max_upper, lambda_min_lower, spectral_norm_upper, IntervalMatrix,
@@ -57,7 +57,7 @@ pub(crate) use with_lanes;
 pub struct MassEigen<'a> {
     pub forms: &'a BoundForms,
     pub extreme: Extreme,
-    /// A bound of the extreme valid at every configuration ([`super::energy_ratio`]): a floor
+    /// A bound of the extreme valid at every configuration ([`crate::bounds::inertia::energy_ratio`]): a floor
     /// under every box's bound of λmin, or a ceiling over every box's bound of λmax.
     pub everywhere: f64,
 }

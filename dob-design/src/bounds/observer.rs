@@ -21,7 +21,7 @@
 //! 3. per vertex v: the interval matrix W + Σ_k v_k·E_k(X) of the entries' ranges (cheapest),
 //!    then that of the ranges of the models of W + Σ_k v_k E_k (tighter: the cancellations
 //!    between the E_k are kept), and, when neither is enough, Sylvester's test on the pivots of
-//!    those models less θI ([`super::pivots`]), which proves f > θ at every q of the box;
+//!    those models less θI ([`crate::bounds::enclosure::taylor_model::pivots`]), which proves f > θ at every q of the box;
 //! 4. the first vertex that fails stops the box: its certified bound is the smaller of that
 //!    vertex's interval bound and the bound of step 2, and the split suggested is the side
 //!    contributing most to the pivot that failed.
@@ -30,15 +30,15 @@
 //! reaches the threshold θ exactly when every vertex is proven: run the search with
 //! `decide: Some(θ)`.
 
-use super::eigen::{lower, widest};
-use super::frame::ModelBox;
-use super::model::TaylorModel;
-use super::monomials::{BasisError, Monomials};
-use super::order::elimination_order;
-use super::pivots::positive_definite;
-use crate::bounds::forms::{BoundForms, Form, QBox};
-use crate::bounds::interval_matrix::{lambda_min_lower, SymmetricIntervalMatrix};
-use crate::bounds::search::{BoxBound, BoxObjective};
+use crate::bounds::enclosure::forms::{BoundForms, Form, QBox};
+use crate::bounds::enclosure::interval_matrix::{lambda_min_lower, SymmetricIntervalMatrix};
+use crate::bounds::enclosure::search::{BoxBound, BoxObjective};
+use crate::bounds::enclosure::taylor_model::frame::ModelBox;
+use crate::bounds::enclosure::taylor_model::model::TaylorModel;
+use crate::bounds::enclosure::taylor_model::monomials::{BasisError, Monomials};
+use crate::bounds::enclosure::taylor_model::order::elimination_order;
+use crate::bounds::enclosure::taylor_model::pivots::positive_definite;
+use crate::bounds::inertia::mass_eigenvalues::{lower, widest};
 use crate::expr::Interval;
 use crate::region::box_vertices;
 use nalgebra::{DMatrix, SymmetricEigen};

@@ -32,7 +32,7 @@
 //!
 //! The multipliers make these bounds tight: on the 7-DOF example arm the floor is 4.378e-3
 //! against a sampled minimum of 4.397e-3 (1.31e-3 without them) and the ceiling 4.626 against
-//! a sampled maximum of 4.593 (the bodies' lever arms of [`super::inertia_ceiling`] give
+//! a sampled maximum of 4.593 (the bodies' lever arms of [`super::ceiling`] give
 //! 14.3); on the UR5 1.582e-2 and 4.735 against 1.582e-2 and 4.724; on the gripper arm, whose
 //! fingers are prismatic and one a mimic, 3.317e-3 and 0.4562 against 3.379e-3 and 0.4561
 //! (the lever arms: 1.19). They also make up for a singular 𝓘: the 2-link arm's rod links
@@ -40,11 +40,11 @@
 //! joints' limits are not used, so where they keep R away from the worst configuration the
 //! search over R does better. The floor is zero when no multipliers make the matrix definite
 //! (as when M(q) itself is singular somewhere); when there is no ceiling (no programme
-//! solved, or none proven), that of [`super::inertia_ceiling`] is used.
+//! solved, or none proven), that of [`super::ceiling`] is used.
 
-use super::interval_matrix::{is_positive_definite, SymmetricIntervalMatrix};
 use super::velocity_stack::{InvariantKind, VelocityStack};
-use super::Sense;
+use crate::bounds::enclosure::interval_matrix::{is_positive_definite, SymmetricIntervalMatrix};
+use crate::bounds::Sense;
 use crate::expr::Interval;
 use crate::robot::Robot;
 use crate::sdp::{Lmi, Sdp};

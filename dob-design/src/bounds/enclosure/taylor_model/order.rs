@@ -12,7 +12,7 @@
 //! The dependence is structural: the lowered form of M evaluated in [`Support`], the set of box
 //! variables a value depends on.
 
-use crate::bounds::forms::{BoundForms, Form};
+use crate::bounds::enclosure::forms::{BoundForms, Form};
 use crate::expr::Domain;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 

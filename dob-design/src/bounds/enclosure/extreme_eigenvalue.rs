@@ -40,7 +40,7 @@ use super::interval_matrix::{
     lambda_max_upper, lambda_min_lower, spectral_norm_upper, IntervalMatrix,
     SymmetricIntervalMatrix,
 };
-use super::taylor::Taylor2;
+use super::second_order::Taylor2;
 use crate::expr::Interval;
 use nalgebra::{DMatrix, SymmetricEigen};
 

@@ -17,15 +17,15 @@
 //! both shrink with the box. Ratios of Euclidean bounds, ‖A‖/λmin(M), are the one-box limit of
 //! this without T; they lose the ratio of M's extreme eigenvalues.
 
-use super::centred::Offsets;
-use super::forms::{BoundForms, Form, QBox};
-use super::interval_matrix::{
+use crate::bounds::enclosure::centred::Offsets;
+use crate::bounds::enclosure::forms::{BoundForms, Form, QBox};
+use crate::bounds::enclosure::interval_matrix::{
     lambda_min_lower, spectral_norm_upper, IntervalMatrix, SymmetricIntervalMatrix,
 };
-use super::objectives::{
+use crate::bounds::enclosure::objectives::{
     lower, rate_matrix, symmetric, vertices, with_lanes, RateMatrix, VelocityNorm,
 };
-use super::search::{search, BoxBound, BoxObjective, SearchSettings, Sense};
+use crate::bounds::enclosure::search::{search, BoxBound, BoxObjective, SearchSettings, Sense};
 use crate::expr::Interval;
 use nalgebra::DMatrix;
 
