@@ -8,6 +8,15 @@
 //!   bound of it and an estimate of a minimum an upper bound, never a proof, and the
 //!   independent check that a certified enclosure contains them.
 //!
+//! # Entry
+//! [`certified::certified_bounds`] bounds a region: given the diagonal blocks of M over R (the
+//! whole robot's one, or one per independent subtree of [`subtrees`]), each with its closed
+//! forms, its sampled estimates ([`sampled::sampled_bounds_with`]) and its floor and ceiling
+//! ([`certified::mass_floor`], [`certified::mass_ceiling`]), it returns the five bounds of §5,
+//! each certified beside its sampled value ([`certified::RegionBounds`]), on one budget of
+//! boxes. [`crate::design::Sampled`] assembles the blocks for a robot on its region and calls
+//! it; the rest of this module bounds what one certificate structure needs besides.
+//!
 //! # Module map
 //! What is bounded:
 //! * [`certified`]: the five bounds of §5 (Mm, MM, CM, ‖Ṁ‖, δ) over R by branch and bound,
