@@ -33,6 +33,7 @@
 
 pub mod bounds;
 pub mod certificate;
+pub mod condition;
 pub mod controller;
 pub mod design;
 pub mod dynamics;
@@ -43,6 +44,7 @@ mod lapack;
 pub mod rbd;
 pub mod region;
 pub mod robot;
+pub mod sampled_data;
 pub(crate) mod sampling;
 pub mod sdp;
 pub mod sim;

@@ -7,7 +7,8 @@ mod common;
 
 use common::examples::example;
 use common::Rng;
-use dob_design::certificate::{observer_map_radius, Certificate, ConditionName, MAP_MARGIN};
+use dob_design::certificate::{observer_map_radius, Certificate, MAP_MARGIN};
+use dob_design::condition::ConditionName;
 use dob_design::controller::{Gains, MomentumGains, MomentumValues, Structure};
 use dob_design::design::{design, Analysis, DesignSettings};
 use dob_design::rbd;

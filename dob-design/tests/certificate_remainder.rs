@@ -11,8 +11,9 @@ use common::examples::example;
 use common::Rng;
 use dob_design::bounds::rates::time_derivatives::{rate_magnitudes, Rate, StateSet};
 use dob_design::certificate::{
-    response, sampling_remainder, CertificateSettings, DisturbanceBounds, Evidence, Inputs,
+    response, sampling_remainder, CertificateSettings, DisturbanceBounds, Inputs,
 };
+use dob_design::condition::Evidence;
 use dob_design::controller::{Gains, Structure};
 use dob_design::design::{design, Design, DesignSettings};
 use dob_design::rbd;

@@ -10,7 +10,8 @@ mod common;
 
 use common::examples::example;
 use common::Rng;
-use dob_design::certificate::{Certificate, ConditionName};
+use dob_design::certificate::Certificate;
+use dob_design::condition::ConditionName;
 use dob_design::controller::{GainValues, Gains, Structure};
 use dob_design::design::{design, Analysis, Design, DesignSettings};
 use dob_design::rbd;

@@ -8,7 +8,7 @@ mod common;
 
 use common::examples::example;
 use common::real_weighted;
-use dob_design::certificate::ConditionName;
+use dob_design::condition::ConditionName;
 use dob_design::controller::{Gains, Structure};
 use dob_design::design::{design, Design, DesignError, DesignSettings};
 use dob_design::gains::weighted::{WeightedError, WeightedInfo};

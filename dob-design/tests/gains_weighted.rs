@@ -5,12 +5,12 @@
 mod common;
 
 use common::real_weighted;
-use dob_design::certificate::{fastest_mode, largest_radius, SampledState, GAIN_PERIOD_LIMIT};
 use dob_design::controller::Gains;
 use dob_design::gains::SynthesisSettings;
 use dob_design::rbd;
 use dob_design::region::Region;
 use dob_design::robot::Robot;
+use dob_design::sampled_data::{fastest_mode, largest_radius, SampledState, GAIN_PERIOD_LIMIT};
 
 /// The real robot `name` on its region at `speed` rad/s on every joint, with the weighted
 /// gains of the default settings at 1 kHz.

@@ -19,28 +19,16 @@
 //! margins m_i by which the reference stays inside the limits of each limited joint: inside R,
 //! where the conditions hold. Everything is rounded so that r0 is a lower bound.
 
-use crate::bounds::enclosure::interval_matrix::{
-    lambda_max_upper, lambda_min_lower, SymmetricIntervalMatrix,
-};
+use crate::bounds::enclosure::interval_matrix::eigen_range;
 use crate::controller::{Gains, Structure};
 use crate::expr::Interval;
 use crate::region::Region;
-use nalgebra::DMatrix;
 
 /// ½Bm‖E‖² ≤ V ≤ ½BM‖E‖², rounded outward (Bm down, BM up).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct LyapunovRange {
     pub lower: f64,
     pub upper: f64,
-}
-
-/// Rigorous bounds of the extreme eigenvalues of a point symmetric matrix.
-pub fn eigen_range(m: &DMatrix<f64>) -> (f64, f64) {
-    let s = SymmetricIntervalMatrix::from_lower_fn(m.nrows(), |i, j| {
-        let (a, b) = (m[(i, j)], m[(j, i)]);
-        Interval::new(a.min(b), a.max(b))
-    });
-    (lambda_min_lower(&s), lambda_max_upper(&s))
 }
 
 /// Bm and BM for the gains' structure, from certified Mm ≤ λmin(M) and MM ≥ λmax(M).

@@ -17,14 +17,12 @@
 //! coupling into τ̃d. ρ is reported in that sense.
 
 mod attraction;
-mod condition;
 mod momentum;
 mod paper;
 mod sampled_data;
 mod weighted;
 
-pub use attraction::{attraction, eigen_range, lyapunov_range, Attraction, LyapunovRange};
-pub use condition::{Condition, ConditionName, Evidence, Relation};
+pub use attraction::{attraction, lyapunov_range, Attraction, LyapunovRange};
 pub use momentum::remainder::{
     sampling_remainder, DisturbanceBounds, EnergyRate, Limitation, RemainderStarts,
     SamplingRemainder,
@@ -32,19 +30,18 @@ pub use momentum::remainder::{
 pub use momentum::{
     observer_map_radius, response, Coverage, EffortCheck, EffortVerdict, Response, MAP_MARGIN,
 };
-pub use sampled_data::{
-    fastest_mode, fastest_search, largest_radius, sampled_data_conditions, GainPeriod,
-    SampledState, GAIN_PERIOD_LIMIT,
-};
+pub use sampled_data::sampled_data_conditions;
 pub use weighted::{observer_terms, ObserverTerms};
 
 use crate::bounds::certified::RegionBounds;
 use crate::bounds::enclosure::forms::BoundForms;
 use crate::bounds::rates::time_derivatives::RateForms;
 use crate::bounds::subtrees::SubtreeBlocks;
+use crate::condition::{Condition, ConditionName, Evidence, Relation};
 use crate::controller::{Gains, ObserverGains, Structure};
 use crate::region::Region;
 use crate::robot::Robot;
+use crate::sampled_data::SampledState;
 
 /// How hard the certificate works on the conditions that need a search of R.
 #[derive(Clone, Copy, Debug)]

@@ -6,9 +6,9 @@
 //! so V̇ ≤ −2ρV₀ with ρ = min(λ1/ε, λ2/γ, λ3·Mm/α). The step z2ᵀM⁻¹K1z2 ≥ (k1/MM)‖z2‖² holds
 //! only for a scalar K1: any other K1 fails the certificate's first condition.
 
-use super::attraction::eigen_range;
-use super::condition::{Condition, ConditionName, Evidence, Relation};
 use super::{Conditions, Inputs};
+use crate::bounds::enclosure::interval_matrix::eigen_range;
+use crate::condition::{Condition, ConditionName, Evidence, Relation};
 use crate::controller::ObserverGains;
 use crate::expr::Interval;
 

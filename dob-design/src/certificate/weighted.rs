@@ -17,15 +17,15 @@
 //! −V̇ ≥ p(‖z1‖² + ‖z2‖²) + αℓ‖w‖² and V₀ ≤ ½ε‖z1‖² + ½γMM‖z2‖² + ½αMM‖w‖², so
 //! ρ = min(p/ε, p/(γMM), ℓ/MM).
 
-use super::attraction::eigen_range;
-use super::condition::{Condition, ConditionName, Evidence, Relation};
 use super::{Conditions, Inputs};
 use crate::bounds::certified::root_box;
+use crate::bounds::enclosure::interval_matrix::eigen_range;
 use crate::bounds::enclosure::interval_matrix::{lambda_min_lower, SymmetricIntervalMatrix};
 use crate::bounds::enclosure::objectives::{RateMatrix, VelocityNorm};
 use crate::bounds::enclosure::search::{search, SearchSettings};
 use crate::bounds::observer::ObserverCondition;
 use crate::bounds::Sense;
+use crate::condition::{Condition, ConditionName, Evidence, Relation};
 use crate::controller::ObserverGains;
 use crate::expr::Interval;
 use nalgebra::DMatrix;

@@ -25,7 +25,7 @@ use crate::bounds::enclosure::search::SearchResult;
 use crate::bounds::rates::time_derivatives::RateForms;
 use crate::bounds::sampled::{sampled_bounds_with, SampledBounds, Sampling, SamplingSettings};
 use crate::bounds::subtrees::SubtreeBlocks;
-use crate::certificate::{self, Certificate, CertificateSettings, Inputs, SampledState};
+use crate::certificate::{self, Certificate, CertificateSettings, Inputs};
 use crate::controller::{Gains, Structure};
 use crate::dynamics::ClosedForm;
 use crate::gains::momentum;
@@ -35,6 +35,7 @@ use crate::gains::weighted::{self, WeightedError, WeightedInfo};
 use crate::gains::{Infeasible, SynthesisSettings};
 use crate::region::{Region, RegionError, RegionSettings};
 use crate::robot::Robot;
+use crate::sampled_data::SampledState;
 use nalgebra::Vector3;
 use rayon::prelude::*;
 

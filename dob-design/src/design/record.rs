@@ -561,9 +561,10 @@ use super::json::JsonError;
 use super::{Design, DesignSettings};
 use crate::bounds::certified::Bound;
 use crate::certificate::{
-    Certificate, Coverage, EffortCheck, EffortVerdict, Evidence, Limitation, Relation,
-    RemainderStarts, SamplingRemainder,
+    Certificate, Coverage, EffortCheck, EffortVerdict, Limitation, RemainderStarts,
+    SamplingRemainder,
 };
+use crate::condition::{Evidence, Relation};
 use crate::controller::{
     GainMatrix, GainValues, Gains, GainsError, MomentumGains, MomentumValues, ObserverGains,
     Structure,
@@ -1036,7 +1037,7 @@ fn value_beside(value: f64, threshold: f64) -> String {
 #[cfg(test)]
 mod tests {
     use super::{value_beside, ConditionRecord};
-    use crate::certificate::{Evidence, Relation};
+    use crate::condition::{Evidence, Relation};
 
     /// Four digits when they tell the value from the threshold; more when they do not.
     #[test]

@@ -5,7 +5,7 @@
 //! the certified bound. Written from the record alone, so it is as deterministic as the record.
 
 use super::record::{DesignRecord, GainsRecord, NeedRecord, SamplingRemainderRecord};
-use crate::certificate::Evidence;
+use crate::condition::Evidence;
 use std::fmt::Write;
 
 /// A number for a table: 4 significant digits in scientific notation.

@@ -26,7 +26,7 @@ pub mod pencil;
 pub mod requirements;
 pub mod weighted;
 
-use crate::certificate::ConditionName;
+use crate::condition::ConditionName;
 use form::GainForm;
 
 /// What the synthesis is asked for.

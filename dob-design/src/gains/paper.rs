@@ -10,7 +10,7 @@
 
 use super::{GainNeed, Infeasible, InfeasibleBy, SynthesisSettings};
 use crate::bounds::certified::RegionBounds;
-use crate::certificate::ConditionName;
+use crate::condition::ConditionName;
 use crate::controller::{GainValues, Gains, GainsError, ObserverGains, Structure};
 use nalgebra::DMatrix;
 

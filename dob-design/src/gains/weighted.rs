@@ -43,17 +43,18 @@
 
 use super::pencil::{self, Lower, PencilError};
 use super::{GainNeed, Infeasible, InfeasibleBy, SynthesisSettings};
+use crate::bounds::enclosure::interval_matrix::eigen_range;
 use crate::bounds::sampled::{
     sample_extremum, Objective, SampledBounds, SamplingSettings, Sense, VelocityShape,
 };
-use crate::certificate::{
-    eigen_range, fastest_search, largest_radius, ConditionName, GainPeriod, SampledState,
-    GAIN_PERIOD_LIMIT,
-};
+use crate::condition::ConditionName;
 use crate::controller::{GainValues, Gains, GainsError, ObserverGains, Structure};
 use crate::rbd;
 use crate::region::{box_vertices, Region};
 use crate::robot::Robot;
+use crate::sampled_data::{
+    fastest_search, largest_radius, GainPeriod, SampledState, GAIN_PERIOD_LIMIT,
+};
 use nalgebra::DMatrix;
 use std::num::NonZeroUsize;
 

@@ -76,7 +76,7 @@ mod nonneg_norm;
 mod spectral_norm;
 mod symmetric;
 
-pub use eigenvalue::{is_positive_definite, lambda_max_upper, lambda_min_lower};
+pub use eigenvalue::{eigen_range, is_positive_definite, lambda_max_upper, lambda_min_lower};
 pub use spectral_norm::spectral_norm_upper;
 pub use symmetric::{SymmetricIntervalMatrix, SymmetryError};
 

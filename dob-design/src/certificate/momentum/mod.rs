@@ -48,9 +48,9 @@ mod response;
 
 pub use response::{response, Response};
 
-use super::condition::{Condition, ConditionName, Evidence, Relation};
 use super::{Conditions, Inputs};
 use crate::bounds::envelope_torque::{envelope_torque, EnvelopeTorque};
+use crate::condition::{Condition, ConditionName, Evidence, Relation};
 
 use crate::controller::MomentumGains;
 use crate::expr::Interval;

@@ -89,13 +89,13 @@ use crate::bounds::rates::energy_metric::{energy_rate, EnergyBound};
 use crate::bounds::rates::time_derivatives::{
     rate_magnitudes, rate_samples, Magnitudes, Rate, StateSet,
 };
-use crate::certificate::condition::Evidence;
-use crate::certificate::sampled_data::SampledState;
 use crate::certificate::Inputs;
+use crate::condition::Evidence;
 use crate::controller::MomentumGains;
 use crate::expr::Interval;
 use crate::rbd;
 use crate::region::DEFAULT_REF_BANDWIDTH;
+use crate::sampled_data::SampledState;
 use nalgebra::DVector;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};

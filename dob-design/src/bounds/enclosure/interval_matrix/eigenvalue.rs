@@ -147,6 +147,15 @@ fn smallest_eigenvalue(m: DMatrix<f64>) -> Option<f64> {
         .filter(|v| v.is_finite())
 }
 
+/// Rigorous bounds of the extreme eigenvalues of a point symmetric matrix.
+pub fn eigen_range(m: &DMatrix<f64>) -> (f64, f64) {
+    let s = SymmetricIntervalMatrix::from_lower_fn(m.nrows(), |i, j| {
+        let (a, b) = (m[(i, j)], m[(j, i)]);
+        Interval::new(a.min(b), a.max(b))
+    });
+    (lambda_min_lower(&s), lambda_max_upper(&s))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

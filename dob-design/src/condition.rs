@@ -1,5 +1,8 @@
 //! One condition of a certificate: what is compared with what, how it was established, and
 //! whether it holds.
+//!
+//! Below both the certificate, which checks the conditions, and the gain synthesis
+//! ([`crate::gains`]), which names the condition it cannot meet.
 
 use serde::{Deserialize, Serialize};
 use std::fmt;
