@@ -5,6 +5,27 @@
 //! bounds and the gains) and `sampling` (the deterministic Halton and SplitMix64 point sources
 //! of the region, the sampled bounds and the simulator's noise).
 //!
+//! # Layers
+//! Each module sits on the lines below its own and imports nothing from its own line or the
+//! lines above, so no import runs back up and none closes a circle (`tests/layers.rs` reads
+//! every source file and checks this drawing):
+//!
+//! ```text
+//! sim                                  | the closed-loop simulator
+//! design                               | the pipeline, the record and the report
+//! gains  certificate                   | the synthesis and its independent check
+//! sampled_data  condition              | §7 at sampled states; the names of the conditions
+//! bounds  controller                   | the bounds over R; the gains and the reference step
+//! rbd  dynamics  region                | the numeric and the closed-form dynamics; R
+//! robot                                | the URDF's robot
+//! spatial  expr  sampling  sdp  lapack | utilities
+//! ```
+//!
+//! The gain synthesis and the certificate both sit on the sampled-data analysis of §7
+//! ([`sampled_data`]) and the names of the conditions ([`condition`]), so the certificate
+//! stays an independent check of the gains. The controller's gain types and reference step
+//! sit low: the certificate checks the step that [`controller`] implements.
+//!
 //! ```
 //! use dob_design::dynamics::{symbols::Q, ClosedForm, Quantity};
 //! use dob_design::robot::{load_str, Selection};
