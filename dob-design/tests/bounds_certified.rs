@@ -363,14 +363,14 @@ fn the_inertia_floor_of_the_puma_is_positive_and_within_one_percent_of_its_sampl
 }
 
 /// The floor and the ceiling of the 7-DOF example arm, the UR5, the gripper arm (prismatic
-/// fingers, one a mimic) and the SCARA (a prismatic joint) are the figures
-/// `bounds/energy_ratio.rs` documents, and a scan of R of the numeric reference lies between
-/// them, within 2 % of each: the invariants make the relaxation tight (without them the
+/// fingers, one a mimic) and the SCARA (a prismatic joint) of `bounds/inertia/energy_ratio.rs`
+/// are the figures pinned here, and a scan of R of the numeric reference lies between them,
+/// within 2 % of each: the invariants make the relaxation tight (without them the
 /// Panda's and the UR5's floors are 1.31e-3 and 6.66e-3, the lever arms' ceilings 14.3 and
 /// 13.1, the gripper's 1.19 against 0.456).
 #[test]
-fn the_inertia_floor_and_ceiling_of_four_arms_are_as_documented_and_tight() {
-    for (robot, floor_doc, ceiling_doc) in [
+fn the_inertia_floor_and_ceiling_of_four_arms_are_as_pinned_and_tight() {
+    for (robot, floor_pinned, ceiling_pinned) in [
         (example("panda_arm"), 4.378e-3, 4.626),
         (real("ur5_robot"), 1.582e-2, 4.735),
         (example("gripper_mimic"), 3.317e-3, 0.4562),
@@ -380,12 +380,12 @@ fn the_inertia_floor_and_ceiling_of_four_arms_are_as_documented_and_tight() {
         let (floor, ceiling) = (mass_floor(&robot, &region), mass_ceiling(&robot, &region));
         let name = &robot.name;
         assert!(
-            (floor - floor_doc).abs() <= 0.001 * floor_doc,
-            "{name}: floor {floor} vs {floor_doc}"
+            (floor - floor_pinned).abs() <= 0.001 * floor_pinned,
+            "{name}: floor {floor} vs {floor_pinned}"
         );
         assert!(
-            (ceiling - ceiling_doc).abs() <= 0.001 * ceiling_doc,
-            "{name}: ceiling {ceiling} vs {ceiling_doc}"
+            (ceiling - ceiling_pinned).abs() <= 0.001 * ceiling_pinned,
+            "{name}: ceiling {ceiling} vs {ceiling_pinned}"
         );
         let (mut lowest, mut highest) = (f64::INFINITY, 0.0_f64);
         for q in region.sample_positions(2000, 7) {

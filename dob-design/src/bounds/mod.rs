@@ -20,19 +20,37 @@
 //! # Module map
 //! What is bounded:
 //! * [`certified`]: the five bounds of §5 (Mm, MM, CM, ‖Ṁ‖, δ) over R by branch and bound,
-//!   beside their sampled estimates, on one shared budget of boxes;
-//! * [`inertia`]: Mm and MM, with the configuration-independent floor and ceilings behind them;
-//! * [`rates`]: C and Ṁ in the metric of M (κ, μ) and the time derivatives behind the
-//!   sampling remainders of §7;
+//!   beside their sampled estimates, on one shared budget of boxes (the entry above);
+//! * [`inertia`]: Mm ≤ λmin(M) and λmax(M) ≤ MM:
+//!   [`mass_eigenvalues`](inertia::mass_eigenvalues) (their box objective in Taylor models),
+//!   [`energy_ratio`](inertia::energy_ratio) (the configuration-independent floor and ceiling,
+//!   an SDP), [`ceiling`](inertia::ceiling) (a solver-free ceiling) and
+//!   [`velocity_stack`](inertia::velocity_stack) (the quadratic forms both are made of);
+//! * [`rates`]: how fast the dynamics change: [`energy_metric`](rates::energy_metric) (C and Ṁ
+//!   in the metric of M, κ and μ) and [`time_derivatives`](rates::time_derivatives) (the
+//!   per-joint rates behind the sampling remainders of §7); CM, ‖Ṁ‖ and δ are searched by
+//!   [`certified`] with [`VelocityNorm`](enclosure::objectives::VelocityNorm);
 //! * [`observer`]: the weighted observer condition αL + ½Ṁ ≻ 0 of §6b, decided box by box;
 //! * [`envelope_torque`]: the torque the reference envelope needs against the effort limits;
 //! * [`subtrees`]: the bounds of a tree joined from its independent subtrees (block-diagonal
 //!   M);
 //! * [`sampled`]: the sampled estimates (quasi-random samples, local refinement).
 //!
-//! How: [`enclosure`], the closed forms, their enclosures over a box of joint positions
-//! (centred forms, second-order Taylor forms, Taylor models), interval matrices, the
-//! bounded quantities as objectives and the branch and bound over boxes.
+//! How, in [`enclosure`]:
+//! * [`forms`](enclosure::forms): the closed forms behind the bounds (M, ∂M/∂q, ∂M⁻¹/∂q),
+//!   lowered once;
+//! * [`centred`](enclosure::centred): mean-value forms, the value domain that encloses them
+//!   over a box of q;
+//! * [`second_order`](enclosure::second_order): second-order Taylor forms, for the eigenvalue
+//!   bounds of M;
+//! * [`taylor_model`](enclosure::taylor_model): Taylor models, for wide boxes;
+//! * [`interval_matrix`](enclosure::interval_matrix): guaranteed eigenvalue and norm bounds of
+//!   interval matrices;
+//! * `extreme_eigenvalue` (crate-private): a rigorous bound of an extreme eigenvalue separated
+//!   from the rest of the spectrum, over a box;
+//! * [`objectives`](enclosure::objectives): the bounded quantities as branch-and-bound
+//!   objectives;
+//! * [`search`](enclosure::search): branch and bound over boxes of joint positions.
 
 pub mod certified;
 pub mod enclosure;

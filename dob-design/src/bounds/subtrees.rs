@@ -14,8 +14,8 @@
 //! of theirs, and the extremum of each block is taken over its own part of R independently of
 //! the others'). Each block is a robot of a few joints: its closed forms, its sampled
 //! estimates, the floor and ceiling of [`super::inertia::energy_ratio`] and its searches cost a fraction
-//! of the whole's, whose boxes would span every joint at once (the Allegro hand's twelve, for
-//! four blocks of three). [`super::certified::certified_bounds`] takes the blocks; this module
+//! of the whole's, whose boxes would span every joint at once (a hand of four three-joint
+//! fingers: boxes of twelve dimensions, against four blocks of three). [`super::certified::certified_bounds`] takes the blocks; this module
 //! forms them ([`SubtreeBlocks`], once for subtrees that are copies of each other) and joins
 //! their sampled estimates.
 
@@ -39,8 +39,8 @@ pub struct SubtreeForms {
 
 /// The diagonal blocks of M of a robot of several independent subtrees.
 ///
-/// Subtrees that differ only in where their roots are mounted on the base (Baxter's two arms)
-/// have the same block: the kinetic energy of a subtree is the same in any fixed frame, so its
+/// Subtrees that differ only in where their roots are mounted on the base (the two arms of a
+/// dual-arm robot) have the same block: the kinetic energy of a subtree is the same in any fixed frame, so its
 /// block of M does not depend on the poses of its root joints, and two subtrees whose bodies,
 /// joints and parts of R are otherwise equal (to the bit) have the same M(q) over the same
 /// box. Every bound and estimate of the block then holds for both, so each class of equal

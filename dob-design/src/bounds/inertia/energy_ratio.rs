@@ -30,13 +30,11 @@
 //! 1/λmax(L⁻¹QL⁻ᵀ) with LLᵀ = 𝓘 + Σμ_kG_k, and μ = 0, the plain generalised eigenvalue of 𝓘
 //! and Q, is tried too.
 //!
-//! The multipliers make these bounds tight: on the 7-DOF example arm the floor is 4.378e-3
-//! against a sampled minimum of 4.397e-3 (1.31e-3 without them) and the ceiling 4.626 against
-//! a sampled maximum of 4.593 (the bodies' lever arms of [`super::ceiling`] give
-//! 14.3); on the UR5 1.582e-2 and 4.735 against 1.582e-2 and 4.724; on the gripper arm, whose
-//! fingers are prismatic and one a mimic, 3.317e-3 and 0.4562 against 3.379e-3 and 0.4561
-//! (the lever arms: 1.19). They also make up for a singular 𝓘: the 2-link arm's rod links
-//! have no inertia about their own axes, and its floor is its exact minimum. The revolute
+//! The multipliers are what make these bounds tight: without them the floor is the plain
+//! generalised eigenvalue of 𝓘 and Q, which ignores that the joints constrain the body
+//! velocities, and the ceiling no better than the bodies' lever arms of [`super::ceiling`].
+//! They also make up for a singular 𝓘: links modelled as rods have no inertia about their own
+//! axes, yet the joints keep those directions out of every velocity the robot can have. The revolute
 //! joints' limits are not used, so where they keep R away from the worst configuration the
 //! search over R does better. The floor is zero when no multipliers make the matrix definite
 //! (as when M(q) itself is singular somewhere); when there is no ceiling (no programme
@@ -57,9 +55,9 @@ const MARGIN: f64 = 1e-6;
 
 /// The bounds on the multipliers the programme is solved with, in the same coordinates with
 /// every invariant scaled to a largest entry of 1, and the best bound proven is kept: a cap
-/// keeps the programme bounded and well conditioned, and no one cap suits every robot (at
-/// 1e7 the solver stalls on the Z1 and the PUMA 560, at 1e4 on the Stanford arm's ceiling; at
-/// 1e3 the UR5's ceiling is 2 % higher).
+/// keeps the programme bounded and well conditioned, and no one cap suits every robot: a large
+/// cap can leave the interior-point solver without progress on a badly scaled programme, a
+/// small one can keep the multipliers from the best bound.
 const CAPS: [f64; 3] = [1e3, 1e4, 1e5];
 
 /// The relative steps 2^-k by which a bound is moved from its floating-point guess until it

@@ -23,8 +23,8 @@
 //! bounds are rounded up one-sidedly ([`Interval::up`]) instead of as intervals (whose lower
 //! end, next below a bound as small as `UNDERFLOW`, is subnormal), and a product with a
 //! weight that small is bounded by the weight itself, and a degree part without non-zero
-//! coefficients is exactly zero (`model.rs`). Measured on the UR5's observer decision
-//! (`dob-design/benches/README.md`), this evaluates 5.4 times as many boxes in the same time.
+//! coefficients is exactly zero (`model.rs`). What that buys is measured in
+//! `dob-design/benches/README.md`.
 
 use super::monomials::Monomials;
 use crate::bounds::enclosure::forms::QBox;
