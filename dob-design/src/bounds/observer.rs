@@ -32,13 +32,14 @@
 
 use crate::bounds::enclosure::forms::{BoundForms, Form, QBox};
 use crate::bounds::enclosure::interval_matrix::{lambda_min_lower, SymmetricIntervalMatrix};
+use crate::bounds::enclosure::objectives::lower;
 use crate::bounds::enclosure::search::{BoxBound, BoxObjective};
 use crate::bounds::enclosure::taylor_model::frame::ModelBox;
 use crate::bounds::enclosure::taylor_model::model::TaylorModel;
 use crate::bounds::enclosure::taylor_model::monomials::{BasisError, Monomials};
 use crate::bounds::enclosure::taylor_model::order::elimination_order;
 use crate::bounds::enclosure::taylor_model::pivots::positive_definite;
-use crate::bounds::inertia::mass_eigenvalues::{lower, widest};
+use crate::bounds::inertia::mass_eigenvalues::widest;
 use crate::expr::Interval;
 use crate::region::box_vertices;
 use nalgebra::{DMatrix, SymmetricEigen};

@@ -16,6 +16,7 @@
 
 use crate::bounds::enclosure::extreme_eigenvalue::{extreme_eigenvalue, Extreme};
 use crate::bounds::enclosure::forms::{BoundForms, Form, QBox};
+use crate::bounds::enclosure::objectives::{lower, symmetric};
 use crate::bounds::enclosure::search::{BoxBound, BoxObjective};
 use crate::bounds::enclosure::taylor_model::frame::ModelBox;
 use crate::bounds::enclosure::taylor_model::model::TaylorModel;
@@ -23,7 +24,6 @@ use crate::bounds::enclosure::taylor_model::monomials::{BasisError, Monomials};
 use crate::bounds::enclosure::taylor_model::order::elimination_order;
 use crate::bounds::enclosure::taylor_model::pivots::positive_definite;
 use crate::expr::Interval;
-use nalgebra::DMatrix;
 
 /// Sylvester tests per box at most.
 const MAX_TESTS: usize = 24;
@@ -72,17 +72,6 @@ impl<'a> TaylorEigen<'a> {
             Extreme::Largest => -1.0,
         }
     }
-}
-
-/// Position of entry (i, j) in a lower triangle stored row by row.
-pub(crate) fn lower(i: usize, j: usize) -> usize {
-    let (a, b) = if j <= i { (i, j) } else { (j, i) };
-    a * (a + 1) / 2 + b
-}
-
-/// The symmetric matrix of a lower triangle stored row by row.
-fn symmetric(n: usize, triangle: &[f64]) -> DMatrix<f64> {
-    DMatrix::from_fn(n, n, |i, j| triangle[lower(i, j)])
 }
 
 /// The index of the largest width (`None` when all are zero).
