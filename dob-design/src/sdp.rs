@@ -1,7 +1,8 @@
-//! Linear matrix inequality problems, solved by Clarabel's PSD cones: the semidefinite
-//! programs of the gain synthesis (controller.md §6 and §6b: for fixed ε, γ, α the conditions
-//! are affine in Λ, K1, L) and of the configuration-independent inertia bounds
-//! ([`crate::bounds::inertia::energy_ratio`]). A utility below both, so that neither imports the other.
+//! Linear matrix inequality problems, solved by Clarabel's PSD cones: the semidefinite programs of
+//! the gain synthesis (controller.md §6 and §6b: for fixed ε, γ, α the conditions are affine in Λ,
+//! K1, L) and of the configuration-independent inertia bounds
+//! ([`crate::bounds::inertia::energy_ratio`]). A utility below both, so that neither imports the
+//! other.
 //!
 //! An [`Sdp`] over x ∈ ℝᵐ is
 //!

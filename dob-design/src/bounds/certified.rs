@@ -215,10 +215,10 @@ fn mass_eigen<'a>(
 }
 
 /// One diagonal block of M over its part of R: the closed forms, the region and the sampled
-/// estimates of an independent subtree ([`super::subtrees`]), or of the whole robot when it is
-/// one part, with its `floor` and `ceiling`, bounds of λmin(M) and λmax(M) of the block valid
-/// everywhere ([`super::inertia::energy_ratio`], [`mass_ceiling`]), under every box's bound of Mm and
-/// over every box's bound of MM.
+/// estimates of an independent subtree ([`super::subtrees`]), or of the whole robot when it is one
+/// part, with its `floor` and `ceiling`, bounds of λmin(M) and λmax(M) of the block valid
+/// everywhere ([`super::inertia::energy_ratio`], [`mass_ceiling`]), under every box's bound of Mm
+/// and over every box's bound of MM.
 pub struct Block<'a> {
     pub forms: &'a BoundForms,
     pub region: &'a Region,

@@ -18,10 +18,11 @@
 //! 2. a bound for every velocity at once: λmin of the interval matrix W + Σ_k [−v̄_k, v̄_k]·E_k(X)
 //!    ([`lambda_min_lower`]), which decides easy boxes outright and stays valid for vertices not
 //!    examined;
-//! 3. per vertex v: the interval matrix W + Σ_k v_k·E_k(X) of the entries' ranges (cheapest),
-//!    then that of the ranges of the models of W + Σ_k v_k E_k (tighter: the cancellations
-//!    between the E_k are kept), and, when neither is enough, Sylvester's test on the pivots of
-//!    those models less θI ([`crate::bounds::enclosure::taylor_model::pivots`]), which proves f > θ at every q of the box;
+//! 3. per vertex v: the interval matrix W + Σ_k v_k·E_k(X) of the entries' ranges (cheapest), then
+//!    that of the ranges of the models of W + Σ_k v_k E_k (tighter: the cancellations between the
+//!    E_k are kept), and, when neither is enough, Sylvester's test on the pivots of those models
+//!    less θI ([`pivots`](crate::bounds::enclosure::taylor_model::pivots)), which proves f > θ at
+//!    every q of the box;
 //! 4. the first vertex that fails stops the box: its certified bound is the smaller of that
 //!    vertex's interval bound and the bound of step 2, and the split suggested is the side
 //!    contributing most to the pivot that failed.

@@ -10,14 +10,14 @@
 //! max ‖A‖₂ = max_b max ‖A_b‖₂   for A = C, Ṁ, d/dt M⁻¹
 //! ```
 //!
-//! (the eigenvalues of a block-diagonal matrix are its blocks', its spectral norm the largest
-//! of theirs, and the extremum of each block is taken over its own part of R independently of
-//! the others'). Each block is a robot of a few joints: its closed forms, its sampled
-//! estimates, the floor and ceiling of [`super::inertia::energy_ratio`] and its searches cost a fraction
-//! of the whole's, whose boxes would span every joint at once (a hand of four three-joint
-//! fingers: boxes of twelve dimensions, against four blocks of three). [`super::certified::certified_bounds`] takes the blocks; this module
-//! forms them ([`SubtreeBlocks`], once for subtrees that are copies of each other) and joins
-//! their sampled estimates.
+//! (the eigenvalues of a block-diagonal matrix are its blocks', its spectral norm the largest of
+//! theirs, and the extremum of each block is taken over its own part of R independently of the
+//! others'). Each block is a robot of a few joints: its closed forms, its sampled estimates, the
+//! floor and ceiling of [`super::inertia::energy_ratio`] and its searches cost a fraction of the
+//! whole's, whose boxes would span every joint at once (a hand of four three-joint fingers: boxes
+//! of twelve dimensions, against four blocks of three). [`super::certified::certified_bounds`]
+//! takes the blocks; this module forms them ([`SubtreeBlocks`], once for subtrees that are copies
+//! of each other) and joins their sampled estimates.
 
 use nalgebra::Vector3;
 
@@ -40,11 +40,11 @@ pub struct SubtreeForms {
 /// The diagonal blocks of M of a robot of several independent subtrees.
 ///
 /// Subtrees that differ only in where their roots are mounted on the base (the two arms of a
-/// dual-arm robot) have the same block: the kinetic energy of a subtree is the same in any fixed frame, so its
-/// block of M does not depend on the poses of its root joints, and two subtrees whose bodies,
-/// joints and parts of R are otherwise equal (to the bit) have the same M(q) over the same
-/// box. Every bound and estimate of the block then holds for both, so each class of equal
-/// subtrees is bounded once.
+/// dual-arm robot) have the same block: the kinetic energy of a subtree is the same in any fixed
+/// frame, so its block of M does not depend on the poses of its root joints, and two subtrees whose
+/// bodies, joints and parts of R are otherwise equal (to the bit) have the same M(q) over the same
+/// box. Every bound and estimate of the block then holds for both, so each class of equal subtrees
+/// is bounded once.
 pub struct SubtreeBlocks {
     /// The first subtree of each class, with its closed forms.
     pub distinct: Vec<SubtreeForms>,

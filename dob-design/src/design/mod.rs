@@ -137,9 +137,9 @@ pub struct Analysis {
 /// a two-thousandth of the budget (10 boxes of the default 20 000, three rounds of splits).
 /// The floor and ceiling of `bounds::inertia::energy_ratio` most often decide at the first box;
 /// where they do not, a search beats the floor only once every box of its cover does, which
-/// takes far more boxes than the share: a larger `budget` buys more. CM, ‖Ṁ‖ and δ only the report, so they get
-/// their root box alone (a sound but loose bound beside the sampled value). The rest is not
-/// spent.
+/// takes far more boxes than the share: a larger `budget` buys more. CM, ‖Ṁ‖ and δ only the
+/// report, so they get their root box alone (a sound but loose bound beside the sampled value).
+/// The rest is not spent.
 fn budget_weights(structure: Structure) -> BudgetWeights {
     match structure {
         Structure::Momentum => BudgetWeights {

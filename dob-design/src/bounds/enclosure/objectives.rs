@@ -57,8 +57,9 @@ pub(crate) use with_lanes;
 pub struct MassEigen<'a> {
     pub forms: &'a BoundForms,
     pub extreme: Extreme,
-    /// A bound of the extreme valid at every configuration ([`crate::bounds::inertia::energy_ratio`]): a floor
-    /// under every box's bound of λmin, or a ceiling over every box's bound of λmax.
+    /// A bound of the extreme valid at every configuration
+    /// ([`crate::bounds::inertia::energy_ratio`]): a floor under every box's bound of λmin, or a
+    /// ceiling over every box's bound of λmax.
     pub everywhere: f64,
 }
 

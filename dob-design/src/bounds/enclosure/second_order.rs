@@ -7,13 +7,13 @@
 //! f(x) ∈ f(c) + ∇f(c)·Δ + ½ Δᵀ H(X) Δ ,
 //! ```
 //!
-//! where H(X) encloses the Hessian over X (Taylor's theorem with the Lagrange remainder at a
-//! point of the segment [c, x] ⊂ X). The value and gradient at the centre are enclosures of
-//! point values (widths of a few ulps), and only the Hessian is an interval over the box, of
-//! width O(w); so the overestimation is O(w³), where a mean-value form's is O(w²). Linear
-//! combinations with point coefficients (the congruence QᵀMQ of `bounds::enclosure::extreme_eigenvalue`) act on
-//! each part, so the point parts cancel as they do in exact arithmetic: the first-order
-//! variation of a Rayleigh quotient uᵀM(x)u is uᵀ∇M(c)u, not the sum of the entries' widths.
+//! where H(X) encloses the Hessian over X (Taylor's theorem with the Lagrange remainder at a point
+//! of the segment [c, x] ⊂ X). The value and gradient at the centre are enclosures of point values
+//! (widths of a few ulps), and only the Hessian is an interval over the box, of width O(w); so the
+//! overestimation is O(w³), where a mean-value form's is O(w²). Linear combinations with point
+//! coefficients (the congruence QᵀMQ of `bounds::enclosure::extreme_eigenvalue`) act on each part,
+//! so the point parts cancel as they do in exact arithmetic: the first-order variation of a
+//! Rayleigh quotient uᵀM(x)u is uᵀ∇M(c)u, not the sum of the entries' widths.
 
 use crate::expr::Interval;
 

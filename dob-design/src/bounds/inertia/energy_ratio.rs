@@ -31,14 +31,14 @@
 //! and Q, is tried too.
 //!
 //! The multipliers are what make these bounds tight: without them the floor is the plain
-//! generalised eigenvalue of 𝓘 and Q, which ignores that the joints constrain the body
-//! velocities, and the ceiling no better than the bodies' lever arms of [`super::ceiling`].
-//! They also make up for a singular 𝓘: links modelled as rods have no inertia about their own
-//! axes, yet the joints keep those directions out of every velocity the robot can have. The revolute
-//! joints' limits are not used, so where they keep R away from the worst configuration the
-//! search over R does better. The floor is zero when no multipliers make the matrix definite
-//! (as when M(q) itself is singular somewhere); when there is no ceiling (no programme
-//! solved, or none proven), that of [`super::ceiling`] is used.
+//! generalised eigenvalue of 𝓘 and Q, which ignores that the joints constrain the body velocities,
+//! and the ceiling no better than the bodies' lever arms of [`super::ceiling`]. They also make up
+//! for a singular 𝓘: links modelled as rods have no inertia about their own axes, yet the joints
+//! keep those directions out of every velocity the robot can have. The revolute joints' limits are
+//! not used, so where they keep R away from the worst configuration the search over R does better.
+//! The floor is zero when no multipliers make the matrix definite (as when M(q) itself is singular
+//! somewhere); when there is no ceiling (no programme solved, or none proven), that of
+//! [`super::ceiling`] is used.
 
 use super::velocity_stack::{InvariantKind, VelocityStack};
 use crate::bounds::enclosure::interval_matrix::{is_positive_definite, SymmetricIntervalMatrix};

@@ -2,14 +2,16 @@
 //! behind Mm ≤ λmin(M) and λmax(M) ≤ MM of controller.md §5.
 //!
 //! On a box X, with the Taylor models of the lower triangle of M evaluated once:
-//! 1. a first certified bound from the rotated trailing-Schur bound of `bounds::enclosure::extreme_eigenvalue`
-//!    on the models (with the configuration-independent floor or ceiling behind it), and the centre's eigenvalue
-//!    λ_c, which bounds the extremum from the other side (a sampled value);
-//! 2. Sylvester's test ([`crate::bounds::enclosure::taylor_model::pivots`], tip first: [`crate::bounds::enclosure::taylor_model::order`]) on M − sI (λmin(M) > s on X when its pivots are
-//!    positive) or on sI − M (λmax(M) < s), with s a constant of the models, tried first at
-//!    λ_c less the wanted precision, then ever further from λ_c (4× per step) until proven
-//!    or the first bound is met, then by bisection between the last proven and the last
-//!    failed shift until they are within the precision.
+//! 1. a first certified bound from the rotated trailing-Schur bound of
+//!    `bounds::enclosure::extreme_eigenvalue` on the models (with the configuration-independent
+//!    floor or ceiling behind it), and the centre's eigenvalue λ_c, which bounds the extremum from
+//!    the other side (a sampled value);
+//! 2. Sylvester's test ([`pivots`](crate::bounds::enclosure::taylor_model::pivots), tip first:
+//!    [`order`](crate::bounds::enclosure::taylor_model::order)) on M − sI (λmin(M) > s on X when
+//!    its pivots are positive) or on sI − M (λmax(M) < s), with s a constant of the models, tried
+//!    first at λ_c less the wanted precision, then ever further from λ_c (4× per step) until proven
+//!    or the first bound is met, then by bisection between the last proven and the last failed
+//!    shift until they are within the precision.
 //!
 //! The split suggested is the box side that contributes most to the model of the first
 //! pivot that failed.
@@ -40,9 +42,9 @@ pub struct TaylorEigen<'a> {
 
 impl<'a> TaylorEigen<'a> {
     /// The objective for `extreme` with Taylor models of `order` in the joints of `forms`.
-    /// `everywhere` bounds the extreme at every configuration (a floor of λmin or a ceiling
-    /// of λmax, [`crate::bounds::inertia::energy_ratio`]); `precision` is the relative width, to |λ_c|, at which a box's
-    /// bisection stops.
+    /// `everywhere` bounds the extreme at every configuration (a floor of λmin or a ceiling of
+    /// λmax, [`crate::bounds::inertia::energy_ratio`]); `precision` is the relative width, to
+    /// |λ_c|, at which a box's bisection stops.
     pub fn new(
         forms: &'a BoundForms,
         extreme: Extreme,

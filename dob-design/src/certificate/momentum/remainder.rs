@@ -13,8 +13,8 @@
 //!
 //! **Norms.** s = ‖z2‖_M = √(z2ᵀM z2), and ‖x‖_{M⁻¹} for torques. Three rates enter: κ ≥
 //! ‖M^{-1/2} C M^{-1/2}‖ and μ ≥ ‖M^{-1/2} Ṁ M^{-1/2}‖ over R (certified: the smaller of
-//! CM/Mm, sup‖Ṁ‖/Mm and the search of [`crate::bounds::rates::energy_metric`]; sampled: their values at
-//! the sampled states), and ϵ = 1/(1 − hμ/2) ≥ e^{hμ/2},
+//! CM/Mm, sup‖Ṁ‖/Mm and the search of [`crate::bounds::rates::energy_metric`]; sampled:
+//! their values at the sampled states), and ϵ = 1/(1 − hμ/2) ≥ e^{hμ/2},
 //! which bounds how much any ‖·‖_M or ‖·‖_{M⁻¹} changes within a period
 //! (|d/dt xᵀM x| ≤ μ xᵀM x).
 //!
@@ -23,8 +23,9 @@
 //!
 //! **Step 2, the tracking loop's remainder.** ‖ρ‖ ≤ h sup‖u̇‖, and, splitting q̈ = q̈r + ż2 and
 //! q⃛r = q⃛d − Λ(q̈ − q̈d) = [q⃛d + Λ²(z2 − Λ z1)] − Λ ż2, u̇ = u̇_A + (C(q, q̇r) − M Λ) ż2, where
-//! u̇_A is the closed form of [`crate::bounds::rates::time_derivatives`] with q̈ in the box of q̈r and q⃛r in that
-//! bracket (C(q, q̇)q̇r = C(q, q̇r)q̇ by the symmetry of the Christoffel symbols). Hence
+//! u̇_A is the closed form of [`crate::bounds::rates::time_derivatives`] with q̈ in the box
+//! of q̈r and q⃛r in that bracket (C(q, q̇)q̇r = C(q, q̇r)q̇ by the symmetry of the Christoffel
+//! symbols). Hence
 //! ‖ρ‖_{M⁻¹} ≤ ϵ² h (‖U‖/√Mm + (s_r κ + λ̃) ‖ż2‖_M), with U_i ≥ sup|u̇_A,i| certified over R,
 //! s_r = sup|q̇r_j|/min v_j and λ̃ = ‖M^{1/2}ΛM^{-1/2}‖ (λ for Λ = λI, √(MM/Mm)‖Λ‖ otherwise).
 //! Steps 1 and 2 together give a bound Ż of ‖ż2‖_M (solving the small loop through h(s_rκ + λ̃)).
@@ -33,9 +34,9 @@
 //!
 //! **Step 3, the observer's remainder.** Δ_k = ∫(w(t) − w_k) dt with w = Cᵀq̇ − G, so
 //! |Δ_k,i| ≤ (h²/2) sup|ẇ_i|, and ẇ = ∂w/∂q q̇ + ∂w/∂q̇ q̈ is the other closed form of
-//! [`crate::bounds::rates::time_derivatives`], bounded over R with |q̈_j| ≤ |q̈r|max + Ż/√Mm. With sampled rates
-//! (below) the box is q̈r's alone and the ż2 part is added as j_i Ż, j_i = √(J_i M⁻¹ J_iᵀ),
-//! J = ∂w/∂q̇, sampled.
+//! [`crate::bounds::rates::time_derivatives`], bounded over R with |q̈_j| ≤ |q̈r|max + Ż/√Mm.
+//! With sampled rates (below) the box is q̈r's alone and the ż2 part is added as j_i Ż,
+//! j_i = √(J_i M⁻¹ J_iᵀ), J = ∂w/∂q̇, sampled.
 //!
 //! **Step 4, the estimation error.** For a disturbance with |τ̇d,i| ≤ Ḋ_i and |τ̈d,i| ≤ D̈_i,
 //! the exact recursion of §7, extended beyond ramps, is per joint
