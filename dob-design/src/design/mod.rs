@@ -20,12 +20,12 @@ use crate::bounds::certified::{
     certified_bounds, mass_ceiling, mass_floor, Block, BoundName, BoundSettings, BudgetWeights,
     RegionBounds,
 };
-use crate::bounds::forms::BoundForms;
-use crate::bounds::rates::RateForms;
+use crate::bounds::enclosure::forms::BoundForms;
+use crate::bounds::enclosure::search::SearchResult;
+use crate::bounds::rates::time_derivatives::RateForms;
 use crate::bounds::sampled::{sampled_bounds_with, SampledBounds, Sampling, SamplingSettings};
-use crate::bounds::search::SearchResult;
 use crate::bounds::subtrees::SubtreeBlocks;
-use crate::certificate::{self, Certificate, CertificateSettings, Inputs, SampledState};
+use crate::certificate::{self, Certificate, CertificateSettings, Inputs};
 use crate::controller::{Gains, Structure};
 use crate::dynamics::ClosedForm;
 use crate::gains::momentum;
@@ -35,6 +35,7 @@ use crate::gains::weighted::{self, WeightedError, WeightedInfo};
 use crate::gains::{Infeasible, SynthesisSettings};
 use crate::region::{Region, RegionError, RegionSettings};
 use crate::robot::Robot;
+use crate::sampled_data::SampledState;
 use nalgebra::Vector3;
 use rayon::prelude::*;
 use std::num::NonZeroUsize;
@@ -123,7 +124,7 @@ pub struct Analysis {
     pub states: Vec<SampledState>,
     pub requirements: Requirements,
     /// The work of the certified bounds in reference boxes, which the certificate's searches
-    /// have less ([`crate::bounds::objectives::box_weight`]).
+    /// have less ([`crate::bounds::enclosure::objectives::box_weight`]).
     pub bounds_boxes: usize,
 }
 
@@ -136,12 +137,11 @@ pub struct Analysis {
 /// ‖Ṁ‖ only the report, and the certificate searches nothing. Momentum (§6c): (6m) holds with
 /// any positive Mm (its gains are sized from it) and MM enters only the coverage, so each gets
 /// a two-thousandth of the budget (10 boxes of the default 20 000, three rounds of splits).
-/// The floor and ceiling of `bounds::energy_ratio` most often decide at the first box; where
-/// they do not (Baxter's arm, 2 % under its sampled Mm; the Stanford arm, 8 % over its MM), a
-/// thousand boxes did not improve on them either: a search beats the floor only once every box
-/// of its cover does. A larger `budget` buys more. CM, ‖Ṁ‖ and δ only the report, so they get
-/// their root box alone (a sound but loose bound beside the sampled value). The rest is not
-/// spent.
+/// The floor and ceiling of `bounds::inertia::energy_ratio` most often decide at the first box;
+/// where they do not, a search beats the floor only once every box of its cover does, which
+/// takes far more boxes than the share: a larger `budget` buys more. CM, ‖Ṁ‖ and δ only the
+/// report, so they get their root box alone (a sound but loose bound beside the sampled value).
+/// The rest is not spent.
 fn budget_weights(structure: Structure) -> BudgetWeights {
     match structure {
         Structure::Momentum => BudgetWeights {
