@@ -2,7 +2,7 @@
 
 use clap::builder::{PossibleValuesParser, TypedValueParser};
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use dob_design::controller::Structure;
+use dob_design::structure::Structure;
 use std::path::PathBuf;
 
 /// `--structure`: one of [`Structure::ALL`]'s names, parsed once into the type.

@@ -16,8 +16,8 @@ mod write;
 pub use spec::{valid_name, CrateSpec};
 pub use write::{write, WriteError};
 
-use dob_design::controller::Structure;
 use dob_design::design::record::GainsRecord;
+use dob_design::structure::Structure;
 use std::collections::BTreeMap;
 
 /// Why no crate came out.
@@ -30,7 +30,7 @@ pub enum GenerateError {
     #[error("cannot encode the design record ({0})")]
     Json(#[from] serde_json::Error),
     #[error("the record's gains are not in the shape of its {0} structure")]
-    Shape(dob_design::controller::Structure),
+    Shape(dob_design::structure::Structure),
 }
 
 /// The files of the crate, by relative path.

@@ -56,7 +56,7 @@ pub fn readme(spec: &CrateSpec, forms: &Forms) -> Result<String, tera::Error> {
     c.insert("urdf", &spec.urdf_name);
     c.insert("sha", &r.robot.sha256);
     c.insert("structure", &r.structure);
-    let momentum = r.structure == dob_design::controller::Structure::Momentum;
+    let momentum = r.structure == dob_design::structure::Structure::Momentum;
     let law = if momentum {
         "the control law (2m) of dob's\ncontroller.md §6c with the generalised-momentum \
          disturbance observer (4m), driven by the\nmomentum rate (7) and sampled as in §7 \

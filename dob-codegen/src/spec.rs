@@ -1,8 +1,8 @@
 //! What a generated crate is made from, and the words of its documentation.
 
-use dob_design::controller::Structure;
 use dob_design::design::DesignRecord;
 use dob_design::robot::Robot;
+use dob_design::structure::Structure;
 use nalgebra::Vector3;
 
 /// Everything the generator needs.

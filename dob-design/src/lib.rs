@@ -47,6 +47,7 @@ pub(crate) mod sampling;
 pub mod sdp;
 pub mod sim;
 pub mod spatial;
+pub mod structure;
 
 /// The configuration of the property tests of this crate's modules: 256 cases from a fixed
 /// seed, so that every run on every machine checks the same cases (a failure found once is

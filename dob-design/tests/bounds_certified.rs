@@ -12,11 +12,11 @@ use common::examples::example;
 use common::{limited_random_robot, real, Rng};
 use dob_design::bounds::certified::{mass_ceiling, mass_floor, RegionBounds};
 use dob_design::bounds::Sense;
-use dob_design::controller::Structure;
 use dob_design::design::Analysis;
 use dob_design::rbd;
 use dob_design::region::{Region, RegionSettings, SpeedLimits};
 use dob_design::robot::{load_str, Robot, Selection};
+use dob_design::structure::Structure;
 use nalgebra::{DMatrix, Vector3};
 
 fn gravity() -> Vector3<f64> {

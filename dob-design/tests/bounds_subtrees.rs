@@ -10,11 +10,11 @@ mod common;
 use common::{limited_random_robot, random_robot, real, Rng, RobotOptions};
 use dob_design::bounds::certified::RegionBounds;
 use dob_design::bounds::subtrees::SubtreeBlocks;
-use dob_design::controller::Structure;
 use dob_design::design::{Analysis, Sampled};
 use dob_design::rbd;
 use dob_design::region::{Region, RegionSettings};
 use dob_design::robot::{independent_subtrees, Body, Coord, Pose, Robot};
+use dob_design::structure::Structure;
 use nalgebra::{DMatrix, Vector3};
 
 fn gravity() -> Vector3<f64> {

@@ -6,12 +6,13 @@ mod common;
 
 use common::examples::example;
 use common::Rng;
-use dob_design::controller::{Gains, Structure};
+use dob_design::controller::Gains;
 use dob_design::design::{design, DesignSettings};
 use dob_design::gains::SynthesisSettings;
 use dob_design::rbd;
 use dob_design::region::{Region, RegionSettings, SpeedLimits};
 use dob_design::robot::Robot;
+use dob_design::structure::Structure;
 use nalgebra::DMatrix;
 
 fn lambda_min(a: &DMatrix<f64>) -> f64 {

@@ -8,11 +8,12 @@ mod common;
 use common::examples::example;
 use common::Rng;
 use dob_design::certificate::{observer_map_radius, Certificate, ConditionName, MAP_MARGIN};
-use dob_design::controller::{Gains, MomentumGains, MomentumValues, Structure};
+use dob_design::controller::{Gains, MomentumGains, MomentumValues};
 use dob_design::design::{design, Analysis, DesignSettings};
 use dob_design::rbd;
 use dob_design::region::{Region, RegionSettings};
 use dob_design::robot::Robot;
+use dob_design::structure::Structure;
 use nalgebra::{DMatrix, DVector, Matrix2, Vector3};
 
 const RATE_HZ: f64 = 1000.0;

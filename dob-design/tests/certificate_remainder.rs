@@ -13,11 +13,12 @@ use dob_design::bounds::rates::{rate_magnitudes, Rate, StateSet};
 use dob_design::certificate::{
     response, sampling_remainder, CertificateSettings, DisturbanceBounds, Evidence, Inputs,
 };
-use dob_design::controller::{Gains, Structure};
+use dob_design::controller::Gains;
 use dob_design::design::{design, Design, DesignSettings};
 use dob_design::rbd;
 use dob_design::robot::Robot;
 use dob_design::sim::{parse, Comparison, ControllerKind};
+use dob_design::structure::Structure;
 use nalgebra::{DMatrix, DVector, Vector3};
 
 fn gravity() -> Vector3<f64> {

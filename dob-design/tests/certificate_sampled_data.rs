@@ -7,9 +7,10 @@ use common::real;
 use dob_design::certificate::{
     fastest_mode, sampled_data_conditions, ConditionName, SampledState, GAIN_PERIOD_LIMIT,
 };
-use dob_design::controller::{GainValues, Gains, Structure};
+use dob_design::controller::{GainValues, Gains};
 use dob_design::rbd;
 use dob_design::region::{Region, RegionSettings};
+use dob_design::structure::Structure;
 use nalgebra::DMatrix;
 
 /// The Kinova arm (its own URDF) at its limits, with a scalar observer gain set so that the

@@ -11,11 +11,12 @@ mod common;
 use common::examples::example;
 use common::Rng;
 use dob_design::certificate::{Certificate, ConditionName};
-use dob_design::controller::{GainValues, Gains, Structure};
+use dob_design::controller::{GainValues, Gains};
 use dob_design::design::{design, Analysis, Design, DesignSettings};
 use dob_design::rbd;
 use dob_design::region::{Region, RegionSettings, SpeedLimits};
 use dob_design::robot::Robot;
+use dob_design::structure::Structure;
 use nalgebra::{DMatrix, Vector3};
 
 /// The certificate's search budget, in boxes: far more than the small robots here need.

@@ -15,10 +15,11 @@ use std::f64::consts::PI;
 
 use common::examples::example;
 use dob_design::controller::{
-    Controller, EffortLimits, GainValues, Gains, NumericDynamics, Observer, Reference, Structure,
+    Controller, EffortLimits, GainValues, Gains, NumericDynamics, Observer, Reference,
 };
 use dob_design::rbd;
 use dob_design::robot::Robot;
+use dob_design::structure::Structure;
 use nalgebra::{DMatrix, DVector, Vector3};
 
 /// Sampling period of the controller (1 kHz).

@@ -6,8 +6,9 @@ mod common;
 use common::examples::example;
 use dob_design::controller::{
     Controller, EffortError, EffortLimits, GainMatrix, GainScalar, GainValues, Gains, GainsError,
-    NumericDynamics, Observer, ObserverGains, SetupError, Structure, SYMMETRY_TOLERANCE,
+    NumericDynamics, Observer, ObserverGains, SetupError, SYMMETRY_TOLERANCE,
 };
+use dob_design::structure::Structure;
 use nalgebra::{DMatrix, Vector3};
 
 /// Valid 2×2 gains; K1 and L are full (not diagonal) so symmetry is actually exercised.

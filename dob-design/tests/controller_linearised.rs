@@ -10,9 +10,9 @@ use common::Rng;
 use dob_design::controller::{
     one_step_map, spectral_radius, Coefficient, Controller, Dynamics, EffortLimits, GainValues,
     Gains, LinearisedError, MomentumGains, MomentumValues, Observer, ObserverState, Reference,
-    Structure,
 };
 use dob_design::rbd;
+use dob_design::structure::Structure;
 use nalgebra::{DMatrix, DVector, Vector3};
 
 const H: f64 = 1e-3;

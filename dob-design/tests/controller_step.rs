@@ -9,10 +9,11 @@ use common::examples::example;
 use common::Rng;
 use dob_design::controller::{
     Controller, ControllerError, Dynamics, EffortLimits, Fault, GainValues, Gains, NumericDynamics,
-    Observer, ObserverState, Reference, Signal, Structure,
+    Observer, ObserverState, Reference, Signal,
 };
 use dob_design::rbd;
 use dob_design::robot::Robot;
+use dob_design::structure::Structure;
 use nalgebra::{DMatrix, DVector, Vector3};
 
 const ROBOTS: [&str; 2] = ["planar_2link", "scara"];

@@ -4,8 +4,8 @@
 mod common;
 
 use common::examples::example;
-use dob_design::controller::Structure;
 use dob_design::design::{design, DesignRecord, DesignSettings};
+use dob_design::structure::Structure;
 use serde_json::Value;
 
 fn two_link_record(structure: Structure) -> DesignRecord {

@@ -9,11 +9,12 @@ mod common;
 use common::examples::example;
 use common::real_weighted;
 use dob_design::certificate::ConditionName;
-use dob_design::controller::{Gains, Structure};
+use dob_design::controller::Gains;
 use dob_design::design::{design, Design, DesignError, DesignSettings};
 use dob_design::gains::weighted::{WeightedError, WeightedInfo};
 use dob_design::gains::{GainNeed, InfeasibleBy};
 use dob_design::region::{RegionSettings, SpeedLimits};
+use dob_design::structure::Structure;
 
 fn scara_at(rate_hz: f64, qd_max: f64) -> Result<Design, DesignError> {
     let mut settings = DesignSettings {

@@ -13,9 +13,9 @@
 
 mod sim_support;
 
-use dob_design::controller::Structure;
 use dob_design::design::{design, DesignSettings};
 use dob_design::sim::{parse, Comparison, ControllerKind};
+use dob_design::structure::Structure;
 use sim_support::example;
 
 #[test]

@@ -20,8 +20,8 @@ mod sim_support;
 use std::fs;
 use std::path::PathBuf;
 
-use dob_design::controller::Structure;
 use dob_design::sim::{ControllerKind, Outcome};
+use dob_design::structure::Structure;
 use sim_support::{comparison, example, outcomes, summary};
 
 /// RMS ‖τd − τ̂d‖ of `kind` over the samples with t ≥ `settle`, the last one left out.

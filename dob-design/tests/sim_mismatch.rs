@@ -12,8 +12,8 @@
 
 mod sim_support;
 
-use dob_design::controller::Structure;
 use dob_design::sim::ControllerKind;
+use dob_design::structure::Structure;
 use sim_support::{comparison, example, outcomes, summary};
 
 #[test]

@@ -34,10 +34,10 @@ mod sim_support;
 use std::fs;
 use std::path::PathBuf;
 
-use dob_design::controller::Structure;
 use dob_design::rbd;
 use dob_design::sim::noise::NoiseSpec;
 use dob_design::sim::{parse, ControllerKind};
+use dob_design::structure::Structure;
 use nalgebra::{DMatrix, SMatrix, SVector};
 use sim_support::{comparison, example, outcomes};
 

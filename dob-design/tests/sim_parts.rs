@@ -7,7 +7,7 @@ mod sim_support;
 
 use std::f64::consts::PI;
 
-use dob_design::controller::{Dynamics, EffortLimits, NumericDynamics, Reference, Structure};
+use dob_design::controller::{Dynamics, EffortLimits, NumericDynamics, Reference};
 use dob_design::rbd;
 use dob_design::sim::baselines::{ComputedTorque, Ndo};
 use dob_design::sim::disturbance::{Disturbance, Stribeck};
@@ -15,6 +15,7 @@ use dob_design::sim::matching::{InertiaBounds, Matched};
 use dob_design::sim::model::PolarisedDynamics;
 use dob_design::sim::plant::{scaled, with_payload, Payload, Plant, State};
 use dob_design::sim::SampledController;
+use dob_design::structure::Structure;
 use nalgebra::{DMatrix, DVector, Vector3};
 use sim_support::{comparison, example};
 

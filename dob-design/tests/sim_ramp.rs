@@ -5,9 +5,10 @@
 
 mod sim_support;
 
-use dob_design::controller::{Gains, Structure};
+use dob_design::controller::Gains;
 use dob_design::rbd;
 use dob_design::sim::ControllerKind;
+use dob_design::structure::Structure;
 use nalgebra::{DMatrix, DVector};
 use sim_support::{comparison, example, outcomes, summary};
 

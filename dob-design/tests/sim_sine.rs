@@ -17,10 +17,11 @@ mod sim_support;
 use std::fs;
 use std::path::PathBuf;
 
-use dob_design::controller::{Gains, Structure};
+use dob_design::controller::Gains;
 use dob_design::rbd;
 use dob_design::robot::Robot;
 use dob_design::sim::{parse, ControllerKind, Run, Sample};
+use dob_design::structure::Structure;
 use nalgebra::DVector;
 use sim_support::{comparison, example, outcomes, summary};
 

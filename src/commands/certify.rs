@@ -37,7 +37,7 @@ use crate::output::emit;
 use crate::parse::{budget, check_rate, parse_gravity, region_settings};
 use crate::progress::Display;
 use crate::Outcome;
-use dob_design::controller::{Gains, GainsError, Structure};
+use dob_design::controller::{Gains, GainsError};
 use dob_design::design::record::{
     sha256_hex, CertificateRecord, DesignRecord, GainsRecord, MomentumGainsRecord,
     ObserverGainsRecord,
@@ -45,6 +45,7 @@ use dob_design::design::record::{
 use dob_design::design::Analysis;
 use dob_design::region::{Region, RegionSettings, SpeedLimits};
 use dob_design::robot::Robot;
+use dob_design::structure::Structure;
 use nalgebra::Vector3;
 use serde::Deserialize;
 use std::fmt::Write;

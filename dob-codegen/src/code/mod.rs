@@ -9,10 +9,10 @@ mod tests;
 pub use tests::{bench_file, test_file};
 
 use crate::spec::CrateSpec;
-use dob_design::controller::Structure;
 use dob_design::design::record::{MomentumGainsRecord, ObserverGainsRecord};
 use dob_design::dynamics::{ClosedForm, Quantity};
 use dob_design::expr::Ir;
+use dob_design::structure::Structure;
 use proc_macro2::{Literal, TokenStream};
 use quote::quote;
 

@@ -17,8 +17,8 @@
 
 use super::{float, matrix_literal, vector_literal};
 use crate::spec::CrateSpec;
-use dob_design::controller::Structure;
 use dob_design::rbd;
+use dob_design::structure::Structure;
 use nalgebra::{DMatrix, DVector};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::quote;

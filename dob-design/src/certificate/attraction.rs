@@ -20,9 +20,10 @@
 //! where the conditions hold. Everything is rounded so that r0 is a lower bound.
 
 use crate::bounds::interval_matrix::{lambda_max_upper, lambda_min_lower, SymmetricIntervalMatrix};
-use crate::controller::{Gains, Structure};
+use crate::controller::Gains;
 use crate::expr::Interval;
 use crate::region::Region;
+use crate::structure::Structure;
 use nalgebra::DMatrix;
 
 /// ½Bm‖E‖² ≤ V ≤ ½BM‖E‖², rounded outward (Bm down, BM up).

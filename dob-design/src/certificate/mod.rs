@@ -42,9 +42,10 @@ use crate::bounds::certified::RegionBounds;
 use crate::bounds::forms::BoundForms;
 use crate::bounds::rates::RateForms;
 use crate::bounds::subtrees::SubtreeBlocks;
-use crate::controller::{Gains, ObserverGains, Structure};
+use crate::controller::{Gains, ObserverGains};
 use crate::region::Region;
 use crate::robot::Robot;
+use crate::structure::Structure;
 
 /// How hard the certificate works on the conditions that need a search of R.
 #[derive(Clone, Copy, Debug)]

@@ -29,6 +29,10 @@
 //!    [`Structure::Weighted`] (4w);
 //! 6. τ_a is returned; the drive holds it over [t_k, t_k + h) (zero-order hold).
 //!
+//! [`Structure::Paper`]: crate::structure::Structure::Paper
+//! [`Structure::Weighted`]: crate::structure::Structure::Weighted
+//! [`Structure::Momentum`]: crate::structure::Structure::Momentum
+//!
 //! αL is the matrix α·L formed once; every other product is a matrix–vector product in the
 //! order written. ε is not used (it is the analysis-only weight of V, §5).
 //!
@@ -79,7 +83,7 @@ pub use dynamics::{Dynamics, NumericDynamics};
 pub use effort::{EffortError, EffortLimits};
 pub use gains::{
     Frozen, GainMatrix, GainScalar, GainValues, Gains, GainsError, MomentumGains, MomentumValues,
-    ObserverGains, Structure, SYMMETRY_TOLERANCE,
+    ObserverGains, SYMMETRY_TOLERANCE,
 };
 pub use linearised::{one_step_map, spectral_radius, Coefficient, LinearisedError};
 pub use observer::{Observer, ObserverState};

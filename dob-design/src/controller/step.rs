@@ -7,8 +7,9 @@ use nalgebra::{DMatrix, DVector};
 
 use super::dynamics::Dynamics;
 use super::effort::EffortLimits;
-use super::gains::{Gains, Structure};
+use super::gains::Gains;
 use super::observer::{Observer, ObserverLaw, ObserverState};
+use crate::structure::Structure;
 
 /// What each structure's step computes differently (the `controller` module's contract): the
 /// signal its observer sees, the torque of its law before τ̂d, its coupling input W z2, and the

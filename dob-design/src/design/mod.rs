@@ -26,7 +26,7 @@ use crate::bounds::sampled::{sampled_bounds_with, SampledBounds, Sampling, Sampl
 use crate::bounds::search::SearchResult;
 use crate::bounds::subtrees::SubtreeBlocks;
 use crate::certificate::{self, Certificate, CertificateSettings, Inputs, SampledState};
-use crate::controller::{Gains, Structure};
+use crate::controller::Gains;
 use crate::dynamics::ClosedForm;
 use crate::gains::momentum;
 use crate::gains::paper::{self, PaperError};
@@ -35,6 +35,7 @@ use crate::gains::weighted::{self, WeightedError, WeightedInfo};
 use crate::gains::{Infeasible, SynthesisSettings};
 use crate::region::{Region, RegionError, RegionSettings};
 use crate::robot::Robot;
+use crate::structure::Structure;
 use nalgebra::Vector3;
 use rayon::prelude::*;
 

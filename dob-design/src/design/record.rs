@@ -566,7 +566,6 @@ use crate::certificate::{
 };
 use crate::controller::{
     GainMatrix, GainValues, Gains, GainsError, MomentumGains, MomentumValues, ObserverGains,
-    Structure,
 };
 use crate::gains::form::GainForm;
 use crate::gains::requirements::{Need, Requirements};
@@ -574,6 +573,7 @@ use crate::gains::weighted::WeightedInfo;
 use crate::region::{JointRange, Region};
 use crate::robot::Robot;
 use crate::sdp::solver_info;
+use crate::structure::Structure;
 use nalgebra::DMatrix;
 use sha2::{Digest, Sha256};
 

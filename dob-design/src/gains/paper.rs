@@ -11,7 +11,8 @@
 use super::{GainNeed, Infeasible, InfeasibleBy, SynthesisSettings};
 use crate::bounds::certified::RegionBounds;
 use crate::certificate::ConditionName;
-use crate::controller::{GainValues, Gains, GainsError, ObserverGains, Structure};
+use crate::controller::{GainValues, Gains, GainsError, ObserverGains};
+use crate::structure::Structure;
 use nalgebra::DMatrix;
 
 /// Why the paper's synthesis failed.

@@ -50,10 +50,11 @@ use crate::certificate::{
     eigen_range, fastest_search, largest_radius, ConditionName, GainPeriod, SampledState,
     GAIN_PERIOD_LIMIT,
 };
-use crate::controller::{GainValues, Gains, GainsError, ObserverGains, Structure};
+use crate::controller::{GainValues, Gains, GainsError, ObserverGains};
 use crate::rbd;
 use crate::region::{box_vertices, Region};
 use crate::robot::Robot;
+use crate::structure::Structure;
 use nalgebra::DMatrix;
 use std::num::NonZeroUsize;
 

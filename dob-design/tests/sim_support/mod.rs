@@ -2,11 +2,11 @@
 //! `dob_design::design::design` (deterministic), and comparisons run on them.
 #![allow(dead_code)]
 
-use dob_design::controller::Structure;
 use dob_design::design::{design, DesignSettings};
 use dob_design::region::SpeedLimits;
 use dob_design::robot::Robot;
 use dob_design::sim::{parse, Comparison, ControllerKind, ControllerSummary, Outcome};
+use dob_design::structure::Structure;
 
 #[path = "../common/examples.rs"]
 mod examples;
