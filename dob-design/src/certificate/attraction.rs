@@ -23,7 +23,7 @@ use crate::bounds::interval_matrix::{lambda_max_upper, lambda_min_lower, Symmetr
 use crate::controller::Gains;
 use crate::expr::Interval;
 use crate::region::Region;
-use crate::structure::Structure;
+use crate::structure::Coupling;
 use nalgebra::DMatrix;
 
 /// ½Bm‖E‖² ≤ V ≤ ½BM‖E‖², rounded outward (Bm down, BM up).
@@ -49,9 +49,10 @@ pub fn lyapunov_range(gains: &Gains, m_min: f64, m_max: f64) -> LyapunovRange {
     let (lower, upper) = match gains {
         Gains::Observer(g) => {
             let (k2_min, k2_max) = eigen_range(g.k2());
-            let (gamma_lo, gamma_hi) = match g.structure() {
-                Structure::Weighted => (gamma * p(m_min), gamma * p(m_max)),
-                Structure::Paper | Structure::Momentum => (gamma, gamma),
+            // z2's weight in V is γW, W the observer's coupling weight.
+            let (gamma_lo, gamma_hi) = match g.structure().spec().coupling() {
+                Coupling::Mass => (gamma * p(m_min), gamma * p(m_max)),
+                Coupling::Identity => (gamma, gamma),
             };
             (
                 [eps, gamma_lo, alpha / p(m_max), alpha / p(k2_max)],

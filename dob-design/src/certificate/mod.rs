@@ -3,8 +3,9 @@
 //! (`momentum`), with the bounds of [`crate::bounds`], and how far (r0, the decay rate).
 //!
 //! It is independent of the synthesis: everything is recomputed from the gains, the robot's
-//! closed forms, the certified bounds of R and the rate. Each structure implements
-//! [`Conditions`] for its own gains; the sampled-data check of §7 (`sampled_data`) is shared.
+//! closed forms, the certified bounds of R and the rate. Each structure's certificate implements
+//! [`Conditions`] for its own gains, and the structure ([`crate::structure`]) says which is its;
+//! the sampled-data check of §7 (`sampled_data`) is shared.
 //!
 //! *What PASS means.* `holds` is true only when every certified condition holds, r0 > 0, and
 //! no sampled check fails. The sampled-data checks evaluate the discretised loop at sampled
@@ -18,10 +19,10 @@
 
 mod attraction;
 mod condition;
-mod momentum;
-mod paper;
+pub(crate) mod momentum;
+pub(crate) mod paper;
 mod sampled_data;
-mod weighted;
+pub(crate) mod weighted;
 
 pub use attraction::{attraction, eigen_range, lyapunov_range, Attraction, LyapunovRange};
 pub use condition::{Condition, ConditionName, Evidence, Relation};
@@ -42,10 +43,9 @@ use crate::bounds::certified::RegionBounds;
 use crate::bounds::forms::BoundForms;
 use crate::bounds::rates::RateForms;
 use crate::bounds::subtrees::SubtreeBlocks;
-use crate::controller::{Gains, ObserverGains};
+use crate::controller::{Gains, MomentumGains, ObserverGains};
 use crate::region::Region;
 use crate::robot::Robot;
-use crate::structure::Structure;
 
 /// How hard the certificate works on the conditions that need a search of R.
 #[derive(Clone, Copy, Debug)]
@@ -96,6 +96,25 @@ impl<'a, G> Inputs<'a, G> {
     }
 }
 
+impl<'a> Inputs<'a> {
+    /// The inputs with the gains of the observer shape, for the certificate of a structure of
+    /// that shape: the gains of a structure have its shape by construction ([`Gains`]).
+    pub(crate) fn observer(&self) -> Inputs<'a, ObserverGains> {
+        match self.gains {
+            Gains::Observer(g) => self.with(g),
+            Gains::Momentum(_) => unreachable!("gains of the observer shape"),
+        }
+    }
+
+    /// The inputs with the gains of the momentum shape (as [`Inputs::observer`]).
+    pub(crate) fn momentum(&self) -> Inputs<'a, MomentumGains> {
+        match self.gains {
+            Gains::Momentum(g) => self.with(g),
+            Gains::Observer(_) => unreachable!("gains of the momentum shape"),
+        }
+    }
+}
+
 /// The conditions of one structure, for its gains `G`, and the decay rate they give.
 pub trait Conditions<G> {
     /// The structure's conditions, certified from the bounds, at the sample period `h`.
@@ -139,23 +158,13 @@ const EFFORT_SHARE: usize = 20;
 const REMAINDER_SHARE: usize =
     4 * (momentum::remainder::UP_ROUNDS + momentum::remainder::DOWN_ROUNDS + 1);
 
-/// The certificate of the paper's or the weighted structure.
-fn observer_structure(g: &ObserverGains) -> &'static dyn Conditions<ObserverGains> {
-    match g.structure() {
-        Structure::Weighted => &weighted::Weighted,
-        Structure::Paper | Structure::Momentum => &paper::Paper,
-    }
-}
-
 /// Checks `gains` on `region` with the certified `bounds` and the closed forms `forms`, at the
 /// controller rate `rate_hz`, with the sampled-data checks at `states`.
 pub fn certify(inputs: &Inputs, rate_hz: f64, states: &[SampledState]) -> Certificate {
     let h = 1.0 / rate_hz;
     let budget = inputs.settings.budget;
-    let mut conditions = match inputs.gains {
-        Gains::Observer(g) => observer_structure(g).conditions(&inputs.with(g), h),
-        Gains::Momentum(g) => momentum::Momentum.conditions(&inputs.with(g), h),
-    };
+    let structure = inputs.gains.structure().spec();
+    let mut conditions = structure.conditions(inputs, h);
     let effort = inputs
         .gains
         .momentum()
@@ -177,16 +186,8 @@ pub fn certify(inputs: &Inputs, rate_hz: f64, states: &[SampledState]) -> Certif
         sampled_data_conditions(inputs.robot, inputs.region, inputs.gains, h, states);
     conditions.extend(sampled_data);
     let holds = conditions.iter().all(|c| c.holds);
-    let decay_rate = match inputs.gains {
-        Gains::Observer(g) => observer_structure(g).decay_rate(&inputs.with(g), &conditions),
-        Gains::Momentum(g) => momentum::Momentum.decay_rate(&inputs.with(g), &conditions),
-    };
-    let lambdas = match inputs.gains {
-        Gains::Observer(g) if g.structure() == Structure::Paper => {
-            Some(paper::lambdas(&inputs.with(g)))
-        }
-        _ => None,
-    };
+    let decay_rate = structure.decay_rate(inputs, &conditions);
+    let lambdas = structure.lambdas(inputs);
     let coverage = inputs
         .gains
         .momentum()

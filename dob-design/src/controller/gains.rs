@@ -13,7 +13,7 @@
 //! what the loop looks like at one inertia, the constant matrices of (2), (4), (5) that a
 //! momentum design amounts to with M frozen, is [`Gains::frozen`].
 
-use crate::structure::Structure;
+use crate::structure::{Coupling, GainsShape, Structure};
 use nalgebra::{DMatrix, DVector};
 
 /// Validated gains of one structure (module documentation).
@@ -113,9 +113,9 @@ impl Gains {
                 k1: g.k1().clone(),
                 alpha_l: g.l() * g.alpha(),
                 k2: g.k2().clone(),
-                weight: match g.structure() {
-                    Structure::Weighted => m.clone(),
-                    Structure::Paper | Structure::Momentum => DMatrix::identity(g.dof(), g.dof()),
+                weight: match g.structure().spec().coupling() {
+                    Coupling::Mass => m.clone(),
+                    Coupling::Identity => DMatrix::identity(g.dof(), g.dof()),
                 },
             },
             Gains::Momentum(g) => Frozen {
@@ -292,13 +292,14 @@ pub struct ObserverGains {
 }
 
 impl ObserverGains {
-    /// Validates `values`: the structure is the paper's or the weighted one; γ, α, ε are finite
+    /// Validates `values`: the structure's gains have this shape (the paper's and the weighted
+    /// structure's); γ, α, ε are finite
     /// and positive (checked first, in that order); then Λ, K1, L, K2 in turn, each n×n with n
     /// the size of Λ, finite, symmetric within [`SYMMETRY_TOLERANCE`] (then replaced by
     /// ½(A + Aᵀ), which leaves an exactly symmetric matrix unchanged bit for bit) and positive
     /// definite (Cholesky). The first failure is returned.
     pub fn new(values: GainValues) -> Result<ObserverGains, GainsError> {
-        if values.structure == Structure::Momentum {
+        if values.structure.spec().shape() != GainsShape::Observer {
             return Err(GainsError::Structure {
                 structure: values.structure,
             });

@@ -9,7 +9,7 @@ use super::dynamics::Dynamics;
 use super::effort::EffortLimits;
 use super::gains::Gains;
 use super::observer::{Observer, ObserverLaw, ObserverState};
-use crate::structure::Structure;
+use crate::structure::Coupling;
 
 /// What each structure's step computes differently (the `controller` module's contract): the
 /// signal its observer sees, the torque of its law before τ̂d, its coupling input W z2, and the
@@ -17,7 +17,10 @@ use crate::structure::Structure;
 #[derive(Clone, Debug)]
 enum Law {
     /// (2) with (4)/(4w): y = q̇, τ = M q̈r + C q̇r + G − K1 z2 + τ̂d, ẏ̂ = â (3).
-    Observer { k1: DMatrix<f64>, weighted: bool },
+    Observer {
+        k1: DMatrix<f64>,
+        coupling: Coupling,
+    },
     /// (2m) with (4m): y = p = M q̇, τ = M(q̈r − k1 z2) + C q̇r + G + τ̂d, ẏ̂ = r (7), W = I.
     Momentum { k1: f64 },
 }
@@ -27,7 +30,7 @@ impl Law {
         match gains {
             Gains::Observer(g) => Law::Observer {
                 k1: g.k1().clone(),
-                weighted: g.structure() == Structure::Weighted,
+                coupling: g.structure().spec().coupling(),
             },
             Gains::Momentum(g) => Law::Momentum { k1: g.k1() },
         }
@@ -75,9 +78,13 @@ impl Law {
         z2: DVector<f64>,
     ) -> DVector<f64> {
         match self {
-            Law::Observer { weighted: true, .. } => dynamics.mass(q) * z2,
             Law::Observer {
-                weighted: false, ..
+                coupling: Coupling::Mass,
+                ..
+            } => dynamics.mass(q) * z2,
+            Law::Observer {
+                coupling: Coupling::Identity,
+                ..
             }
             | Law::Momentum { .. } => z2,
         }

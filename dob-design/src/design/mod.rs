@@ -1,6 +1,7 @@
 //! The design: URDF → region R → sampled estimates → gains (weighted) → certified bounds →
-//! gains (paper) → certificate, and the record that carries it (architecture.md: the
-//! pipeline's last step before code generation).
+//! gains (paper, momentum) → certificate, and the record that carries it (architecture.md: the
+//! pipeline's last step before code generation). Where a structure's synthesis runs is its own
+//! ([`StructureDesign::synthesize`](crate::structure::StructureDesign::synthesize)).
 //!
 //! [`design`] synthesises gains for a structure and certifies them; [`Analysis::certify`] checks gains
 //! that a user brings, recomputing everything from the gains alone. Both share [`Analysis`]:
@@ -17,21 +18,20 @@ pub use record::DesignRecord;
 pub use report::report;
 
 use crate::bounds::certified::{
-    certified_bounds, mass_ceiling, mass_floor, Block, BoundName, BoundSettings, BudgetWeights,
-    RegionBounds,
+    certified_bounds, mass_ceiling, mass_floor, Block, BoundName, BoundSettings, RegionBounds,
 };
 use crate::bounds::forms::BoundForms;
 use crate::bounds::rates::RateForms;
-use crate::bounds::sampled::{sampled_bounds_with, SampledBounds, Sampling, SamplingSettings};
+use crate::bounds::sampled::{sampled_bounds_with, SampledBounds};
 use crate::bounds::search::SearchResult;
 use crate::bounds::subtrees::SubtreeBlocks;
 use crate::certificate::{self, Certificate, CertificateSettings, Inputs, SampledState};
 use crate::controller::Gains;
 use crate::dynamics::ClosedForm;
 use crate::gains::momentum;
-use crate::gains::paper::{self, PaperError};
+use crate::gains::paper::PaperError;
 use crate::gains::requirements::{requirements, Requirements};
-use crate::gains::weighted::{self, WeightedError, WeightedInfo};
+use crate::gains::weighted::{WeightedError, WeightedInfo};
 use crate::gains::{Infeasible, SynthesisSettings};
 use crate::region::{Region, RegionError, RegionSettings};
 use crate::robot::Robot;
@@ -126,64 +126,6 @@ pub struct Analysis {
     pub bounds_boxes: usize,
 }
 
-/// How the budget is shared between the certified bounds and the certificate's search, for
-/// the structure to be certified: by what its certificate needs. Weighted (§6b): the
-/// observer LMI of (6w), which the certificate's search decides, is what makes it hold; Mm
-/// and MM enter r0 and ρ; CM, ‖Ṁ‖ and δ only the report of what the other structure would
-/// need, whose sampled values say it already, so they get a token share (a search that
-/// converges early leaves its time to the next). Paper (§5): (27a–c) need Mm, MM, CM and δ,
-/// ‖Ṁ‖ only the report, and the certificate searches nothing. Momentum (§6c): (6m) holds with
-/// any positive Mm (its gains are sized from it) and MM enters only the coverage, so each gets
-/// a two-thousandth of the budget (10 boxes of the default 20 000, three rounds of splits).
-/// The floor and ceiling of `bounds::energy_ratio` most often decide at the first box; where
-/// they do not (Baxter's arm, 2 % under its sampled Mm; the Stanford arm, 8 % over its MM), a
-/// thousand boxes did not improve on them either: a search beats the floor only once every box
-/// of its cover does. A larger `budget` buys more. CM, ‖Ṁ‖ and δ only the report, so they get
-/// their root box alone (a sound but loose bound beside the sampled value). The rest is not
-/// spent.
-fn budget_weights(structure: Structure) -> BudgetWeights {
-    match structure {
-        Structure::Momentum => BudgetWeights {
-            bounds: [1.0, 1.0, 0.0, 0.0, 0.0],
-            after: 1998.0,
-        },
-        Structure::Weighted => BudgetWeights {
-            bounds: [2.0, 2.0, 0.25, 0.25, 0.25],
-            after: 8.0,
-        },
-        Structure::Paper => BudgetWeights {
-            bounds: [2.0, 2.0, 2.0, 1.0, 2.0],
-            after: 0.0,
-        },
-    }
-}
-
-/// How hard the sampled estimates are searched for a design of `structure`. Every estimate
-/// seeds the certified search of its bound, whose tolerance is relative to it, and stands
-/// beside it in the record; Mm and MM cost little and are always refined three times. The
-/// paper's conditions (27b, c) need CM and δ, and the weighted structure searches CM, ‖Ṁ‖ and
-/// δ with a share of its budget, so for both the rate norms are refined three times as well.
-/// The momentum structure needs none of the three, which only tell the report what the other
-/// structures would require and get their root box alone ([`budget_weights`]), so they are
-/// refined once: about a third of the work of the estimates, which come out a few per cent
-/// lower (still values attained in R, labelled sampled).
-fn sampling(structure: Structure) -> Sampling {
-    let full = SamplingSettings::default();
-    match structure {
-        Structure::Momentum => Sampling {
-            mass: full,
-            rates: SamplingSettings {
-                refinements: 1,
-                ..full
-            },
-        },
-        Structure::Weighted | Structure::Paper => Sampling {
-            mass: full,
-            rates: full,
-        },
-    }
-}
-
 /// The robot on its region before the certified bounds: the closed forms, the sampled
 /// estimates and the sampled states of §7. The weighted synthesis needs no more, so an
 /// infeasible weighted design ends here.
@@ -204,7 +146,7 @@ pub struct Sampled {
 
 impl Sampled {
     /// Derives the closed forms of `robot` and samples R for a design of `structure`
-    /// (`sampling`), with `check_samples` positions for §7.
+    /// ([`StructureDesign::sampling`](crate::structure::StructureDesign::sampling)), with `check_samples` positions for §7.
     pub fn new(
         robot: &Robot,
         region: Region,
@@ -219,7 +161,7 @@ impl Sampled {
         let blocks = SubtreeBlocks::new(robot, &region, gravity);
         let rates = RateForms::new(&mut closed, gravity);
         progress(Progress::Step("sampled estimates"));
-        let sampling = sampling(structure);
+        let sampling = structure.spec().sampling();
         let (estimates, subtrees) = match blocks {
             None => (sampled_bounds_with(robot, &region, &sampling), None),
             Some(blocks) => {
@@ -244,7 +186,7 @@ impl Sampled {
     }
 
     /// Bounds the dynamics on R, sharing `budget` for a certificate of `structure`
-    /// ([`budget_weights`]).
+    /// ([`StructureDesign::budget_weights`](crate::structure::StructureDesign::budget_weights)).
     pub fn certified(
         self,
         robot: &Robot,
@@ -255,7 +197,7 @@ impl Sampled {
         progress(Progress::Step("certified bounds"));
         let settings = BoundSettings {
             budget,
-            weights: budget_weights(structure),
+            weights: structure.spec().budget_weights(),
             ..BoundSettings::default()
         };
         let parts: Vec<(&Robot, &BoundForms, &Region, &SampledBounds)> = match &self.subtrees {
@@ -308,7 +250,7 @@ impl Sampled {
 
 impl Analysis {
     /// Forms R and bounds the dynamics on it, sharing `budget` for a certificate of
-    /// `structure` ([`budget_weights`]).
+    /// `structure` ([`StructureDesign::budget_weights`](crate::structure::StructureDesign::budget_weights)).
     pub fn new(
         robot: &Robot,
         region: Region,
@@ -360,6 +302,15 @@ pub struct Design {
     pub effort: Vec<f64>,
 }
 
+/// A structure's gains and the analysis they were synthesised on
+/// ([`StructureDesign::synthesize`](crate::structure::StructureDesign::synthesize)).
+pub struct Synthesised {
+    pub gains: Gains,
+    /// Weighted designs only.
+    pub weighted: Option<WeightedInfo>,
+    pub analysis: Analysis,
+}
+
 /// Designs gains for `robot` (module documentation).
 pub fn design(
     robot: &Robot,
@@ -375,39 +326,14 @@ pub fn design(
         settings.check_samples,
         progress,
     );
-    // The weighted gains come from sampling alone, before the certified bounds; the paper's
-    // need the certified bounds (27a–c).
-    let (gains, weighted, analysis) = match settings.structure {
-        Structure::Weighted => {
-            progress(Progress::Step("gain synthesis"));
-            let (gains, info) = weighted::synthesize(
-                robot,
-                &sampled.region,
-                &sampled.estimates,
-                &settings.synthesis,
-            )?;
-            let analysis = sampled.certified(robot, settings.structure, settings.budget, progress);
-            (gains, Some(info), analysis)
-        }
-        Structure::Paper => {
-            let analysis = sampled.certified(robot, settings.structure, settings.budget, progress);
-            progress(Progress::Step("gain synthesis"));
-            let gains = paper::synthesize(robot.dof(), &analysis.bounds, &settings.synthesis)?;
-            (gains, None, analysis)
-        }
-        Structure::Momentum => {
-            let analysis = sampled.certified(robot, settings.structure, settings.budget, progress);
-            progress(Progress::Step("gain synthesis"));
-            let gains = momentum::synthesize(
-                robot.dof(),
-                analysis.bounds.m_eig_min.certified,
-                &settings.synthesis,
-                &settings.rates,
-            )
-            .map_err(|e| DesignError::Synthesis(e.to_string()))?;
-            (gains, None, analysis)
-        }
-    };
+    let Synthesised {
+        gains,
+        weighted,
+        analysis,
+    } = settings
+        .structure
+        .spec()
+        .synthesize(robot, sampled, settings, progress)?;
     progress(Progress::Step("certificate"));
     let certificate = analysis.certify(robot, &gains, settings.synthesis.rate_hz, settings.budget);
     let effort = effort_estimate(

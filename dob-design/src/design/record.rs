@@ -573,7 +573,7 @@ use crate::gains::weighted::WeightedInfo;
 use crate::region::{JointRange, Region};
 use crate::robot::Robot;
 use crate::sdp::solver_info;
-use crate::structure::Structure;
+use crate::structure::{GainsShape, Structure};
 use nalgebra::DMatrix;
 use sha2::{Digest, Sha256};
 
@@ -695,8 +695,8 @@ impl GainsRecord {
     /// The gains of this record for a robot with `n` joints and the given structure: its keys
     /// must be those of the structure's shape, and every matrix n×n.
     pub fn gains(&self, n: usize, structure: Structure) -> Result<Gains, GainsError> {
-        match (self, structure) {
-            (GainsRecord::Observer(r), Structure::Paper | Structure::Weighted) => {
+        match (self, structure.spec().shape()) {
+            (GainsRecord::Observer(r), GainsShape::Observer) => {
                 Ok(Gains::Observer(ObserverGains::new(GainValues {
                     lambda: gain_matrix(GainMatrix::Lambda, &r.Lambda, n)?,
                     k1: gain_matrix(GainMatrix::K1, &r.K1, n)?,
@@ -708,7 +708,7 @@ impl GainsRecord {
                     structure,
                 })?))
             }
-            (GainsRecord::Momentum(r), Structure::Momentum) => {
+            (GainsRecord::Momentum(r), GainsShape::Momentum) => {
                 Ok(Gains::Momentum(MomentumGains::new(MomentumValues {
                     lambda: gain_matrix(GainMatrix::Lambda, &r.Lambda, n)?,
                     k1: r.k1,
@@ -719,7 +719,7 @@ impl GainsRecord {
                     epsilon: r.epsilon,
                 })?))
             }
-            (_, structure) => Err(GainsError::Shape { structure }),
+            (_, _) => Err(GainsError::Shape { structure }),
         }
     }
 }
