@@ -45,7 +45,7 @@ use dob_design::design::record::{
 use dob_design::design::Analysis;
 use dob_design::region::{Region, RegionSettings, SpeedLimits};
 use dob_design::robot::Robot;
-use dob_design::structure::Structure;
+use dob_design::structure::{GainsShape, Structure};
 use nalgebra::Vector3;
 use serde::Deserialize;
 use std::fmt::Write;
@@ -207,10 +207,12 @@ struct GainsToml {
     B: Option<MatrixText>,
 }
 
+/// The structure called `name`; an unknown name is an error that lists [`Structure::ALL`].
 fn structure(file: &Path, name: &str) -> Result<Structure, CliError> {
     Structure::from_name(name).ok_or_else(|| {
+        let names = Structure::ALL.map(|s| format!("'{s}'")).join(", ");
         CliError::new(format!(
-            "{}: key 'structure': '{name}' is none of 'momentum', 'weighted', 'paper'",
+            "{}: key 'structure': '{name}' is none of {names}",
             file.display()
         ))
     })
@@ -253,8 +255,8 @@ fn absent<T>(
 fn toml_gains(path: &Path, t: GainsToml, n: usize) -> Result<(GainsRecord, Structure), CliError> {
     let structure = structure(path, &t.structure)?;
     let as_rows = |key: &str, m: MatrixText| rows(path, key, m, n);
-    let record = match structure {
-        Structure::Momentum => {
+    let record = match structure.spec().shape() {
+        GainsShape::Momentum => {
             absent(path, "K1", structure, &t.K1)?;
             absent(path, "L", structure, &t.L)?;
             absent(path, "K2", structure, &t.K2)?;
@@ -268,7 +270,7 @@ fn toml_gains(path: &Path, t: GainsToml, n: usize) -> Result<(GainsRecord, Struc
                 epsilon: t.epsilon,
             })
         }
-        Structure::Paper | Structure::Weighted => {
+        GainsShape::Observer => {
             absent(path, "k1", structure, &t.k1)?;
             absent(path, "A", structure, &t.A)?;
             absent(path, "B", structure, &t.B)?;

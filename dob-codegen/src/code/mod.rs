@@ -9,6 +9,7 @@ mod tests;
 pub use tests::{bench_file, test_file};
 
 use crate::spec::CrateSpec;
+use crate::GenerateError;
 use dob_design::design::record::{MomentumGainsRecord, ObserverGainsRecord};
 use dob_design::dynamics::{ClosedForm, Quantity};
 use dob_design::expr::Ir;
@@ -291,13 +292,14 @@ fn file(spec: &CrateSpec, body: TokenStream) -> Result<String, syn::Error> {
     })
 }
 
-/// `src/lib.rs` of a crate of the weighted or the paper structure.
+/// `src/lib.rs` of a crate of the weighted or the paper structure (the momentum structure's
+/// gains are not of this shape: [`momentum_library`]).
 pub fn library(
     spec: &CrateSpec,
     structure: Structure,
     g: &ObserverGainsRecord,
     forms: &Forms,
-) -> Result<String, syn::Error> {
+) -> Result<String, GenerateError> {
     let (lambda, k1, l, k2) = (
         matrix_literal(&g.Lambda),
         matrix_literal(&g.K1),
@@ -308,7 +310,8 @@ pub fn library(
     let effort = effort(spec);
     let structure = match structure {
         Structure::Paper => quote!(Structure::Paper),
-        Structure::Weighted | Structure::Momentum => quote!(Structure::Weighted),
+        Structure::Weighted => quote!(Structure::Weighted),
+        Structure::Momentum => return Err(GenerateError::Shape(structure)),
     };
     let preamble = preamble(spec, forms, false);
     let items = controller::items();
@@ -332,7 +335,7 @@ pub fn library(
 
         #controller
     };
-    file(spec, body)
+    Ok(file(spec, body)?)
 }
 
 /// The diagonals of the momentum structure's Λ, A and B (controller.md §6c).
