@@ -1,7 +1,7 @@
 //! The design: URDF → region R → sampled estimates → gains (weighted) → certified bounds →
 //! gains (paper, momentum) → certificate, and the record that carries it (architecture.md: the
 //! pipeline's last step before code generation). Where a structure's synthesis runs is its own
-//! ([`StructureDesign::synthesize`](crate::structure::StructureDesign::synthesize)).
+//! ([`synthesize`](crate::structure::StructureDesign::synthesize)).
 //!
 //! [`design`] synthesises gains for a structure and certifies them; [`Analysis::certify`] checks gains
 //! that a user brings, recomputing everything from the gains alone. Both share [`Analysis`]:
@@ -145,8 +145,9 @@ pub struct Sampled {
 }
 
 impl Sampled {
-    /// Derives the closed forms of `robot` and samples R for a design of `structure`
-    /// ([`StructureDesign::sampling`](crate::structure::StructureDesign::sampling)), with `check_samples` positions for §7.
+    /// Derives the closed forms of `robot` and samples R for a design of `structure` (its
+    /// [`sampling`](crate::structure::StructureDesign::sampling)), with `check_samples`
+    /// positions for §7.
     pub fn new(
         robot: &Robot,
         region: Region,
@@ -185,8 +186,8 @@ impl Sampled {
         }
     }
 
-    /// Bounds the dynamics on R, sharing `budget` for a certificate of `structure`
-    /// ([`StructureDesign::budget_weights`](crate::structure::StructureDesign::budget_weights)).
+    /// Bounds the dynamics on R, sharing `budget` for a certificate of `structure` (its
+    /// [`budget_weights`](crate::structure::StructureDesign::budget_weights)).
     pub fn certified(
         self,
         robot: &Robot,
@@ -250,7 +251,7 @@ impl Sampled {
 
 impl Analysis {
     /// Forms R and bounds the dynamics on it, sharing `budget` for a certificate of
-    /// `structure` ([`StructureDesign::budget_weights`](crate::structure::StructureDesign::budget_weights)).
+    /// `structure` (its [`budget_weights`](crate::structure::StructureDesign::budget_weights)).
     pub fn new(
         robot: &Robot,
         region: Region,
@@ -303,7 +304,7 @@ pub struct Design {
 }
 
 /// A structure's gains and the analysis they were synthesised on
-/// ([`StructureDesign::synthesize`](crate::structure::StructureDesign::synthesize)).
+/// ([`synthesize`](crate::structure::StructureDesign::synthesize)).
 pub struct Synthesised {
     pub gains: Gains,
     /// Weighted designs only.

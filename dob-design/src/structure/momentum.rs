@@ -38,9 +38,9 @@ impl StructureDesign for Momentum {
     }
 
     /// CM, ‖Ṁ‖ and δ only tell the report what the other structures would require and get
-    /// their root box alone ([`Momentum::budget_weights`]), so they are refined once: about a
-    /// third of the work of the estimates, which come out a few per cent lower (still values
-    /// attained in R, labelled sampled).
+    /// their root box alone ([`StructureDesign::budget_weights`]), so they are refined once:
+    /// about a third of the work of the estimates, which come out a few per cent lower (still
+    /// values attained in R, labelled sampled).
     fn sampling(&self) -> Sampling {
         let full = SamplingSettings::default();
         Sampling {
