@@ -6,7 +6,8 @@ mod common;
 
 use common::examples::example;
 use common::Rng;
-use dob_design::controller::{Gains, Structure};
+use dob_design::controller::Gains;
+use dob_design::controller::Structure;
 use dob_design::design::{design, DesignSettings};
 use dob_design::gains::SynthesisSettings;
 use dob_design::rbd;

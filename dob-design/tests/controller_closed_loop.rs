@@ -14,8 +14,9 @@ mod common;
 use std::f64::consts::PI;
 
 use common::examples::example;
+use dob_design::controller::Structure;
 use dob_design::controller::{
-    Controller, EffortLimits, GainValues, Gains, NumericDynamics, Observer, Reference, Structure,
+    Controller, EffortLimits, GainValues, Gains, NumericDynamics, Observer, Reference,
 };
 use dob_design::rbd;
 use dob_design::robot::Robot;

@@ -4,9 +4,10 @@
 mod common;
 
 use common::examples::example;
+use dob_design::controller::Structure;
 use dob_design::controller::{
     Controller, EffortError, EffortLimits, GainMatrix, GainScalar, GainValues, Gains, GainsError,
-    NumericDynamics, Observer, ObserverGains, SetupError, Structure, SYMMETRY_TOLERANCE,
+    NumericDynamics, Observer, ObserverGains, SetupError, SYMMETRY_TOLERANCE,
 };
 use nalgebra::{DMatrix, Vector3};
 

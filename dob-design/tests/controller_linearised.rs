@@ -7,10 +7,10 @@ mod common;
 
 use common::examples::example;
 use common::Rng;
+use dob_design::controller::Structure;
 use dob_design::controller::{
     one_step_map, spectral_radius, Coefficient, Controller, Dynamics, EffortLimits, GainValues,
     Gains, LinearisedError, MomentumGains, MomentumValues, Observer, ObserverState, Reference,
-    Structure,
 };
 use dob_design::rbd;
 use nalgebra::{DMatrix, DVector, Vector3};

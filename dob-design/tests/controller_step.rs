@@ -7,9 +7,10 @@ mod common;
 
 use common::examples::example;
 use common::Rng;
+use dob_design::controller::Structure;
 use dob_design::controller::{
     Controller, ControllerError, Dynamics, EffortLimits, Fault, GainValues, Gains, NumericDynamics,
-    Observer, ObserverState, Reference, Signal, Structure,
+    Observer, ObserverState, Reference, Signal,
 };
 use dob_design::rbd;
 use dob_design::robot::Robot;

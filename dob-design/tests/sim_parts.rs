@@ -7,7 +7,8 @@ mod sim_support;
 
 use std::f64::consts::PI;
 
-use dob_design::controller::{Dynamics, EffortLimits, NumericDynamics, Reference, Structure};
+use dob_design::controller::Structure;
+use dob_design::controller::{Dynamics, EffortLimits, NumericDynamics, Reference};
 use dob_design::rbd;
 use dob_design::sim::baselines::{ComputedTorque, Ndo};
 use dob_design::sim::disturbance::{Disturbance, Stribeck};

@@ -5,7 +5,8 @@
 
 mod sim_support;
 
-use dob_design::controller::{Gains, Structure};
+use dob_design::controller::Gains;
+use dob_design::controller::Structure;
 use dob_design::rbd;
 use dob_design::sim::ControllerKind;
 use nalgebra::{DMatrix, DVector};

@@ -17,7 +17,8 @@ mod sim_support;
 use std::fs;
 use std::path::PathBuf;
 
-use dob_design::controller::{Gains, Structure};
+use dob_design::controller::Gains;
+use dob_design::controller::Structure;
 use dob_design::rbd;
 use dob_design::robot::Robot;
 use dob_design::sim::{parse, ControllerKind, Run, Sample};

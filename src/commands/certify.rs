@@ -37,7 +37,8 @@ use crate::output::emit;
 use crate::parse::{budget, check_rate, parse_gravity, region_settings};
 use crate::progress::Display;
 use crate::Outcome;
-use dob_design::controller::{Gains, GainsError, Structure};
+use dob_design::controller::{Gains, GainsError};
+use dob_design::controller::{GainsShape, Structure};
 use dob_design::design::record::{
     sha256_hex, CertificateRecord, DesignRecord, GainsRecord, MomentumGainsRecord,
     ObserverGainsRecord,
@@ -206,10 +207,12 @@ struct GainsToml {
     B: Option<MatrixText>,
 }
 
+/// The structure called `name`; an unknown name is an error that lists [`Structure::ALL`].
 fn structure(file: &Path, name: &str) -> Result<Structure, CliError> {
     Structure::from_name(name).ok_or_else(|| {
+        let names = Structure::ALL.map(|s| format!("'{s}'")).join(", ");
         CliError::new(format!(
-            "{}: key 'structure': '{name}' is none of 'momentum', 'weighted', 'paper'",
+            "{}: key 'structure': '{name}' is none of {names}",
             file.display()
         ))
     })
@@ -252,8 +255,8 @@ fn absent<T>(
 fn toml_gains(path: &Path, t: GainsToml, n: usize) -> Result<(GainsRecord, Structure), CliError> {
     let structure = structure(path, &t.structure)?;
     let as_rows = |key: &str, m: MatrixText| rows(path, key, m, n);
-    let record = match structure {
-        Structure::Momentum => {
+    let record = match structure.shape() {
+        GainsShape::Momentum => {
             absent(path, "K1", structure, &t.K1)?;
             absent(path, "L", structure, &t.L)?;
             absent(path, "K2", structure, &t.K2)?;
@@ -267,7 +270,7 @@ fn toml_gains(path: &Path, t: GainsToml, n: usize) -> Result<(GainsRecord, Struc
                 epsilon: t.epsilon,
             })
         }
-        Structure::Paper | Structure::Weighted => {
+        GainsShape::Observer => {
             absent(path, "k1", structure, &t.k1)?;
             absent(path, "A", structure, &t.A)?;
             absent(path, "B", structure, &t.B)?;

@@ -20,7 +20,7 @@
 //! where the conditions hold. Everything is rounded so that r0 is a lower bound.
 
 use crate::bounds::enclosure::interval_matrix::eigen_range;
-use crate::controller::{Gains, Structure};
+use crate::controller::{Coupling, Gains};
 use crate::expr::Interval;
 use crate::region::Region;
 
@@ -38,9 +38,10 @@ pub fn lyapunov_range(gains: &Gains, m_min: f64, m_max: f64) -> LyapunovRange {
     let (lower, upper) = match gains {
         Gains::Observer(g) => {
             let (k2_min, k2_max) = eigen_range(g.k2());
-            let (gamma_lo, gamma_hi) = match g.structure() {
-                Structure::Weighted => (gamma * p(m_min), gamma * p(m_max)),
-                Structure::Paper | Structure::Momentum => (gamma, gamma),
+            // z2's weight in V is γW, W the observer's coupling weight.
+            let (gamma_lo, gamma_hi) = match g.structure().coupling() {
+                Coupling::Mass => (gamma * p(m_min), gamma * p(m_max)),
+                Coupling::Identity => (gamma, gamma),
             };
             (
                 [eps, gamma_lo, alpha / p(m_max), alpha / p(k2_max)],

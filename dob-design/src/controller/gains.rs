@@ -13,48 +13,8 @@
 //! what the loop looks like at one inertia, the constant matrices of (2), (4), (5) that a
 //! momentum design amounts to with M frozen, is [`Gains::frozen`].
 
+use super::structure::{Coupling, GainsShape, Structure};
 use nalgebra::{DMatrix, DVector};
-
-/// The structure of a design: which control law and observer, and so which certificate
-/// (controller.md §4, §6b, §6c). Parsed once from its name (in a record, a gains file or on the
-/// command line); an unknown name is an error.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Structure {
-    /// Law (2), observer (4) with the coupling −(γ/α) z2: the paper's, certified by (27a–c).
-    Paper,
-    /// Law (2), observer (4w) with −(γ/α) M(q) z2: the inertia-weighted design of §6b,
-    /// certified by (6w).
-    Weighted,
-    /// Law (2m) with K1 = k1 M(q), the generalised-momentum observer (4m) of §6c, certified by
-    /// (6m) and the exact one-step maps of §7. The default.
-    Momentum,
-}
-
-impl Structure {
-    /// Every structure, the default first.
-    pub const ALL: [Structure; 3] = [Structure::Momentum, Structure::Weighted, Structure::Paper];
-
-    /// The name on the command line, in design records and in gains files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Structure::Paper => "paper",
-            Structure::Weighted => "weighted",
-            Structure::Momentum => "momentum",
-        }
-    }
-
-    /// The structure called `name`, if any.
-    pub fn from_name(name: &str) -> Option<Structure> {
-        Structure::ALL.into_iter().find(|s| s.name() == name)
-    }
-}
-
-impl std::fmt::Display for Structure {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(self.name())
-    }
-}
 
 /// Validated gains of one structure (module documentation).
 #[derive(Clone, Debug, PartialEq)]
@@ -153,9 +113,9 @@ impl Gains {
                 k1: g.k1().clone(),
                 alpha_l: g.l() * g.alpha(),
                 k2: g.k2().clone(),
-                weight: match g.structure() {
-                    Structure::Weighted => m.clone(),
-                    Structure::Paper | Structure::Momentum => DMatrix::identity(g.dof(), g.dof()),
+                weight: match g.structure().coupling() {
+                    Coupling::Mass => m.clone(),
+                    Coupling::Identity => DMatrix::identity(g.dof(), g.dof()),
                 },
             },
             Gains::Momentum(g) => Frozen {
@@ -332,13 +292,14 @@ pub struct ObserverGains {
 }
 
 impl ObserverGains {
-    /// Validates `values`: the structure is the paper's or the weighted one; γ, α, ε are finite
+    /// Validates `values`: the structure's gains have this shape (the paper's and the weighted
+    /// structure's); γ, α, ε are finite
     /// and positive (checked first, in that order); then Λ, K1, L, K2 in turn, each n×n with n
     /// the size of Λ, finite, symmetric within [`SYMMETRY_TOLERANCE`] (then replaced by
     /// ½(A + Aᵀ), which leaves an exactly symmetric matrix unchanged bit for bit) and positive
     /// definite (Cholesky). The first failure is returned.
     pub fn new(values: GainValues) -> Result<ObserverGains, GainsError> {
-        if values.structure == Structure::Momentum {
+        if values.structure.shape() != GainsShape::Observer {
             return Err(GainsError::Structure {
                 structure: values.structure,
             });

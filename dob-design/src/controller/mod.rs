@@ -29,6 +29,10 @@
 //!    [`Structure::Weighted`] (4w);
 //! 6. τ_a is returned; the drive holds it over [t_k, t_k + h) (zero-order hold).
 //!
+//! [`Structure::Paper`]: crate::controller::Structure::Paper
+//! [`Structure::Weighted`]: crate::controller::Structure::Weighted
+//! [`Structure::Momentum`]: crate::controller::Structure::Momentum
+//!
 //! αL is the matrix α·L formed once; every other product is a matrix–vector product in the
 //! order written. ε is not used (it is the analysis-only weight of V, §5).
 //!
@@ -74,13 +78,15 @@ mod gains;
 mod linearised;
 mod observer;
 mod step;
+mod structure;
 
 pub use dynamics::{Dynamics, NumericDynamics};
 pub use effort::{EffortError, EffortLimits};
 pub use gains::{
     Frozen, GainMatrix, GainScalar, GainValues, Gains, GainsError, MomentumGains, MomentumValues,
-    ObserverGains, Structure, SYMMETRY_TOLERANCE,
+    ObserverGains, SYMMETRY_TOLERANCE,
 };
 pub use linearised::{one_step_map, spectral_radius, Coefficient, LinearisedError};
 pub use observer::{Observer, ObserverState};
 pub use step::{Controller, ControllerError, Fault, Reference, SetupError, Signal};
+pub use structure::{Coupling, GainsShape, Structure};

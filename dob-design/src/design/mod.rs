@@ -1,6 +1,7 @@
 //! The design: URDF → region R → sampled estimates → gains (weighted) → certified bounds →
-//! gains (paper) → certificate, and the record that carries it (architecture.md: the
-//! pipeline's last step before code generation).
+//! gains (paper, momentum) → certificate, and the record that carries it (architecture.md: the
+//! pipeline's last step before code generation). Where a structure's synthesis runs is its own
+//! ([`synthesize`](structure::StructureDesign::synthesize)).
 //!
 //! [`design`] synthesises gains for a structure and certifies them; [`Analysis::certify`] checks gains
 //! that a user brings, recomputing everything from the gains alone. Both share [`Analysis`]:
@@ -11,34 +12,33 @@ mod effort;
 pub mod json;
 pub mod record;
 mod report;
+pub mod structure;
 
 pub use effort::{effort_estimate, effort_records, needed_torque};
 pub use record::DesignRecord;
 pub use report::report;
 
 use crate::bounds::certified::{
-    certified_bounds, mass_ceiling, mass_floor, Block, BoundName, BoundSettings, BudgetWeights,
-    RegionBounds,
+    certified_bounds, mass_ceiling, mass_floor, Block, BoundName, BoundSettings, RegionBounds,
 };
 use crate::bounds::enclosure::forms::BoundForms;
 use crate::bounds::enclosure::search::SearchResult;
 use crate::bounds::rates::time_derivatives::RateForms;
-use crate::bounds::sampled::{sampled_bounds_with, SampledBounds, Sampling, SamplingSettings};
+use crate::bounds::sampled::{sampled_bounds_with, SampledBounds};
 use crate::bounds::subtrees::SubtreeBlocks;
 use crate::certificate::{self, Certificate, CertificateSettings, Inputs};
 use crate::controller::{Gains, Structure};
 use crate::dynamics::ClosedForm;
 use crate::gains::momentum;
-use crate::gains::paper::{self, PaperError};
+use crate::gains::paper::PaperError;
 use crate::gains::requirements::{requirements, Requirements};
-use crate::gains::weighted::{self, WeightedError, WeightedInfo};
+use crate::gains::weighted::{WeightedError, WeightedInfo};
 use crate::gains::{Infeasible, SynthesisSettings};
 use crate::region::{Region, RegionError, RegionSettings};
 use crate::robot::Robot;
 use crate::sampled_data::SampledState;
 use nalgebra::Vector3;
 use rayon::prelude::*;
-use std::num::NonZeroUsize;
 
 /// Everything a design is asked for.
 #[derive(Clone, Debug)]
@@ -128,79 +128,6 @@ pub struct Analysis {
     pub bounds_boxes: usize,
 }
 
-/// How the budget is shared between the certified bounds and the certificate's search, for
-/// the structure to be certified: by what its certificate needs. Weighted (§6b): the
-/// observer LMI of (6w), which the certificate's search decides, is what makes it hold; Mm
-/// and MM enter r0 and ρ; CM, ‖Ṁ‖ and δ only the report of what the other structure would
-/// need, whose sampled values say it already, so they get a token share (a search that
-/// converges early leaves its time to the next). Paper (§5): (27a–c) need Mm, MM, CM and δ,
-/// ‖Ṁ‖ only the report, and the certificate searches nothing. Momentum (§6c): (6m) holds with
-/// any positive Mm (its gains are sized from it) and MM enters only the coverage, so each gets
-/// a two-thousandth of the budget (10 boxes of the default 20 000, three rounds of splits).
-/// The floor and ceiling of `bounds::inertia::energy_ratio` most often decide at the first box;
-/// where they do not, a search beats the floor only once every box of its cover does, which
-/// takes far more boxes than the share: a larger `budget` buys more. CM, ‖Ṁ‖ and δ only the
-/// report, so they get their root box alone (a sound but loose bound beside the sampled value).
-/// The rest is not spent.
-fn budget_weights(structure: Structure) -> BudgetWeights {
-    match structure {
-        Structure::Momentum => BudgetWeights {
-            bounds: [1.0, 1.0, 0.0, 0.0, 0.0],
-            after: 1998.0,
-        },
-        Structure::Weighted => BudgetWeights {
-            bounds: [2.0, 2.0, 0.25, 0.25, 0.25],
-            after: 8.0,
-        },
-        Structure::Paper => BudgetWeights {
-            bounds: [2.0, 2.0, 2.0, 1.0, 2.0],
-            after: 0.0,
-        },
-    }
-}
-
-/// The velocity vertices at which the momentum structure samples the rate norms: every vertex
-/// up to sign for up to seven joints (2⁶), so an arm's estimates are those of every vertex;
-/// a larger part of a tree gets a fixed subset this size rather than four times as many
-/// (each vertex costs a norm of an n×n matrix, and only the report reads these estimates).
-const MOMENTUM_RATE_VERTICES: NonZeroUsize = match NonZeroUsize::new(64) {
-    Some(n) => n,
-    None => unreachable!(),
-};
-
-/// How hard the sampled estimates are searched for a design of `structure`. Every estimate
-/// seeds the certified search of its bound, whose tolerance is relative to it, and stands
-/// beside it in the record; Mm and MM cost little and are always refined three times. The
-/// paper's conditions (27b, c) need CM and δ, and the weighted structure searches CM, ‖Ṁ‖ and
-/// δ with a share of its budget, so for both the rate norms are refined three times as well.
-/// The momentum structure needs none of the three, which only tell the report what the other
-/// structures would require and get their root box alone ([`budget_weights`]), so they are
-/// tried at [`MOMENTUM_RATE_VERTICES`] velocities per position and refined once on a part of
-/// `dof` joints whose vertices that many cover: about a third of the work of the estimates
-/// on an arm, which come out a few per cent lower (still values attained in R, labelled
-/// sampled). On a larger part the vertices are a subset anyway, and the rates are sampled
-/// without refinement: a pattern search in that many coordinates, with ∂M/∂q and the norms
-/// at every vertex at each of its points, would cost several times the rest of the design.
-fn sampling(structure: Structure, dof: usize) -> Sampling {
-    let full = SamplingSettings::default();
-    // The ±pairs of the velocity box's vertices, 2^(n−1), within the vertex count.
-    let covered = dof <= MOMENTUM_RATE_VERTICES.get().ilog2() as usize + 1;
-    match structure {
-        Structure::Momentum => Sampling {
-            mass: full,
-            rates: SamplingSettings {
-                refinements: usize::from(covered),
-                vertices: MOMENTUM_RATE_VERTICES,
-                ..full
-            },
-        },
-        Structure::Weighted | Structure::Paper => Sampling {
-            mass: full,
-            rates: full,
-        },
-    }
-}
-
 /// The robot on its region before the certified bounds: the closed forms, the sampled
 /// estimates and the sampled states of §7. The weighted synthesis needs no more, so an
 /// infeasible weighted design ends here.
@@ -220,8 +147,9 @@ pub struct Sampled {
 }
 
 impl Sampled {
-    /// Derives the closed forms of `robot` and samples R for a design of `structure`
-    /// (`sampling`), with `check_samples` positions for §7.
+    /// Derives the closed forms of `robot` and samples R for a design of `structure` (its
+    /// [`sampling`](structure::StructureDesign::sampling)), with `check_samples`
+    /// positions for §7.
     pub fn new(
         robot: &Robot,
         region: Region,
@@ -238,7 +166,7 @@ impl Sampled {
         progress(Progress::Step("sampled estimates"));
         let (estimates, subtrees) = match blocks {
             None => (
-                sampled_bounds_with(robot, &region, &sampling(structure, robot.dof())),
+                sampled_bounds_with(robot, &region, &structure.spec().sampling(robot.dof())),
                 None,
             ),
             Some(blocks) => {
@@ -247,7 +175,7 @@ impl Sampled {
                     .par_iter()
                     .map(|b| {
                         let part = &b.subtree.robot;
-                        sampled_bounds_with(part, &b.region, &sampling(structure, part.dof()))
+                        sampled_bounds_with(part, &b.region, &structure.spec().sampling(part.dof()))
                     })
                     .collect();
                 let joined = blocks.joined_estimates(robot.dof(), &estimates);
@@ -265,8 +193,8 @@ impl Sampled {
         }
     }
 
-    /// Bounds the dynamics on R, sharing `budget` for a certificate of `structure`
-    /// ([`budget_weights`]).
+    /// Bounds the dynamics on R, sharing `budget` for a certificate of `structure` (its
+    /// [`budget_weights`](structure::StructureDesign::budget_weights)).
     pub fn certified(
         self,
         robot: &Robot,
@@ -277,7 +205,7 @@ impl Sampled {
         progress(Progress::Step("certified bounds"));
         let settings = BoundSettings {
             budget,
-            weights: budget_weights(structure),
+            weights: structure.spec().budget_weights(),
             ..BoundSettings::default()
         };
         let parts: Vec<(&Robot, &BoundForms, &Region, &SampledBounds)> = match &self.subtrees {
@@ -330,7 +258,7 @@ impl Sampled {
 
 impl Analysis {
     /// Forms R and bounds the dynamics on it, sharing `budget` for a certificate of
-    /// `structure` ([`budget_weights`]).
+    /// `structure` (its [`budget_weights`](structure::StructureDesign::budget_weights)).
     pub fn new(
         robot: &Robot,
         region: Region,
@@ -366,7 +294,7 @@ impl Analysis {
             region: &self.region,
             settings: &settings,
         };
-        certificate::certify(&inputs, rate_hz, &self.states)
+        certificate::certify(&inputs, gains.structure().spec(), rate_hz, &self.states)
     }
 }
 
@@ -380,6 +308,15 @@ pub struct Design {
     /// The effort estimate ([`effort_estimate`]): per joint, the largest torque the reference
     /// envelope needs at the sampled positions of R, against the URDF's effort limits.
     pub effort: Vec<f64>,
+}
+
+/// A structure's gains and the analysis they were synthesised on
+/// ([`synthesize`](structure::StructureDesign::synthesize)).
+pub struct Synthesised {
+    pub gains: Gains,
+    /// Weighted designs only.
+    pub weighted: Option<WeightedInfo>,
+    pub analysis: Analysis,
 }
 
 /// Designs gains for `robot` (module documentation).
@@ -397,39 +334,14 @@ pub fn design(
         settings.check_samples,
         progress,
     );
-    // The weighted gains come from sampling alone, before the certified bounds; the paper's
-    // need the certified bounds (27a–c).
-    let (gains, weighted, analysis) = match settings.structure {
-        Structure::Weighted => {
-            progress(Progress::Step("gain synthesis"));
-            let (gains, info) = weighted::synthesize(
-                robot,
-                &sampled.region,
-                &sampled.estimates,
-                &settings.synthesis,
-            )?;
-            let analysis = sampled.certified(robot, settings.structure, settings.budget, progress);
-            (gains, Some(info), analysis)
-        }
-        Structure::Paper => {
-            let analysis = sampled.certified(robot, settings.structure, settings.budget, progress);
-            progress(Progress::Step("gain synthesis"));
-            let gains = paper::synthesize(robot.dof(), &analysis.bounds, &settings.synthesis)?;
-            (gains, None, analysis)
-        }
-        Structure::Momentum => {
-            let analysis = sampled.certified(robot, settings.structure, settings.budget, progress);
-            progress(Progress::Step("gain synthesis"));
-            let gains = momentum::synthesize(
-                robot.dof(),
-                analysis.bounds.m_eig_min.certified,
-                &settings.synthesis,
-                &settings.rates,
-            )
-            .map_err(|e| DesignError::Synthesis(e.to_string()))?;
-            (gains, None, analysis)
-        }
-    };
+    let Synthesised {
+        gains,
+        weighted,
+        analysis,
+    } = settings
+        .structure
+        .spec()
+        .synthesize(robot, sampled, settings, progress)?;
     progress(Progress::Step("certificate"));
     let certificate = analysis.certify(robot, &gains, settings.synthesis.rate_hz, settings.budget);
     let effort = effort_estimate(

@@ -567,8 +567,8 @@ use crate::certificate::{
 use crate::condition::{Evidence, Relation};
 use crate::controller::{
     GainMatrix, GainValues, Gains, GainsError, MomentumGains, MomentumValues, ObserverGains,
-    Structure,
 };
+use crate::controller::{GainsShape, Structure};
 use crate::gains::form::GainForm;
 use crate::gains::requirements::{Need, Requirements};
 use crate::gains::weighted::WeightedInfo;
@@ -696,8 +696,8 @@ impl GainsRecord {
     /// The gains of this record for a robot with `n` joints and the given structure: its keys
     /// must be those of the structure's shape, and every matrix n×n.
     pub fn gains(&self, n: usize, structure: Structure) -> Result<Gains, GainsError> {
-        match (self, structure) {
-            (GainsRecord::Observer(r), Structure::Paper | Structure::Weighted) => {
+        match (self, structure.shape()) {
+            (GainsRecord::Observer(r), GainsShape::Observer) => {
                 Ok(Gains::Observer(ObserverGains::new(GainValues {
                     lambda: gain_matrix(GainMatrix::Lambda, &r.Lambda, n)?,
                     k1: gain_matrix(GainMatrix::K1, &r.K1, n)?,
@@ -709,7 +709,7 @@ impl GainsRecord {
                     structure,
                 })?))
             }
-            (GainsRecord::Momentum(r), Structure::Momentum) => {
+            (GainsRecord::Momentum(r), GainsShape::Momentum) => {
                 Ok(Gains::Momentum(MomentumGains::new(MomentumValues {
                     lambda: gain_matrix(GainMatrix::Lambda, &r.Lambda, n)?,
                     k1: r.k1,
@@ -720,7 +720,7 @@ impl GainsRecord {
                     epsilon: r.epsilon,
                 })?))
             }
-            (_, structure) => Err(GainsError::Shape { structure }),
+            (_, _) => Err(GainsError::Shape { structure }),
         }
     }
 }
