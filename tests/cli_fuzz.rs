@@ -316,6 +316,8 @@ fn mutated_scenarios_never_panic() {
             refused += 1;
             assert!(!out_dir.exists(), "case {case} wrote {}", out_dir.display());
         }
+        // A simulation that ran wrote its plots and trajectories: a few MB a case, not kept.
+        let _ = std::fs::remove_dir_all(&out_dir);
     }
     assert!(
         refused > 0,
