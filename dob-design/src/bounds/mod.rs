@@ -30,7 +30,8 @@
 //!   in the metric of M, κ and μ) and [`time_derivatives`](rates::time_derivatives) (the
 //!   per-joint rates behind the sampling remainders of §7); CM, ‖Ṁ‖ and δ are searched by
 //!   [`certified`] with [`VelocityNorm`](enclosure::objectives::VelocityNorm);
-//! * [`observer`]: the weighted observer condition αL + ½Ṁ ≻ 0 of §6b, decided box by box;
+//! * [`observer`]: the weighted observer condition αL + ½Ṁ ≻ 0 of §6b, decided box by box, and
+//!   bounded over R (the norm search of ν, then the decisions);
 //! * [`envelope_torque`]: the torque the reference envelope needs against the effort limits;
 //! * [`subtrees`]: the bounds of a tree joined from its independent subtrees (block-diagonal
 //!   M);

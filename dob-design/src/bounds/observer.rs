@@ -30,19 +30,28 @@
 //! So a box's certified value is a lower bound of f over the box and every vertex, and it
 //! reaches the threshold θ exactly when every vertex is proven: run the search with
 //! `decide: Some(θ)`.
+//!
+//! Over R the condition is bounded in two stages: [`observer_terms`] bounds ν ≥ ½‖TṀT‖₂ by
+//! the norm search, which proves f ≥ (1 − η) − ν > 0 on the robots it can; where it cannot,
+//! [`observer_value`] runs the decisions of this module at thresholds below the sampled
+//! minimum. The weighted certificate reads both (`certificate::weighted`).
 
+use crate::bounds::certified::root_box;
 use crate::bounds::enclosure::forms::{BoundForms, Form, QBox};
 use crate::bounds::enclosure::interval_matrix::{lambda_min_lower, SymmetricIntervalMatrix};
-use crate::bounds::enclosure::objectives::lower;
-use crate::bounds::enclosure::search::{BoxBound, BoxObjective};
+use crate::bounds::enclosure::objectives::{
+    affordable_boxes, box_weight, lower, RateMatrix, VelocityNorm,
+};
+use crate::bounds::enclosure::search::{search, BoxBound, BoxObjective, SearchSettings};
 use crate::bounds::enclosure::taylor_model::frame::ModelBox;
 use crate::bounds::enclosure::taylor_model::model::TaylorModel;
 use crate::bounds::enclosure::taylor_model::monomials::{BasisError, Monomials};
 use crate::bounds::enclosure::taylor_model::order::elimination_order;
 use crate::bounds::enclosure::taylor_model::pivots::positive_definite;
 use crate::bounds::inertia::mass_eigenvalues::widest;
+use crate::bounds::Sense;
 use crate::expr::Interval;
-use crate::region::box_vertices;
+use crate::region::{box_vertices, Region};
 use nalgebra::{DMatrix, SymmetricEigen};
 
 /// Joints whose velocities the condition may enumerate (2^12 = 4096 vertices).
@@ -314,3 +323,158 @@ impl BoxObjective for ObserverCondition<'_> {
         }
     }
 }
+
+/// T ≈ (αL)^{-1/2} by the symmetric eigendecomposition of `alpha_l` = αL (floating point: any T
+/// is sound). Where αL is not finite (α and L near f64::MAX), T = I: nalgebra's symmetric
+/// eigen-solver is never given a non-finite matrix, on which it need not terminate.
+pub fn observer_scaling(alpha_l: &DMatrix<f64>) -> DMatrix<f64> {
+    let al = alpha_l;
+    if !al.iter().all(|x| x.is_finite()) {
+        return DMatrix::identity(al.nrows(), al.ncols());
+    }
+    let e = al.clone().symmetric_eigen();
+    let d = DMatrix::from_diagonal(&e.eigenvalues.map(|x| 1.0 / x.sqrt()));
+    let t = &e.eigenvectors * d * e.eigenvectors.transpose();
+    (&t + t.transpose()) * 0.5
+}
+
+/// The observer condition's parts: 1 − η, ν certified on R, its sampled value and where
+/// that was met (in the coordinates of the bound forms' joints).
+pub struct ObserverTerms {
+    pub one_minus_eta: f64,
+    pub nu: f64,
+    pub nu_sampled: f64,
+    pub at: Vec<f64>,
+    /// The work of the search of ν, in reference boxes
+    /// ([`crate::bounds::enclosure::objectives::box_weight`]).
+    pub work: usize,
+}
+
+/// The search of ν over `region` for the observer gain αL = `alpha` · `l`, within `budget`
+/// reference boxes of a certificate (the certificate of controller.md §6b).
+pub fn observer_terms(
+    forms: &BoundForms,
+    region: &Region,
+    alpha: f64,
+    l: &DMatrix<f64>,
+    budget: usize,
+) -> ObserverTerms {
+    let n = l.nrows();
+    let t = observer_scaling(&(l * alpha));
+    let p = Interval::point;
+    let al = SymmetricIntervalMatrix::from_lower_fn(n, |i, j| p(alpha) * p(l[(i, j)]));
+    let one_minus_eta = lambda_min_lower(&al.congruence(&t));
+    let qd_max: Vec<f64> = region.joints().iter().map(|j| j.qd_max()).collect();
+    let objective = VelocityNorm {
+        forms,
+        matrix: RateMatrix::WeightedMassRate(t.clone()),
+        qd_max,
+    };
+    // ‖TṀT‖ ≤ 2ν: stop once ν is proven below 95 % of 1 − η, or refuted above it.
+    let threshold = 2.0 * one_minus_eta * 0.95;
+    let settings = SearchSettings {
+        tolerance: 0.05,
+        absolute: 0.0,
+        max_boxes: affordable_boxes(forms, norm_boxes(budget)),
+        seed: None,
+        decide: Some(threshold),
+    };
+    let r = search(
+        &objective,
+        root_box(forms, region),
+        Sense::Max,
+        &settings,
+        &|_| {},
+    );
+    ObserverTerms {
+        one_minus_eta,
+        nu: (p(r.certified) * p(0.5)).hi,
+        nu_sampled: 0.5 * r.sampled,
+        at: r.at,
+        work: r.boxes * box_weight(forms),
+    }
+}
+
+/// The boxes of the norm search of ν within a certificate's `budget`: [`NORM_BOXES`], or
+/// [`NORM_SHARE`] of the budget when that is more, and never more than the budget. What it
+/// leaves goes to the Taylor-model decisions. The norm bound decides the robots it can decide
+/// within a few thousand boxes; where it cannot, more rarely help (it adds up the worst
+/// velocity directions one by one).
+fn norm_boxes(budget: usize) -> usize {
+    NORM_BOXES
+        .max((budget as f64 * NORM_SHARE) as usize)
+        .min(budget)
+        .max(1)
+}
+
+/// The boxes the norm search of ν may always take: enough for the robots that the norm bound
+/// decides at all.
+const NORM_BOXES: usize = 4096;
+
+/// The share of the certificate's budget the norm search may take beyond [`NORM_BOXES`].
+const NORM_SHARE: f64 = 0.1;
+
+/// The observer condition's certified value, a lower bound of min over R of
+/// f = λmin(T(αL + ½Ṁ)T): (1 − η) − ν from the norm search, and when that does not prove
+/// f > 0 while the sampled states do not refute it, the best of that and the Taylor-model
+/// decisions of f > θ ([`ObserverCondition`]): the norm bound adds up the
+/// worst cases of the velocity directions, the models keep their cancellations. Also the
+/// sampled minimum.
+///
+/// The decisions run at `THRESHOLDS` of the sampled minimum in turn, the lowest first: a low
+/// θ needs the fewest boxes, so the condition is proven as soon as it can be, and the boxes
+/// left raise the value (and with it ρ). Each decision gets what the norm search and the
+/// decisions before it left of the certificate's budget. A decision stopped by its boxes still
+/// gives a lower bound (the worst box of its cover), so the value is the largest of them all.
+/// `alpha_l` is αL, `budget` the certificate's in reference boxes.
+pub fn observer_value(
+    forms: &BoundForms,
+    region: &Region,
+    alpha_l: &DMatrix<f64>,
+    budget: usize,
+    terms: &ObserverTerms,
+) -> (f64, f64) {
+    let p = Interval::point;
+    let by_norm = (p(terms.one_minus_eta) - p(terms.nu)).lo;
+    let sampled = terms.one_minus_eta - terms.nu_sampled;
+    if by_norm > 0.0 || sampled.is_nan() || sampled <= 0.0 {
+        return (by_norm, sampled);
+    }
+    let qd_max: Vec<f64> = region.joints().iter().map(|j| j.qd_max()).collect();
+    let scaling = observer_scaling(alpha_l);
+    let root = root_box(forms, region);
+    let (mut value, mut worst) = (by_norm, sampled);
+    let mut left = budget.saturating_sub(terms.work);
+    for fraction in THRESHOLDS {
+        if left == 0 {
+            break;
+        }
+        let theta = fraction * sampled;
+        let Ok(objective) =
+            ObserverCondition::new(forms, alpha_l, &scaling, &qd_max, theta, MODEL_ORDER)
+        else {
+            break;
+        };
+        let settings = SearchSettings {
+            tolerance: 0.0,
+            absolute: 0.0,
+            max_boxes: affordable_boxes(forms, left),
+            seed: None,
+            decide: Some(theta),
+        };
+        let r = search(&objective, root.clone(), Sense::Min, &settings, &|_| {});
+        value = value.max(r.certified);
+        worst = worst.min(r.sampled);
+        left = left.saturating_sub(r.boxes * box_weight(forms));
+        if !r.converged {
+            break;
+        }
+    }
+    (value, worst)
+}
+
+/// The thresholds θ of the observer decisions, as fractions of the sampled minimum of f.
+const THRESHOLDS: [f64; 2] = [0.125, 0.5];
+
+/// Order of the Taylor models of the observer decision.
+const MODEL_ORDER: usize = 4;

@@ -33,7 +33,6 @@ pub use momentum::{
     observer_map_radius, response, Coverage, EffortCheck, EffortVerdict, Response, MAP_MARGIN,
 };
 pub use sampled_data::sampled_data_conditions;
-pub use weighted::{observer_terms, ObserverTerms};
 
 use crate::bounds::certified::RegionBounds;
 use crate::bounds::enclosure::forms::BoundForms;
