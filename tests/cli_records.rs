@@ -48,7 +48,8 @@ fn refused_by_every_command(dir: &Path, file: &Path, message: &str) {
 }
 
 /// Ragged and mis-sized gain rows, a mistyped gain, an unknown structure, a NaN bound and a
-/// missing key: exit 2 naming the file and the key, from `certify --gains`, `generate` and `simulate`.
+/// missing key: exit 2 naming the file and the key, from `certify --gains`, `generate` and
+/// `simulate`.
 #[test]
 fn a_malformed_record_is_one_sentence_with_exit_2_from_every_command() {
     let dir = scratch("records-malformed");

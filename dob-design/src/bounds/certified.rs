@@ -3,8 +3,8 @@
 //!
 //! Each bound runs its own [`search`] to a relative tolerance; all of them share one budget of
 //! box evaluations, counted in reference boxes ([`box_weight`]: a box of a part larger than
-//! a 7-joint arm counts as several) and handed out by [`BudgetWeights`]: each search gets the part of what is left
-//! that its weight is of the weights still to come (its own, the later bounds' and the work
+//! a 7-joint arm counts as several) and handed out by [`BudgetWeights`]: each search gets the
+//! part of what is left that its weight is of the weights still to come (its own, the later bounds' and the work
 //! after the bounds that the same budget must leave boxes for), so boxes one search does not
 //! use go to the later ones. The budget is a count, never a time, so the bounds are the same
 //! on any machine. A bound whose search stopped on the budget is still sound (the worst bound

@@ -223,8 +223,8 @@ const SCALE_SAMPLES: u64 = 256;
 const SCALE_SEED: u64 = 0xe4f;
 
 /// Bounds the envelope's torque over `region` with at most `budget` reference boxes in all
-/// ([`affordable_boxes`]), one search per joint, each stopping once its bound is below the joint's effort limit (module
-/// documentation).
+/// ([`affordable_boxes`]), one search per joint, each stopping once its bound is below the
+/// joint's effort limit (module documentation).
 pub fn envelope_torque(
     robot: &Robot,
     forms: &BoundForms,

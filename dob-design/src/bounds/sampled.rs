@@ -12,8 +12,8 @@
 //!    extremum over the vertex set, which is every vertex when there are at most
 //!    [`SamplingSettings::vertices`] (by default [`MAX_VERTICES`]; half of them for an
 //!    objective even in q̇, one of each ±q̇ pair), otherwise a fixed pseudo-random subset of
-//!    that many, drawn from the seed ([`VelocityCoverage`] says which). Other objectives declare [`VelocityShape::Interior`] and are searched over
-//!    (q, q̇) jointly; those that ignore q̇ declare [`VelocityShape::Independent`].
+//!    that many, drawn from the seed ([`VelocityCoverage`] says which). Other objectives
+//!    declare [`VelocityShape::Interior`] and are searched over (q, q̇) jointly; those that ignore q̇ declare [`VelocityShape::Independent`].
 //! 2. Samples. `samples` points of the Halton sequence (shifted by the seed) mapped onto the
 //!    position box, or onto the position × velocity box for interior objectives.
 //! 3. Refinement. From each of the best `refinements` samples, a coordinate pattern search

@@ -3,8 +3,8 @@
 //! pipeline's last step before code generation). Where a structure's synthesis runs is its own
 //! ([`synthesize`](structure::StructureDesign::synthesize)).
 //!
-//! [`design`] synthesises gains for a structure and certifies them; [`Analysis::certify`] checks gains
-//! that a user brings, recomputing everything from the gains alone. Both share [`Analysis`]:
+//! [`design`] synthesises gains for a structure and certifies them; [`Analysis::certify`] checks
+//! gains that a user brings, recomputing everything from the gains alone. Both share [`Analysis`]:
 //! the closed forms, the sampled and certified bounds of R and the sampled states of §7. The
 //! part before the certified bounds is [`Sampled`]: the weighted synthesis runs on it.
 

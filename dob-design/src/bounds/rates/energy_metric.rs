@@ -4,8 +4,8 @@
 //!
 //! Both matrices are linear in q̇ and the norm is convex in it, so for fixed q the maximum over
 //! the velocity box is at a vertex, taken up to sign ([`VelocityNorm`]'s rule), for matrices of
-//! at most [`VERTEX_JOINTS`] joints' velocities; beyond, the velocity box enters as one interval. On a box of
-//! positions, with any nonsingular point matrix T (the inverse Cholesky factor of M at the
+//! at most [`VERTEX_JOINTS`] joints' velocities; beyond, the velocity box enters as one
+//! interval. On a box of positions, with any nonsingular point matrix T (the inverse Cholesky factor of M at the
 //! box's centre, so that T M Tᵀ ≈ I),
 //!
 //! ```text

@@ -27,10 +27,10 @@ const RATE_VERTICES: NonZeroUsize = match NonZeroUsize::new(64) {
 
 impl StructureDesign for Momentum {
     /// (6m) holds with any positive Mm (its gains are sized from it) and MM enters only the
-    /// coverage, so each gets a two-thousandth of the budget (10 boxes of the default 20 000,
-    /// three rounds of splits). The floor and ceiling of `bounds::energy_ratio` most often
-    /// decide at the first box; where they do not, a thousand boxes did not improve on them
-    /// either: a search beats the floor only once every box of its cover does. A larger
+    /// coverage, so each gets a two-thousandth of the budget (30 boxes of the default 60 000,
+    /// two rounds of splits). The floor and ceiling of `bounds::inertia::energy_ratio` most
+    /// often decide at the first box; where they do not, a search beats the floor only once
+    /// every box of its cover does, which takes far more boxes than the share: a larger
     /// `budget` buys more. CM, ‖Ṁ‖ and δ only the report, so they get their root box alone (a
     /// sound but loose bound beside the sampled value). The rest is not spent.
     fn budget_weights(&self) -> BudgetWeights {
