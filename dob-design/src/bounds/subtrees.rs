@@ -20,6 +20,7 @@
 //! of each other) and joins their sampled estimates.
 
 use nalgebra::Vector3;
+use rayon::prelude::*;
 
 use super::enclosure::forms::BoundForms;
 use super::rates::time_derivatives::RateForms;
@@ -81,8 +82,9 @@ impl SubtreeBlocks {
                 root_gravity(&classes[class].0, gravity) == root_gravity(&subtree, gravity);
             members.push((subtree.coordinates, class));
         }
+        // Each class is derived in a graph of its own: in parallel, in the classes' order.
         let distinct = classes
-            .into_iter()
+            .into_par_iter()
             .map(|(subtree, region)| {
                 let mut closed = ClosedForm::derive(&subtree.robot, gravity);
                 SubtreeForms {

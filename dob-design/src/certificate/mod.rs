@@ -184,10 +184,32 @@ pub fn certify(
     let h = 1.0 / rate_hz;
     let budget = inputs.settings.budget;
     let mut conditions = structure.conditions(inputs, h);
-    let effort = inputs
-        .gains
-        .momentum()
-        .map(|g| momentum::effort_check(&inputs.with(g), budget / EFFORT_SHARE));
+    // The effort check, the sampled-data checks and the sampling remainder are independent
+    // searches: in parallel, the same on any number of threads.
+    let ((effort, (sampled_data, sampled_states)), remainder) = rayon::join(
+        || {
+            rayon::join(
+                || {
+                    inputs
+                        .gains
+                        .momentum()
+                        .map(|g| momentum::effort_check(&inputs.with(g), budget / EFFORT_SHARE))
+                },
+                || sampled_data_conditions(inputs.robot, inputs.region, inputs.gains, h, states),
+            )
+        },
+        || {
+            inputs.gains.momentum().map(|g| {
+                sampling_remainder(
+                    &inputs.with(g),
+                    h,
+                    states,
+                    &DisturbanceBounds::constant(g.dof()),
+                    budget / REMAINDER_SHARE,
+                )
+            })
+        },
+    );
     let lyapunov = lyapunov_range(
         inputs.gains,
         inputs.bounds.m_eig_min.certified,
@@ -201,8 +223,6 @@ pub fn certify(
         0.0,
         Evidence::Certified,
     ));
-    let (sampled_data, sampled_states) =
-        sampled_data_conditions(inputs.robot, inputs.region, inputs.gains, h, states);
     conditions.extend(sampled_data);
     let holds = conditions.iter().all(|c| c.holds);
     let decay_rate = structure.decay_rate(inputs, &conditions);
@@ -211,15 +231,6 @@ pub fn certify(
         .gains
         .momentum()
         .map(|g| Coverage::new(&inputs.with(g)));
-    let remainder = inputs.gains.momentum().map(|g| {
-        sampling_remainder(
-            &inputs.with(g),
-            h,
-            states,
-            &DisturbanceBounds::constant(g.dof()),
-            budget / REMAINDER_SHARE,
-        )
-    });
     Certificate {
         holds,
         decay_rate,

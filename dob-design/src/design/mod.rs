@@ -159,10 +159,16 @@ impl Sampled {
         progress: &dyn Fn(Progress),
     ) -> Sampled {
         progress(Progress::Step("closed forms"));
-        let mut closed = ClosedForm::derive(robot, gravity);
-        let forms = BoundForms::new(&mut closed);
-        let blocks = SubtreeBlocks::new(robot, &region, gravity);
-        let rates = RateForms::new(&mut closed, gravity);
+        // The whole robot's forms and its subtrees' are derived in graphs of their own: in
+        // parallel, the same on any number of threads.
+        let ((forms, rates), blocks) = rayon::join(
+            || {
+                let mut closed = ClosedForm::derive(robot, gravity);
+                let forms = BoundForms::new(&mut closed);
+                (forms, RateForms::new(&mut closed, gravity))
+            },
+            || SubtreeBlocks::new(robot, &region, gravity),
+        );
         progress(Progress::Step("sampled estimates"));
         let (estimates, subtrees) = match blocks {
             None => (

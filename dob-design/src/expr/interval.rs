@@ -58,7 +58,20 @@ fn underflow_apart(r: f64, negative: bool) -> f64 {
     }
 }
 
+/// The rounded product of two corners of a product's operands. 0·∞ = 0 at the corners: the
+/// endpoint 0 is attained, the infinite one never is.
+fn corner_product(x: f64, y: f64) -> f64 {
+    if x == 0.0 || y == 0.0 {
+        0.0
+    } else {
+        underflow_apart(x * y, (x < 0.0) != (y < 0.0))
+    }
+}
+
 impl Interval {
+    /// The exact zero `[0, 0]`.
+    pub const ZERO: Interval = Interval { lo: 0.0, hi: 0.0 };
+
     /// The whole real line, the result whenever nothing better is known.
     pub const ENTIRE: Interval = Interval {
         lo: f64::NEG_INFINITY,
@@ -233,21 +246,46 @@ impl Neg for Interval {
 
 impl Mul for Interval {
     type Output = Interval;
+    /// The hull of the four corner products, found from the operands' signs: for each sign
+    /// pattern the least and greatest exact corners are known, and rounding to nearest (with
+    /// [`underflow_apart`]) is monotone, so the two rounded corners chosen are the least and
+    /// greatest rounded corners. Only when both operands straddle 0 are two candidates left
+    /// for each end. An exact zero operand, the slope of a quantity that does not depend on a
+    /// lane and so the most frequent operand of the centred forms, gives the exact zero at
+    /// once.
     fn mul(self, o: Interval) -> Interval {
-        // 0·∞ = 0 at the corners: the endpoint 0 is attained, the infinite one never is.
-        let p = |x: f64, y: f64| {
-            if x == 0.0 || y == 0.0 {
-                0.0
+        if (self.lo == 0.0 && self.hi == 0.0) || (o.lo == 0.0 && o.hi == 0.0) {
+            return Interval::ZERO;
+        }
+        let p = corner_product;
+        let (a, b) = (self, o);
+        let (lo, hi) = if a.lo >= 0.0 {
+            if b.lo >= 0.0 {
+                (p(a.lo, b.lo), p(a.hi, b.hi))
+            } else if b.hi <= 0.0 {
+                (p(a.hi, b.lo), p(a.lo, b.hi))
             } else {
-                underflow_apart(x * y, (x < 0.0) != (y < 0.0))
+                (p(a.hi, b.lo), p(a.hi, b.hi))
             }
+        } else if a.hi <= 0.0 {
+            if b.lo >= 0.0 {
+                (p(a.lo, b.hi), p(a.hi, b.lo))
+            } else if b.hi <= 0.0 {
+                (p(a.hi, b.hi), p(a.lo, b.lo))
+            } else {
+                (p(a.lo, b.hi), p(a.lo, b.lo))
+            }
+        } else if b.lo >= 0.0 {
+            (p(a.lo, b.hi), p(a.hi, b.hi))
+        } else if b.hi <= 0.0 {
+            (p(a.hi, b.lo), p(a.lo, b.lo))
+        } else {
+            (
+                p(a.lo, b.hi).min(p(a.hi, b.lo)),
+                p(a.lo, b.lo).max(p(a.hi, b.hi)),
+            )
         };
-        Interval::hull([
-            p(self.lo, o.lo),
-            p(self.lo, o.hi),
-            p(self.hi, o.lo),
-            p(self.hi, o.hi),
-        ])
+        Interval::outward_keeping_zero(lo, hi)
     }
 }
 
@@ -342,8 +380,47 @@ mod tests {
         ]
     }
 
+    /// Endpoints for every sign pattern of a product: zeros of both signs, infinities, values
+    /// whose products underflow or overflow, and ordinary ones.
+    fn any_interval() -> impl Strategy<Value = Interval> {
+        let end = || {
+            prop_oneof![
+                Just(0.0),
+                Just(-0.0),
+                Just(f64::INFINITY),
+                Just(f64::NEG_INFINITY),
+                Just(1e-200),
+                Just(-1e-200),
+                Just(1e200),
+                Just(-1e200),
+                -10.0..10.0f64,
+            ]
+        };
+        (end(), end()).prop_map(|(a, b)| {
+            if a <= b {
+                Interval::new(a, b)
+            } else {
+                Interval::new(b, a)
+            }
+        })
+    }
+
     proptest! {
         #![proptest_config(crate::proptest_config())]
+
+        /// The product's ends, chosen by the operands' signs, are bit for bit the hull of all
+        /// four corner products, the definition of the interval product.
+        #[test]
+        fn product_is_the_hull_of_its_corners(x in any_interval(), y in any_interval()) {
+            let p = corner_product;
+            let want = Interval::hull([p(x.lo, y.lo), p(x.lo, y.hi), p(x.hi, y.lo), p(x.hi, y.hi)]);
+            let got = x * y;
+            prop_assert_eq!(
+                (got.lo.to_bits(), got.hi.to_bits()),
+                (want.lo.to_bits(), want.hi.to_bits()),
+                "{:?} · {:?} = {:?}, the corners give {:?}", x, y, got, want
+            );
+        }
 
         #[test]
         fn unary_ops_contain_their_samples((x, xs) in interval()) {

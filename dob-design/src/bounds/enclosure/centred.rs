@@ -41,14 +41,12 @@ pub struct Centred<'b, const D: usize> {
     offsets: Option<&'b Offsets<D>>,
 }
 
-const ZERO: Interval = Interval { lo: 0.0, hi: 0.0 };
-
 impl<'b, const D: usize> Centred<'b, D> {
     /// A quantity that does not vary over the box (an interval of parameters, or a point).
     pub fn constant(c: Interval) -> Centred<'b, D> {
         Centred {
             centre: c,
-            slopes: [ZERO; D],
+            slopes: [Interval::ZERO; D],
             range: c,
             offsets: None,
         }
@@ -66,7 +64,7 @@ impl<'b, const D: usize> Centred<'b, D> {
             d.lo <= x.lo - c && x.hi - c <= d.hi,
             "offset {d:?} misses {x:?} − {c}"
         );
-        let mut slopes = [ZERO; D];
+        let mut slopes = [Interval::ZERO; D];
         slopes[lane] = Interval::point(1.0);
         Centred {
             centre: Interval::point(c),
@@ -92,7 +90,7 @@ impl<'b, const D: usize> Centred<'b, D> {
     pub fn lane_terms(&self) -> [Interval; D] {
         match self.offsets {
             Some(offsets) => std::array::from_fn(|l| self.slopes[l] * offsets[l]),
-            None => [ZERO; D],
+            None => [Interval::ZERO; D],
         }
     }
 

@@ -25,15 +25,13 @@ pub struct Taylor2<const D: usize> {
     pub hessian: [[Interval; D]; D],
 }
 
-const ZERO: Interval = Interval { lo: 0.0, hi: 0.0 };
-
 impl<const D: usize> Taylor2<D> {
     /// The zero function.
     pub fn zero() -> Taylor2<D> {
         Taylor2 {
-            centre: ZERO,
-            gradient: [ZERO; D],
-            hessian: [[ZERO; D]; D],
+            centre: Interval::ZERO,
+            gradient: [Interval::ZERO; D],
+            hessian: [[Interval::ZERO; D]; D],
         }
     }
 
@@ -54,8 +52,8 @@ impl<const D: usize> Taylor2<D> {
     /// diagonal and Δ_kΔ_l ∈ [−r_k r_l, r_k r_l] off it.
     pub fn range(&self, radius: &[f64; D]) -> Interval {
         let r: [Interval; D] = radius.map(|x| Interval::new(-x, x));
-        let linear = (0..D).fold(ZERO, |acc, l| acc + self.gradient[l] * r[l]);
-        let quadratic = (0..D).fold(ZERO, |acc, a| {
+        let linear = (0..D).fold(Interval::ZERO, |acc, l| acc + self.gradient[l] * r[l]);
+        let quadratic = (0..D).fold(Interval::ZERO, |acc, a| {
             (0..D).fold(acc, |acc, b| {
                 let product = if a == b {
                     let sq = Interval::point(radius[a]) * Interval::point(radius[a]);

@@ -41,14 +41,31 @@ pub fn lambda_min_lower(a: &SymmetricIntervalMatrix) -> f64 {
     }
     let centre = a.midpoint();
     let radius = a.radius();
-    let weyl = weyl_lower(&centre, &radius);
+    let weyl = weyl_lower(&centre, &radius, f64::NEG_INFINITY);
     if a.is_point() {
         // R = 0: the scaled route is the same matrix B = A_c.
         return gershgorin.max(weyl);
     }
     gershgorin
         .max(weyl)
-        .max(scaled_weyl_lower(&centre, &radius))
+        .max(scaled_weyl_lower(&centre, &radius, f64::NEG_INFINITY))
+}
+
+/// Whether [`lambda_min_lower`] of `a` exceeds `s`, the same answer at a fraction of the
+/// cost: the routes are tried in the same order and the first that proves a bound above `s`
+/// decides, and within a route no candidate at or below `s` is tried (the candidates only
+/// decrease, so none of them could decide).
+fn lambda_min_exceeds(a: &SymmetricIntervalMatrix, s: f64) -> bool {
+    if gershgorin_lower(a) > s {
+        return true;
+    }
+    if a.dim() == 0 {
+        return false;
+    }
+    let centre = a.midpoint();
+    let radius = a.radius();
+    weyl_lower(&centre, &radius, s) > s
+        || (!a.is_point() && scaled_weyl_lower(&centre, &radius, s) > s)
 }
 
 /// An upper bound of λmax(A) for every symmetric member A of `a`: λmax(𝐀) = −λmin(−𝐀), with
@@ -62,7 +79,7 @@ pub fn lambda_max_upper(a: &SymmetricIntervalMatrix) -> f64 {
 /// boxes), or else by [`lambda_min_lower`] > 0. `false` means "not proven", e.g. because a
 /// member is singular or indefinite.
 pub fn is_positive_definite(a: &SymmetricIntervalMatrix) -> bool {
-    proves_lambda_min_above(a, 0.0) || lambda_min_lower(a) > 0.0
+    proves_lambda_min_above(a, 0.0) || lambda_min_exceeds(a, 0.0)
 }
 
 /// Gershgorin on the interval matrix: min_i (lo 𝐀_ii − Σ_{j≠i} mag 𝐀_ij), rounded down.
@@ -81,15 +98,17 @@ fn magnitude(x: Interval) -> f64 {
     x.lo.abs().max(x.hi.abs())
 }
 
-/// Weyl: λmin(A) ≥ λmin(A_c − ‖R‖₂ I).
-fn weyl_lower(centre: &DMatrix<f64>, radius: &DMatrix<f64>) -> f64 {
-    verified_lower(centre, spectral_norm_upper(radius), |_| 1.0)
+/// Weyl: λmin(A) ≥ λmin(A_c − ‖R‖₂ I), with candidates above `floor` only
+/// ([`verified_lower`]).
+fn weyl_lower(centre: &DMatrix<f64>, radius: &DMatrix<f64>, floor: f64) -> f64 {
+    verified_lower(centre, spectral_norm_upper(radius), |_| 1.0, floor)
 }
 
 /// Scaled Weyl with Δ = diag|A_c,ii|, D = Δ^{-1/2}: λmin(A) ≥ λmin(A_c − rΔ) for
 /// r ≥ ‖DRD‖₂. The entries of D are rounded up, so the computed DRD is entrywise at least the
-/// exact one and its norm bound is a valid r. −∞ if a diagonal entry of A_c is 0.
-fn scaled_weyl_lower(centre: &DMatrix<f64>, radius: &DMatrix<f64>) -> f64 {
+/// exact one and its norm bound is a valid r. −∞ if a diagonal entry of A_c is 0. Candidates
+/// above `floor` only ([`verified_lower`]).
+fn scaled_weyl_lower(centre: &DMatrix<f64>, radius: &DMatrix<f64>, floor: f64) -> f64 {
     let n = centre.nrows();
     let weight: Vec<f64> = (0..n).map(|i| centre[(i, i)].abs()).collect();
     if weight.contains(&0.0) {
@@ -97,15 +116,16 @@ fn scaled_weyl_lower(centre: &DMatrix<f64>, radius: &DMatrix<f64>) -> f64 {
     }
     let d: Vec<f64> = weight.iter().map(|&w| inv_sqrt_up(w)).collect();
     let scaled = DMatrix::from_fn(n, n, |i, j| mul_up(mul_up(d[i], radius[(i, j)]), d[j]));
-    verified_lower(centre, spectral_norm_upper(&scaled), |i| weight[i])
+    verified_lower(centre, spectral_norm_upper(&scaled), |i| weight[i], floor)
 }
 
 /// A proven lower bound of λmin(A_c − r·diag(w)), w = `weight(i)` > 0: the largest candidate
 /// s = λ̂ − margin, λ̂ nalgebra's estimate, whose interval Cholesky test passes. The first
 /// margin, (n + 1)·ε·max(‖B‖_F, |λ̂|), is of the order of the backward error of the
 /// eigensolver and of a floating-point Cholesky factorisation; it grows by [`MARGIN_GROWTH`]
-/// per failure. −∞ if r is infinite or no candidate passes.
-fn verified_lower(centre: &DMatrix<f64>, r: f64, weight: impl Fn(usize) -> f64) -> f64 {
+/// per failure. −∞ if r is infinite or no candidate passes. The candidates decrease, so the
+/// search stops at the first at or below `floor` (−∞ for the best bound there is).
+fn verified_lower(centre: &DMatrix<f64>, r: f64, weight: impl Fn(usize) -> f64, floor: f64) -> f64 {
     if !r.is_finite() {
         return f64::NEG_INFINITY;
     }
@@ -127,6 +147,9 @@ fn verified_lower(centre: &DMatrix<f64>, r: f64, weight: impl Fn(usize) -> f64) 
     let mut margin = ((n + 1) as f64 * f64::EPSILON * scale).max(f64::MIN_POSITIVE);
     for _ in 0..VERIFY_TRIES {
         let s = estimate - margin;
+        if s <= floor {
+            break;
+        }
         if proves_lambda_min_above(&shifted, s) {
             return s;
         }
@@ -159,6 +182,44 @@ pub fn eigen_range(m: &DMatrix<f64>) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    /// Symmetric interval matrices of order 1–6: entries in ±2 on a diagonal shifted by −3…6,
+    /// so that definite, indefinite and nearly singular members all occur, each entry point
+    /// or of a radius up to 0.3.
+    fn interval_matrix() -> impl Strategy<Value = SymmetricIntervalMatrix> {
+        (1usize..7).prop_flat_map(|n| {
+            (
+                proptest::collection::vec(
+                    (-2.0..2.0f64, prop_oneof![Just(0.0), 0.0..0.3f64]),
+                    n * n,
+                ),
+                -3.0..6.0f64,
+            )
+                .prop_map(move |(entries, shift)| {
+                    SymmetricIntervalMatrix::from_lower_fn(n, |i, j| {
+                        let (c, r) = entries[i * n + j];
+                        let c = if i == j { c + shift } else { c };
+                        Interval::new(c - r, c + r)
+                    })
+                })
+        })
+    }
+
+    proptest! {
+        #![proptest_config(crate::proptest_config())]
+
+        /// The short-circuit test answers exactly whether the best bound exceeds s: at the
+        /// bound itself, on either side of it, and at 0.
+        #[test]
+        fn exceeding_agrees_with_the_best_bound(a in interval_matrix()) {
+            let best = lambda_min_lower(&a);
+            let near = if best.is_finite() { best.abs() * 1e-9 + 1e-12 } else { 1.0 };
+            for s in [best, best - near, best + near, 0.0, -1.0] {
+                prop_assert_eq!(lambda_min_exceeds(&a, s), best > s, "s = {}, bound {}", s, best);
+            }
+        }
+    }
 
     /// λmin of the symmetric 2×2 [[a, b], [b, c]] in closed form.
     fn lambda_min_2x2(a: f64, b: f64, c: f64) -> f64 {
@@ -199,8 +260,8 @@ mod tests {
         for (rho, scaled_within, weyl_below) in [(1e-2, 1e-2, None), (1e-4, 1e-4, Some(0.04))] {
             let (a, truth) = badly_scaled(rho);
             let (centre, radius) = (a.midpoint(), a.radius());
-            let scaled = scaled_weyl_lower(&centre, &radius);
-            let weyl = weyl_lower(&centre, &radius);
+            let scaled = scaled_weyl_lower(&centre, &radius, f64::NEG_INFINITY);
+            let weyl = weyl_lower(&centre, &radius, f64::NEG_INFINITY);
             assert!(
                 scaled <= truth && scaled >= truth * (1.0 - scaled_within),
                 "ρ = {rho}: scaled {scaled} vs true {truth}"
