@@ -158,7 +158,7 @@ fn the_momentum_rate_bound_contains_the_numeric_rate_and_is_within_a_factor() {
             acceleration: region.ref_qdd_max() + 20.0,
             reference_jerk: 0.0,
         };
-        let m = rate_magnitudes(&d.analysis.rates, Rate::Momentum, &set, 4000);
+        let m = rate_magnitudes(d.analysis.whole.rates(), Rate::Momentum, &set, 4000);
         let mut rng = Rng::new(17);
         let mut largest = vec![0.0f64; robot.dof()];
         for _ in 0..3000 {
@@ -253,8 +253,7 @@ fn the_ultimate_estimation_error_bounds_a_simulation_under_a_smooth_disturbance(
         robot: &robot,
         gains: g,
         bounds: &a.bounds,
-        forms: &a.forms,
-        rates: &a.rates,
+        whole: &a.whole,
         blocks: a.blocks.as_ref(),
         region: &a.region,
         settings: &settings,

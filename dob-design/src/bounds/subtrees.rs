@@ -17,7 +17,10 @@
 //! whole's, whose boxes would span every joint at once (a hand of four three-joint fingers: boxes
 //! of twelve dimensions, against four blocks of three). [`super::certified::certified_bounds`]
 //! takes the blocks; this module forms them ([`SubtreeBlocks`], once for subtrees that are copies
-//! of each other) and joins their sampled estimates.
+//! of each other) and joins their sampled estimates. The whole robot's forms ([`WholeForms`])
+//! are derived only where a block cannot stand for its members.
+
+use std::sync::OnceLock;
 
 use nalgebra::Vector3;
 use rayon::prelude::*;
@@ -28,6 +31,47 @@ use super::sampled::{Estimate, SampledBounds, Sense, VelocityCoverage};
 use crate::dynamics::ClosedForm;
 use crate::region::Region;
 use crate::robot::{independent_subtrees, Body, Robot, Subtree};
+
+/// The whole robot's closed forms of the bounds and of the rates ([`RateForms`]), each
+/// derived on first use in a graph of its own. A robot of one part needs the forms of the
+/// bounds in every search. A tree of independent subtrees is bounded block by block and needs
+/// the whole's only where a block cannot stand for its members (the weighted certificate, or
+/// members mounted at another tilt to gravity); the whole's second derivatives of M, over
+/// every coordinate at once, would otherwise cost more than all the blocks' together.
+pub struct WholeForms {
+    robot: Robot,
+    gravity: Vector3<f64>,
+    forms: OnceLock<BoundForms>,
+    rates: OnceLock<RateForms>,
+}
+
+impl WholeForms {
+    /// The forms of `robot` under `gravity`, not yet derived.
+    pub fn new(robot: &Robot, gravity: &Vector3<f64>) -> WholeForms {
+        WholeForms {
+            robot: robot.clone(),
+            gravity: *gravity,
+            forms: OnceLock::new(),
+            rates: OnceLock::new(),
+        }
+    }
+
+    /// The closed forms of the bounds ([`BoundForms`]).
+    pub fn forms(&self) -> &BoundForms {
+        self.forms
+            .get_or_init(|| BoundForms::new(&mut ClosedForm::derive(&self.robot, &self.gravity)))
+    }
+
+    /// The closed forms of the rates ([`RateForms`]).
+    pub fn rates(&self) -> &RateForms {
+        self.rates.get_or_init(|| {
+            RateForms::new(
+                &mut ClosedForm::derive(&self.robot, &self.gravity),
+                &self.gravity,
+            )
+        })
+    }
+}
 
 /// One independent subtree with its part of R, the closed forms of its block of M and those of
 /// its rates ([`RateForms`], for the momentum certificate's effort check and remainders).

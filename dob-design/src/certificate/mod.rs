@@ -35,9 +35,7 @@ pub use momentum::{
 pub use sampled_data::sampled_data_conditions;
 
 use crate::bounds::certified::RegionBounds;
-use crate::bounds::enclosure::forms::BoundForms;
-use crate::bounds::rates::time_derivatives::RateForms;
-use crate::bounds::subtrees::SubtreeBlocks;
+use crate::bounds::subtrees::{SubtreeBlocks, WholeForms};
 use crate::condition::{Condition, ConditionName, Evidence, Relation};
 use crate::controller::{Gains, MomentumGains, ObserverGains};
 use crate::region::Region;
@@ -66,9 +64,9 @@ pub struct Inputs<'a, G = Gains> {
     pub robot: &'a Robot,
     pub gains: &'a G,
     pub bounds: &'a RegionBounds,
-    pub forms: &'a BoundForms,
-    /// The closed forms of the effort check and of the sampling remainders (momentum).
-    pub rates: &'a RateForms,
+    /// The whole robot's closed forms of the bounds, and of the rates for the effort check
+    /// and the sampling remainders (momentum).
+    pub whole: &'a WholeForms,
     /// The independent subtrees with their own closed forms, which the momentum certificate's
     /// effort check and energy-metric rates bound block by block ([`crate::bounds::subtrees`]);
     /// `None` when the robot is one part.
@@ -84,8 +82,7 @@ impl<'a, G> Inputs<'a, G> {
             robot: self.robot,
             gains,
             bounds: self.bounds,
-            forms: self.forms,
-            rates: self.rates,
+            whole: self.whole,
             blocks: self.blocks,
             region: self.region,
             settings: self.settings,

@@ -47,7 +47,7 @@ pub fn tracking_block_lower(inputs: &Inputs<ObserverGains>) -> f64 {
 impl Conditions<ObserverGains> for Weighted {
     fn conditions(&self, inputs: &Inputs<ObserverGains>, _h: f64) -> Vec<Condition> {
         let g = inputs.gains;
-        let (forms, region, budget) = (inputs.forms, inputs.region, inputs.settings.budget);
+        let (forms, region, budget) = (inputs.whole.forms(), inputs.region, inputs.settings.budget);
         let o = observer_terms(forms, region, g.alpha(), g.l(), budget);
         let (lmi, sampled) = observer_value(forms, region, &(g.l() * g.alpha()), budget, &o);
         vec![

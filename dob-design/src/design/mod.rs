@@ -23,12 +23,10 @@ use crate::bounds::certified::{
 };
 use crate::bounds::enclosure::forms::BoundForms;
 use crate::bounds::enclosure::search::SearchResult;
-use crate::bounds::rates::time_derivatives::RateForms;
 use crate::bounds::sampled::{sampled_bounds_with, SampledBounds};
-use crate::bounds::subtrees::SubtreeBlocks;
+use crate::bounds::subtrees::{SubtreeBlocks, WholeForms};
 use crate::certificate::{self, Certificate, CertificateSettings, Inputs};
 use crate::controller::{Gains, Structure};
-use crate::dynamics::ClosedForm;
 use crate::gains::momentum;
 use crate::gains::paper::PaperError;
 use crate::gains::requirements::{requirements, Requirements};
@@ -116,8 +114,7 @@ impl From<PaperError> for DesignError {
 /// The robot on its region with everything the gains do not change.
 pub struct Analysis {
     pub region: Region,
-    pub forms: BoundForms,
-    pub rates: RateForms,
+    pub whole: WholeForms,
     pub bounds: RegionBounds,
     /// The independent subtrees, bounded block by block; `None` when the robot is one part.
     pub blocks: Option<SubtreeBlocks>,
@@ -137,8 +134,7 @@ pub struct Analysis {
 /// bounds searched on each subtree's part of R.
 pub struct Sampled {
     pub region: Region,
-    pub forms: BoundForms,
-    pub rates: RateForms,
+    pub whole: WholeForms,
     pub estimates: SampledBounds,
     pub states: Vec<SampledState>,
     /// The independent subtrees, and the estimates of each class of equal blocks; `None`
@@ -159,15 +155,19 @@ impl Sampled {
         progress: &dyn Fn(Progress),
     ) -> Sampled {
         progress(Progress::Step("closed forms"));
-        // The whole robot's forms and its subtrees' are derived in graphs of their own: in
-        // parallel, the same on any number of threads.
-        let ((forms, rates), blocks) = rayon::join(
+        // A robot of one part is searched whole: its forms are derived now, the rates' beside
+        // them. A tree of independent subtrees derives its blocks', and the whole's forms only
+        // if it needs them.
+        let whole = WholeForms::new(robot, gravity);
+        let (blocks, _) = rayon::join(
             || {
-                let mut closed = ClosedForm::derive(robot, gravity);
-                let forms = BoundForms::new(&mut closed);
-                (forms, RateForms::new(&mut closed, gravity))
+                let blocks = SubtreeBlocks::new(robot, &region, gravity);
+                if blocks.is_none() {
+                    whole.forms();
+                }
+                blocks
             },
-            || SubtreeBlocks::new(robot, &region, gravity),
+            || whole.rates(),
         );
         progress(Progress::Step("sampled estimates"));
         let (estimates, subtrees) = match blocks {
@@ -191,8 +191,7 @@ impl Sampled {
         let states = SampledState::sample(robot, &region, check_samples);
         Sampled {
             region,
-            forms,
-            rates,
+            whole,
             estimates,
             states,
             subtrees,
@@ -215,7 +214,7 @@ impl Sampled {
             ..BoundSettings::default()
         };
         let parts: Vec<(&Robot, &BoundForms, &Region, &SampledBounds)> = match &self.subtrees {
-            None => vec![(robot, &self.forms, &self.region, &self.estimates)],
+            None => vec![(robot, self.whole.forms(), &self.region, &self.estimates)],
             Some((blocks, estimates)) => blocks
                 .distinct
                 .iter()
@@ -253,8 +252,7 @@ impl Sampled {
             .map(|b| b.work)
             .sum(),
             region: self.region,
-            forms: self.forms,
-            rates: self.rates,
+            whole: self.whole,
             bounds,
             blocks: self.subtrees.map(|(blocks, _)| blocks),
             states: self.states,
@@ -294,8 +292,7 @@ impl Analysis {
             robot,
             gains,
             bounds: &self.bounds,
-            forms: &self.forms,
-            rates: &self.rates,
+            whole: &self.whole,
             blocks: self.blocks.as_ref(),
             region: &self.region,
             settings: &settings,

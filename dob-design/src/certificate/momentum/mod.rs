@@ -219,8 +219,8 @@ pub fn effort_check(inputs: &Inputs<MomentumGains>, budget: usize) -> EffortChec
     let torque = match inputs.blocks.filter(|b| b.gravity_alike) {
         None => envelope_torque(
             inputs.robot,
-            inputs.forms,
-            inputs.rates,
+            inputs.whole.forms(),
+            inputs.whole.rates(),
             inputs.region,
             budget,
         ),

@@ -349,7 +349,7 @@ impl Chain<'_> {
     /// The magnitudes of `rate` over `set`: searched, or (sampled evidence) attained only, the
     /// values used standing in the certified slot.
     fn magnitudes(&self, rate: Rate, set: &StateSet) -> Magnitudes {
-        let forms = self.inputs.rates;
+        let forms = self.inputs.whole.rates();
         match self.evidence {
             Evidence::Certified => rate_magnitudes(forms, rate, set, self.budget),
             Evidence::Sampled => {
@@ -695,10 +695,10 @@ pub fn sampling_remainder(
     // of M is the largest of the blocks' (crate::bounds::subtrees), each over its part of R.
     let energy = |matrix: RateMatrix| match inputs.blocks {
         None => energy_rate(
-            inputs.forms,
+            inputs.whole.forms(),
             matrix,
             &qd_max,
-            root_box(inputs.forms, region),
+            root_box(inputs.whole.forms(), region),
             budget / ENERGY_SHARE,
         ),
         Some(blocks) => {
