@@ -22,6 +22,7 @@ use crate::rbd;
 use crate::region::Region;
 use crate::robot::Robot;
 use nalgebra::DMatrix;
+use rayon::prelude::*;
 use std::num::NonZeroUsize;
 
 /// One sampled state with its frozen dynamics.
@@ -168,13 +169,15 @@ pub fn largest_radius<'a>(
     h: f64,
     states: impl IntoIterator<Item = &'a SampledState>,
 ) -> f64 {
+    // The states are independent, and a largest radius is the same in any order: in parallel.
+    let states: Vec<&SampledState> = states.into_iter().collect();
     states
-        .into_iter()
+        .par_iter()
         .map(|s| {
             let skew = (&s.coriolis - s.coriolis.transpose()) * 0.5;
             one_step_map(&s.mass, &skew, gains, Observer::TwoStage, h)
                 .and_then(|map| spectral_radius(&map))
                 .unwrap_or(f64::INFINITY)
         })
-        .fold(0.0, f64::max)
+        .reduce(|| 0.0, f64::max)
 }

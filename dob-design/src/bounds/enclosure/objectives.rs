@@ -33,6 +33,7 @@ use super::search::{BoxBound, BoxObjective};
 use crate::expr::{Domain, Interval};
 use crate::region::box_vertices;
 use nalgebra::DMatrix;
+use rayon::prelude::*;
 
 /// Vertices of the velocity box are enumerated up to this many joints (2^(n−1) = 256).
 pub const MAX_VERTEX_JOINTS: usize = 9;
@@ -253,18 +254,19 @@ fn velocity_norm<const D: usize>(o: &VelocityNorm, b: &QBox) -> BoxBound {
     let weighted_condition = matches!(o.matrix, RateMatrix::WeightedMassRate(_));
     if joints.len() > MAX_VERTEX_JOINTS || weighted_condition {
         let sampled = vertices(&o.qd_max, &joints[..joints.len().min(MAX_VERTEX_JOINTS)])
-            .iter()
+            .par_iter()
             .map(|v| point_norm(v))
-            .fold(0.0, f64::max);
+            .reduce(|| 0.0, f64::max);
         return BoxBound {
             certified: magnitude,
             sampled,
             split: None,
         };
     }
-    // Every vertex with its centred matrix, its cheap bound and its value at the centre.
+    // Every vertex with its centred matrix, its cheap bound and its value at the centre. The
+    // vertices are independent, and a largest value is the same in any order: in parallel.
     let mut candidates: Vec<(f64, Vec<Centred<'_, D>>, Vec<f64>)> = vertices(&o.qd_max, &joints)
-        .into_iter()
+        .into_par_iter()
         .map(|v| {
             let a = weighted_centred(o, rate_matrix(o, &slopes, &v), n);
             (interval_norm(o, n, &a), a, v)
@@ -272,9 +274,9 @@ fn velocity_norm<const D: usize>(o: &VelocityNorm, b: &QBox) -> BoxBound {
         .collect();
     candidates.sort_by(|x, y| y.0.total_cmp(&x.0));
     let sampled = candidates
-        .iter()
+        .par_iter()
         .map(|(_, _, v)| point_norm(v))
-        .fold(0.0, f64::max);
+        .reduce(|| 0.0, f64::max);
     let mut certified = 0.0f64;
     let mut split = None;
     for (cheap, a, v) in &candidates {
