@@ -4,9 +4,39 @@
 mod common;
 
 use common::examples::example;
+use common::real;
 use dob_design::controller::Structure;
 use dob_design::design::{design, DesignRecord, DesignSettings};
 use serde_json::Value;
+
+/// The default design of `robot`, as its record's text, with the searches run on `threads`
+/// threads.
+fn record_on_threads(robot: &dob_design::robot::Robot, threads: usize) -> String {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    let settings = DesignSettings::default();
+    let d = pool.install(|| design(robot, &settings, &|_| {}).expect("a design"));
+    serde_json::to_string_pretty(&DesignRecord::new(robot, "0".repeat(64), &settings, &d)).unwrap()
+}
+
+/// Determinism (architecture.md): every parallel step (the forms of the whole robot and of
+/// its subtrees, the floors and ceilings, the boxes of each search round, a box's velocity
+/// vertices, the certificate's independent searches, the sampled-data states) gives the same
+/// record on one thread as on three. A robot of one part, and a tree of independent subtrees
+/// whose blocks are not mounted alike (so the effort check derives the whole's forms).
+#[test]
+fn a_record_is_the_same_on_any_number_of_threads() {
+    for robot in [example("scara"), real("allegro_left_hand")] {
+        assert_eq!(
+            record_on_threads(&robot, 1),
+            record_on_threads(&robot, 3),
+            "{}",
+            robot.name
+        );
+    }
+}
 
 fn two_link_record(structure: Structure) -> DesignRecord {
     let robot = example("planar_2link");
