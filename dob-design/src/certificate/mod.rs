@@ -181,32 +181,28 @@ pub fn certify(
     let h = 1.0 / rate_hz;
     let budget = inputs.settings.budget;
     let mut conditions = structure.conditions(inputs, h);
-    // The effort check, the sampled-data checks and the sampling remainder are independent
-    // searches: in parallel, the same on any number of threads.
-    let ((effort, (sampled_data, sampled_states)), remainder) = rayon::join(
-        || {
-            rayon::join(
-                || {
-                    inputs
-                        .gains
-                        .momentum()
-                        .map(|g| momentum::effort_check(&inputs.with(g), budget / EFFORT_SHARE))
-                },
-                || sampled_data_conditions(inputs.robot, inputs.region, inputs.gains, h, states),
+    let effort = || {
+        inputs
+            .gains
+            .momentum()
+            .map(|g| momentum::effort_check(&inputs.with(g), budget / EFFORT_SHARE))
+    };
+    let sampled_data =
+        || sampled_data_conditions(inputs.robot, inputs.region, inputs.gains, h, states);
+    let remainder = || {
+        inputs.gains.momentum().map(|g| {
+            sampling_remainder(
+                &inputs.with(g),
+                h,
+                states,
+                &DisturbanceBounds::constant(g.dof()),
+                budget / REMAINDER_SHARE,
             )
-        },
-        || {
-            inputs.gains.momentum().map(|g| {
-                sampling_remainder(
-                    &inputs.with(g),
-                    h,
-                    states,
-                    &DisturbanceBounds::constant(g.dof()),
-                    budget / REMAINDER_SHARE,
-                )
-            })
-        },
-    );
+        })
+    };
+    // Three independent searches: in parallel, the same on any number of threads.
+    let ((effort, (sampled_data, sampled_states)), remainder) =
+        rayon::join(|| rayon::join(effort, sampled_data), remainder);
     let lyapunov = lyapunov_range(
         inputs.gains,
         inputs.bounds.m_eig_min.certified,
